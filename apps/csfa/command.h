@@ -1,0 +1,38 @@
+#pragma once
+// Subcommand registry of the csfa tool: each cmd_<name>.cpp registers itself with a static
+// CommandRegistration, so adding a subcommand is adding a file.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+
+namespace csfa::cli {
+
+// Adds the subcommand's options to `sub` and returns the action to run once parsing succeeded.
+using CommandSetup = std::function<std::function<void()>(CLI::App& sub)>;
+
+struct CommandRegistration {
+  CommandRegistration(std::string name, std::string description, CommandSetup setup);
+};
+
+struct RegisteredCommand {
+  std::string name;
+  std::string description;
+  CommandSetup setup;
+};
+std::vector<RegisteredCommand>& commandRegistry();
+
+// "X,Y,Z" -> vector; throws ParameterError naming `option` on anything else (including NaN/inf).
+Eigen::Vector3d parseVec3(const std::string& text, const std::string& option);
+
+// The command line as typed, for run.json.
+const std::vector<std::string>& commandLine();
+
+// Progress and warnings go to stderr unless --quiet.
+void setQuiet(bool quiet);
+bool quiet();
+void progress(const std::string& line);
+
+}  // namespace csfa::cli

@@ -1,0 +1,94 @@
+// csfa: the command-line face of the toolkit. Errors in user input end as one line on stderr and
+// exit code 2; stdout carries only machine-readable output.
+#include <cmath>
+#include <exception>
+#include <iostream>
+#include <sstream>
+
+#include "command.h"
+#include "csfa/error.h"
+
+namespace csfa::cli {
+
+std::vector<RegisteredCommand>& commandRegistry() {
+  static std::vector<RegisteredCommand> registry;
+  return registry;
+}
+
+CommandRegistration::CommandRegistration(std::string name, std::string description, CommandSetup setup) {
+  commandRegistry().push_back({std::move(name), std::move(description), std::move(setup)});
+}
+
+Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
+  std::stringstream in(text);
+  Eigen::Vector3d v;
+  std::string part;
+  int n = 0;
+  while (std::getline(in, part, ',')) {
+    if (n == 3) break;
+    try {
+      std::size_t used = 0;
+      v[n] = std::stod(part, &used);
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw ParameterError(option + ": '" + text + "' is not three comma-separated numbers X,Y,Z");
+    }
+    ++n;
+  }
+  if (n != 3 || in.rdbuf()->in_avail() > 0)
+    throw ParameterError(option + ": '" + text + "' is not three comma-separated numbers X,Y,Z");
+  if (!v.allFinite()) throw ParameterError(option + ": '" + text + "' has a non-finite coordinate");
+  return v;
+}
+
+namespace {
+std::vector<std::string> gCommandLine;
+bool gQuiet = false;
+}  // namespace
+
+const std::vector<std::string>& commandLine() { return gCommandLine; }
+void setQuiet(bool q) { gQuiet = q; }
+bool quiet() { return gQuiet; }
+void progress(const std::string& line) {
+  if (!gQuiet) std::cerr << line << std::endl;
+}
+
+}  // namespace csfa::cli
+
+int main(int argc, char** argv) {
+  using namespace csfa::cli;
+  for (int i = 0; i < argc; ++i) gCommandLine.emplace_back(argv[i]);
+
+  CLI::App app{"csfa: Complete-Surface-Finding Algorithm toolkit (Poole et al., Sensors 2021)"};
+  app.require_subcommand(1);
+  bool quietFlag = false;
+  app.add_flag("--quiet,-q", quietFlag, "Silence progress on stderr")->configurable(false);
+  app.fallthrough();
+  std::function<void()> action;
+  for (auto& cmd : commandRegistry()) {
+    CLI::App* sub = app.add_subcommand(cmd.name, cmd.description);
+    auto run = cmd.setup(*sub);
+    sub->callback([&action, run] { action = run; });
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "csfa: error: " << e.what() << "\n";
+    return 2;
+  }
+  setQuiet(quietFlag);
+  try {
+    if (action) action();
+  } catch (const csfa::InputError& e) {
+    std::cerr << "csfa: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "csfa: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,25 @@
+#pragma once
+// Seeded uniform area sampling of a mesh: the ground truth the metrics compare a scan against.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "csfa/mesh/triangle_mesh.h"
+
+namespace csfa {
+
+struct SampleOptions {
+  std::size_t count = 100000;  // number of samples; default 1e5; must be >= 1
+  std::uint64_t seed = 1;      // RNG seed; same seed and mesh give identical samples
+};
+
+struct SurfaceSamples {
+  std::vector<Eigen::Vector3d> points;   // mm
+  std::vector<Eigen::Vector3d> normals;  // unit face normals, sensor side
+};
+
+SurfaceSamples sampleSurface(const TriangleMesh& mesh, const SampleOptions& options);
+
+}  // namespace csfa
