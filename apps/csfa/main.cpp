@@ -61,9 +61,6 @@ int main(int argc, char** argv) {
 
   CLI::App app{"csfa: Complete-Surface-Finding Algorithm toolkit (Poole et al., Sensors 2021)"};
   app.require_subcommand(1);
-  bool quietFlag = false;
-  app.add_flag("--quiet,-q", quietFlag, "Silence progress on stderr")->configurable(false);
-  app.fallthrough();
   std::function<void()> action;
   for (auto& cmd : commandRegistry()) {
     CLI::App* sub = app.add_subcommand(cmd.name, cmd.description);
@@ -80,7 +77,6 @@ int main(int argc, char** argv) {
     std::cerr << "csfa: error: " << e.what() << "\n";
     return 2;
   }
-  setQuiet(quietFlag);
   try {
     if (action) action();
   } catch (const csfa::InputError& e) {

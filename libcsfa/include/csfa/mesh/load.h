@@ -2,6 +2,7 @@
 // Reading a researcher's mesh (STL ASCII/binary, OBJ, PLY, OFF) into a validated, welded TriangleMesh.
 #include <cstddef>
 #include <filesystem>
+#include <string>
 
 #include "csfa/mesh/triangle_mesh.h"
 

@@ -1,0 +1,49 @@
+#pragma once
+// The planner's memory of visited space: a uniform grid of cubic leaves of width w over the workspace
+// box (Section 2: "a 3D analogue to 2D pixels"). Leaf (i, j, k) holds the points
+// min + w [i, i+1) x [j, j+1) x [k, k+1). Backends differ in speed and size, never in answers.
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "csfa/geometry/aabb.h"
+
+namespace csfa {
+
+enum class MemoryBackend {
+  Octree,  // PCL's OctreePointCloudOccupancy: the paper's structure
+};
+
+MemoryBackend parseMemoryBackend(const std::string& name);  // "octree"; throws ParameterError
+std::string toString(MemoryBackend backend);
+
+struct MemoryOptions {
+  double leafWidth = 1.0;           // leaf width w, mm; default 1; > 0 and box / w < 2^20 per axis
+  Aabb workspace;                   // box the memory covers, mm; points outside are never stored
+  MemoryBackend backend = MemoryBackend::Octree;
+};
+
+class VisitedMemory {
+ public:
+  virtual ~VisitedMemory() = default;
+  // Whether the leaf containing `p` is occupied. Points outside the workspace are reported occupied
+  // (nothing may be hypothesised there).
+  virtual bool occupied(const Eigen::Vector3d& p) const = 0;
+  // Marks the leaf containing `p`; returns true if it was free. Outside the workspace: no-op, false.
+  virtual bool occupy(const Eigen::Vector3d& p) = 0;
+  virtual std::size_t occupiedLeaves() const = 0;
+  virtual std::size_t bytes() const = 0;  // approximate heap footprint
+  const MemoryOptions& options() const { return options_; }
+  bool inWorkspace(const Eigen::Vector3d& p) const { return options_.workspace.contains(p); }
+
+ protected:
+  explicit VisitedMemory(const MemoryOptions& options) : options_(options) {}
+  MemoryOptions options_;
+};
+
+// Throws ParameterError for a non-positive leaf, an empty box or too many leaves per axis.
+std::unique_ptr<VisitedMemory> makeVisitedMemory(const MemoryOptions& options);
+
+}  // namespace csfa

@@ -1,0 +1,50 @@
+#pragma once
+// How complete and how efficient a scan is, against a ground truth the scan never saw: a seeded uniform
+// area sampling of the mesh.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "csfa/mesh/triangle_mesh.h"
+
+namespace csfa {
+
+struct CoverageOptions {
+  double step = 3.0;            // d: a sample is covered when a discovered point is within d, mm; > 0
+  double rimBand = 5.0;         // samples closer than this to a boundary edge are excluded from
+                                // `coverage` (a sensor of beam radius r cannot centre on a rim), mm;
+                                // default 5 (the beam radius); >= 0
+  std::size_t samples = 0;      // ground-truth sample count; 0 = 4 per d^2 of area, within [2e4, 4e6]
+  std::uint64_t seed = 1;       // ground-truth sampling seed
+};
+void validate(const CoverageOptions& options);
+
+struct CoverageReport {
+  std::size_t samples = 0;          // ground-truth samples drawn
+  std::size_t rimSamples = 0;       // of which within rimBand of a boundary edge
+  double coverage = 0.0;            // fraction of non-rim samples within d of a discovered point
+  double rawCoverage = 0.0;         // fraction of all samples within d
+  double largestGap = 0.0;          // max over non-rim samples of the distance to the nearest point, mm
+  double largestGapRaw = 0.0;       // the same over all samples, mm
+  double area = 0.0;                // mesh area, mm^2
+  std::size_t points = 0;           // discovered points
+  double overSampling = 0.0;        // points d^2 / area (1 = an ideal raster of pitch d)
+  std::size_t effectiveSamples() const { return samples - rimSamples; }
+};
+
+// Coverage of `points` over `mesh` (PCL k-d tree). Throws InputError on an empty mesh.
+CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points,
+                                const CoverageOptions& options);
+
+// Distance from each query to the nearest of `points` (PCL k-d tree); +inf when `points` is empty.
+std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
+                                     const std::vector<Eigen::Vector3d>& queries);
+
+// Distance from each query to the nearest boundary edge of `mesh` (+inf for a closed mesh), computed
+// exactly against the edge segments near each query.
+std::vector<double> distancesToBoundary(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& queries,
+                                        double maxDistance);
+
+}  // namespace csfa

@@ -1,0 +1,203 @@
+#include "csfa/io/scan_files.h"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "csfa/error.h"
+
+namespace csfa {
+
+namespace {
+
+void appendf(std::string& out, const char* fmt, double a, double b, double c) {
+  char buf[128];
+  const int n = std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  out.append(buf, static_cast<std::size_t>(n));
+}
+
+std::string fmt3(const Eigen::Vector3d& v) {
+  std::string s;
+  appendf(s, "%.6f %.6f %.6f", v.x(), v.y(), v.z());
+  return s;
+}
+
+}  // namespace
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(path.string() + ": cannot open for writing");
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!out) throw InputError(path.string() + ": write failed");
+}
+
+void writePointCloudPly(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points,
+                        const std::vector<Eigen::Vector3d>& normals) {
+  std::string s = "ply\nformat ascii 1.0\ncomment csfa discovered surface points, mm\nelement vertex " +
+                  std::to_string(points.size()) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float "
+                  "ny\nproperty float nz\nend_header\n";
+  s.reserve(s.size() + points.size() * 64);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    s += fmt3(points[i]);
+    s += ' ';
+    const Eigen::Vector3d n = i < normals.size() ? normals[i] : Eigen::Vector3d::Zero();
+    s += fmt3(n);
+    s += '\n';
+  }
+  writeText(path, s);
+}
+
+std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open point cloud");
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("ply", 0) != 0) throw InputError(path.string() + ": not a PLY file");
+  std::string format;
+  std::size_t count = 0;
+  std::vector<std::pair<std::string, std::string>> props;  // (type, name) of the vertex element
+  bool inVertex = false, sawVertex = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "format") {
+      ls >> format;
+    } else if (key == "element") {
+      std::string name;
+      ls >> name;
+      inVertex = name == "vertex";
+      if (inVertex) {
+        if (!(ls >> count)) throw InputError(path.string() + ": malformed vertex element");
+        sawVertex = true;
+      } else if (!sawVertex) {
+        throw InputError(path.string() + ": the vertex element must come first");
+      }
+    } else if (key == "property" && inVertex) {
+      std::string type, name;
+      ls >> type;
+      if (type == "list") throw InputError(path.string() + ": list property in the vertex element");
+      ls >> name;
+      props.emplace_back(type, name);
+    } else if (key == "end_header") {
+      break;
+    }
+  }
+  if (!sawVertex) throw InputError(path.string() + ": no vertex element");
+  int ix = -1, iy = -1, iz = -1;
+  for (int i = 0; i < int(props.size()); ++i) {
+    if (props[i].second == "x") ix = i;
+    if (props[i].second == "y") iy = i;
+    if (props[i].second == "z") iz = i;
+  }
+  if (ix < 0 || iy < 0 || iz < 0) throw InputError(path.string() + ": vertices lack x, y or z");
+  auto size = [&](const std::string& t) -> int {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    throw InputError(path.string() + ": unknown PLY type '" + t + "'");
+  };
+  std::vector<Eigen::Vector3d> pts(count);
+  if (format == "ascii") {
+    std::vector<double> v(props.size());
+    for (std::size_t i = 0; i < count; ++i) {
+      for (auto& x : v)
+        if (!(in >> x)) throw InputError(path.string() + ": truncated at vertex " + std::to_string(i));
+      pts[i] = {v[ix], v[iy], v[iz]};
+    }
+  } else if (format == "binary_little_endian") {
+    std::vector<int> off(props.size() + 1, 0);
+    for (std::size_t i = 0; i < props.size(); ++i) off[i + 1] = off[i] + size(props[i].first);
+    std::vector<char> rec(off.back());
+    auto get = [&](int i) -> double {
+      const std::string& t = props[i].first;
+      const char* p = rec.data() + off[i];
+      if (t == "float" || t == "float32") { float f; std::memcpy(&f, p, 4); return f; }
+      if (t == "double" || t == "float64") { double d; std::memcpy(&d, p, 8); return d; }
+      throw InputError(path.string() + ": coordinates must be float or double");
+    };
+    for (std::size_t i = 0; i < count; ++i) {
+      if (!in.read(rec.data(), static_cast<std::streamsize>(rec.size())))
+        throw InputError(path.string() + ": truncated at vertex " + std::to_string(i));
+      pts[i] = {get(ix), get(iy), get(iz)};
+    }
+  } else {
+    throw InputError(path.string() + ": unsupported PLY format '" + format + "'");
+  }
+  for (std::size_t i = 0; i < count; ++i)
+    if (!pts[i].allFinite()) throw InputError(path.string() + ": non-finite coordinate at vertex " + std::to_string(i));
+  return pts;
+}
+
+void writePathCsv(const std::filesystem::path& path, const ScanResult& scan) {
+  std::string s = "index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z\n";
+  char buf[256];
+  for (std::size_t i = 0; i < scan.probes.size(); ++i) {
+    const ProbeRecord& p = scan.probes[i];
+    int n = std::snprintf(buf, sizeof buf, "%zu,%.6f,%.6f,%.6f,", i, p.target.x(), p.target.y(), p.target.z());
+    s.append(buf, std::size_t(n));
+    if (p.outcome == ProbeOutcome::Surface) {
+      n = std::snprintf(buf, sizeof buf, "surface,%.6f,%.6f,%.6f\n", p.measured.x(), p.measured.y(), p.measured.z());
+      s.append(buf, std::size_t(n));
+    } else {
+      s += "boundary,,,\n";
+    }
+  }
+  writeText(path, s);
+}
+
+void writePathPly(const std::filesystem::path& path, const ScanResult& scan) {
+  const std::size_t n = scan.probes.size();
+  std::string s = "ply\nformat ascii 1.0\ncomment csfa probe sequence: sensor targets joined in probe order, mm\n"
+                  "element vertex " + std::to_string(n) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar "
+                  "green\nproperty uchar blue\nelement edge " + std::to_string(n > 0 ? n - 1 : 0) +
+                  "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  for (const ProbeRecord& p : scan.probes) {
+    s += fmt3(p.target);
+    s += p.outcome == ProbeOutcome::Surface ? " 255 220 0\n" : " 255 0 0\n";  // yellow path, red boundary
+  }
+  for (std::size_t i = 1; i < n; ++i) s += std::to_string(i - 1) + ' ' + std::to_string(i) + '\n';
+  writeText(path, s);
+}
+
+StagedFolder::StagedFolder(std::filesystem::path final) : final_(std::move(final)) {
+  namespace fs = std::filesystem;
+  if (final_.empty()) throw ParameterError("--out: no output folder given");
+  const fs::path parent = fs::absolute(final_).parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw InputError("--out: cannot create " + parent.string() + ": " + ec.message());
+  if (fs::exists(final_) && !fs::is_directory(final_))
+    throw InputError("--out: " + final_.string() + " exists and is not a folder");
+  // Only an earlier csfa output (it has run.json) or an empty folder may be replaced.
+  if (fs::is_directory(final_) && !fs::is_empty(final_) && !fs::exists(final_ / "run.json"))
+    throw InputError("--out: " + final_.string() + " is a non-empty folder that is not a csfa output folder");
+  staging_ = parent / ("." + fs::absolute(final_).filename().string() + ".partial");
+  fs::remove_all(staging_, ec);
+  fs::create_directories(staging_, ec);
+  if (ec) throw InputError("--out: cannot create " + staging_.string() + ": " + ec.message());
+}
+
+StagedFolder::~StagedFolder() {
+  if (!committed_) {
+    std::error_code ec;
+    std::filesystem::remove_all(staging_, ec);
+  }
+}
+
+void StagedFolder::commit() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::remove_all(final_, ec);
+  fs::rename(staging_, final_, ec);
+  if (ec) throw InputError("--out: cannot move results into " + final_.string() + ": " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace csfa

@@ -1,0 +1,141 @@
+#include "csfa/metrics/coverage.h"
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "csfa/error.h"
+#include "csfa/mesh/sample.h"
+
+namespace csfa {
+
+void validate(const CoverageOptions& o) {
+  if (!(o.step > 0.0) || !std::isfinite(o.step))
+    throw ParameterError("--step must be a positive number of mm, got " + std::to_string(o.step));
+  if (!(o.rimBand >= 0.0) || !std::isfinite(o.rimBand))
+    throw ParameterError("rim band must be >= 0 mm, got " + std::to_string(o.rimBand));
+  if (o.samples > 50'000'000) throw ParameterError("--samples must be at most 5e7");
+}
+
+namespace {
+
+// Discovered clouds live in PCL clouds for the k-d tree. PCL stores float; coordinates are re-centred
+// on `origin` so float keeps ~0.1 um resolution on metre-sized parts.
+pcl::PointCloud<pcl::PointXYZ>::Ptr toCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q = points[i] - origin;
+    (*cloud)[i] = pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z()));
+  }
+  return cloud;
+}
+
+double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
+                                     const std::vector<Eigen::Vector3d>& queries) {
+  std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());
+  if (points.empty() || queries.empty()) return out;
+  const Eigen::Vector3d origin = points.front();
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(toCloud(points, origin));
+  pcl::Indices index(1);
+  std::vector<float> sqr(1);
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Eigen::Vector3d q = queries[i] - origin;
+    if (tree.nearestKSearch(pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z())), 1, index, sqr) > 0)
+      out[i] = (points[index[0]] - queries[i]).norm();  // exact, in double
+  }
+  return out;
+}
+
+std::vector<double> distancesToBoundary(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& queries,
+                                        double maxDistance) {
+  std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());
+  const auto edges = boundaryEdges(mesh);
+  if (edges.empty() || queries.empty()) return out;
+  // Points along the edges every h mm, each remembering its edge; any edge within maxDistance of a query
+  // has a sample within maxDistance + h/2, and the exact segment distance is then taken over those.
+  double longest = 0.0;
+  for (const auto& e : edges) longest = std::max(longest, (mesh.vertices[e[1]] - mesh.vertices[e[0]]).norm());
+  const double h = std::max(longest / 64.0, std::max(maxDistance, 1e-3) / 4.0);
+  std::vector<Eigen::Vector3d> samples;
+  std::vector<std::size_t> owner;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const Eigen::Vector3d& a = mesh.vertices[edges[k][0]];
+    const Eigen::Vector3d& b = mesh.vertices[edges[k][1]];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / h)));
+    for (int i = 0; i <= n; ++i) {
+      samples.push_back(a + (b - a) * (double(i) / n));
+      owner.push_back(k);
+    }
+  }
+  const Eigen::Vector3d origin = samples.front();
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(toCloud(samples, origin));
+  pcl::Indices found;
+  std::vector<float> sqr;
+  const double radius = maxDistance + h;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Eigen::Vector3d q = queries[i] - origin;
+    if (tree.radiusSearch(pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z())), radius, found, sqr) == 0) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (auto j : found) {
+      const auto& e = edges[owner[j]];
+      best = std::min(best, segmentDistance(queries[i], mesh.vertices[e[0]], mesh.vertices[e[1]]));
+    }
+    out[i] = best;
+  }
+  return out;
+}
+
+CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points,
+                                const CoverageOptions& options) {
+  validate(options);
+  if (mesh.faces.empty()) throw InputError("coverage: the mesh has no faces");
+  CoverageReport r;
+  r.area = surfaceArea(mesh);
+  r.points = points.size();
+  r.overSampling = double(points.size()) * options.step * options.step / r.area;
+
+  std::size_t count = options.samples;
+  if (count == 0)
+    count = std::clamp<std::size_t>(static_cast<std::size_t>(4.0 * r.area / (options.step * options.step)), 20'000,
+                                    4'000'000);
+  const SurfaceSamples truth = sampleSurface(mesh, {count, options.seed});
+  r.samples = truth.points.size();
+
+  const std::vector<double> gap = nearestDistances(points, truth.points);
+  const std::vector<double> rim = distancesToBoundary(mesh, truth.points, options.rimBand);
+  std::size_t covered = 0, coveredInner = 0;
+  for (std::size_t i = 0; i < truth.points.size(); ++i) {
+    const bool isRim = rim[i] < options.rimBand;
+    const bool isCovered = gap[i] <= options.step;
+    covered += isCovered;
+    r.largestGapRaw = std::max(r.largestGapRaw, gap[i]);
+    if (isRim) {
+      ++r.rimSamples;
+      continue;
+    }
+    coveredInner += isCovered;
+    r.largestGap = std::max(r.largestGap, gap[i]);
+  }
+  r.rawCoverage = double(covered) / double(r.samples);
+  r.coverage = r.effectiveSamples() > 0 ? double(coveredInner) / double(r.effectiveSamples()) : 0.0;
+  return r;
+}
+
+}  // namespace csfa

@@ -1,0 +1,160 @@
+#include "csfa/planner/csfa.h"
+
+#include <cmath>
+#include <string>
+
+#include "csfa/error.h"
+#include "csfa/planner/tangent_frame.h"
+
+namespace csfa {
+
+AliasRule parseAliasRule(const std::string& name) {
+  if (name == "consuming") return AliasRule::Consuming;
+  if (name == "literal") return AliasRule::Literal;
+  throw ParameterError("--alias-rule: unknown rule '" + name + "' (expected consuming or literal)");
+}
+
+std::string toString(AliasRule rule) { return rule == AliasRule::Literal ? "literal" : "consuming"; }
+
+void validate(const CsfaOptions& o) {
+  if (!(o.step > 0.0 && o.step <= 1000.0))
+    throw ParameterError("--step must be in (0, 1000] mm, got " + std::to_string(o.step));
+  if (!(o.leafWidth > 0.0) || !std::isfinite(o.leafWidth))
+    throw ParameterError("--leaf must be a positive number of mm, got " + std::to_string(o.leafWidth));
+  if (o.leafWidth > 100.0 * o.step)
+    throw ParameterError("--leaf " + std::to_string(o.leafWidth) + " mm is absurd for --step " +
+                         std::to_string(o.step) + " mm (more than 100 steps)");
+  if (o.workspace.empty() || !o.workspace.min.allFinite() || !o.workspace.max.allFinite())
+    throw ParameterError("--reach: the workspace box is empty or not finite");
+}
+
+namespace {
+constexpr std::size_t kLiteralDefaultBudget = 20'000'000;
+}
+
+struct CsfaPlanner::State {
+  CsfaOptions options;
+  std::unique_ptr<VisitedMemory> memory;
+  std::vector<Hypothesis> open;
+  ScanResult result;
+  std::size_t budget = 0;
+
+  void drop(const Eigen::Vector3d& p) {
+    ++result.aliased;
+    if (options.recordDropped) result.dropped.push_back(p);
+  }
+};
+
+CsfaPlanner::CsfaPlanner(const CsfaOptions& options, const Hypothesis& start) : state_(std::make_unique<State>()) {
+  validate(options);
+  State& s = *state_;
+  s.options = options;
+  s.memory = makeVisitedMemory({options.leafWidth, options.workspace, options.memory});
+  s.budget = options.probeBudget;
+  if (options.rule == AliasRule::Literal && s.budget == 0) s.budget = kLiteralDefaultBudget;
+  if (!options.workspace.contains(start.point))
+    throw ParameterError("the start point lies outside the workspace box (--reach)");
+  s.open.push_back(start);
+  s.result.hypotheses = 1;
+}
+
+CsfaPlanner::~CsfaPlanner() = default;
+CsfaPlanner::CsfaPlanner(CsfaPlanner&&) noexcept = default;
+CsfaPlanner& CsfaPlanner::operator=(CsfaPlanner&&) noexcept = default;
+
+std::optional<Hypothesis> CsfaPlanner::next() {
+  State& s = *state_;
+  while (!s.open.empty()) {
+    if (s.budget != 0 && s.result.probes.size() >= s.budget) {
+      s.result.budgetExhausted = true;
+      return std::nullopt;
+    }
+    Hypothesis h = s.open.back();  // Algorithm 2, line 8: the open list is a stack
+    s.open.pop_back();
+    if (s.options.rule == AliasRule::Consuming && s.memory->occupied(h.point)) {
+      s.drop(h.point);
+      continue;
+    }
+    return h;
+  }
+  return std::nullopt;
+}
+
+SensorPose CsfaPlanner::poseFor(const Hypothesis& h, double standoff) {
+  const Eigen::Vector3d n = h.normal.normalized();
+  return {h.point + standoff * n, -n};
+}
+
+void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) {
+  State& s = *state_;
+  const bool consuming = s.options.rule == AliasRule::Consuming;
+  if (consuming) s.memory->occupy(h.point);
+
+  // A reading whose point falls outside the reach is treated like no data: the robot cannot go there.
+  const bool surface = reading && s.memory->inWorkspace(reading->point);
+  ProbeRecord record{h.point, pose, surface ? ProbeOutcome::Surface : ProbeOutcome::Boundary,
+                     surface ? reading->point : Eigen::Vector3d::Zero()};
+  s.result.probes.push_back(record);
+  if (!surface) {
+    ++s.result.boundaryProbes;
+    return;
+  }
+
+  const Eigen::Vector3d& p = reading->point;
+  const Eigen::Vector3d& n = reading->normal;
+  s.memory->occupy(p);  // Algorithm 2, line 16
+  const auto parent = static_cast<std::int64_t>(s.result.points.size());
+  s.result.points.push_back(p);
+  s.result.normals.push_back(n);
+
+  // Lines 17-23, in the paper's order UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y.
+  const TangentFrame f = tangentFrame(n);
+  const double d = s.options.step;
+  const Eigen::Vector3d directions[4] = {-f.x, f.x, -f.y, f.y};
+  for (const Eigen::Vector3d& dir : directions) {
+    const Eigen::Vector3d q = p + d * dir;
+    if (!s.memory->inWorkspace(q)) {
+      ++s.result.outsideWorkspace;
+      continue;
+    }
+    if (s.memory->occupied(q)) {
+      s.drop(q);
+      continue;
+    }
+    s.open.push_back({q, n, parent});
+    ++s.result.hypotheses;
+  }
+}
+
+std::vector<Hypothesis>& CsfaPlanner::openList() { return state_->open; }
+const ScanResult& CsfaPlanner::result() const { return state_->result; }
+
+ScanResult CsfaPlanner::takeResult() {
+  State& s = *state_;
+  s.result.occupiedLeaves = s.memory->occupiedLeaves();
+  s.result.memoryBytes = s.memory->bytes();
+  if (!s.open.empty() && s.budget != 0 && s.result.probes.size() >= s.budget) s.result.budgetExhausted = true;
+  return std::move(s.result);
+}
+
+ScanResult runCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options,
+                   const ProgressCallback& progress, std::size_t progressEvery) {
+  CsfaPlanner planner(options, start);
+  {
+    // Algorithm 2, lines 3-5: the operator puts the sensor on the surface; it must see it.
+    const SensorPose pose = CsfaPlanner::poseFor(start, sensor.standoff());
+    if (!sensor.measure(pose))
+      throw InputError("the sensor sees no surface at the start point (is --start on the part and "
+                       "--start-normal on the scanned side?)");
+  }
+  std::size_t count = 0;
+  while (auto h = planner.next()) {
+    const SensorPose pose = CsfaPlanner::poseFor(*h, sensor.standoff());
+    planner.report(*h, pose, sensor.measure(pose));
+    if (progress && ++count % progressEvery == 0)
+      progress({planner.result().probes.size(), planner.result().points.size(), planner.openList().size()});
+  }
+  return planner.takeResult();
+}
+
+}  // namespace csfa
