@@ -1,0 +1,158 @@
+// The csfa binary as a user runs it: files, exit codes, one-line errors, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <cstdlib>
+#include <sys/wait.h>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "csfa/mesh/load.h"
+#include "support/fixtures.h"
+
+namespace csfa {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+CliRun csfa(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = std::string(CSFA_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  return {WEXITSTATUS(status), slurp(out), slurp(err)};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A part the toolkit has no generator for: a wavy 240 x 160 mm panel z = 8 sin(x/30) cos(y/45) with
+// an elliptical hole and a square one. Max curvature of the graph: about 8/30^2 + ... < 0.012 1/mm.
+TriangleMesh wavyPanelWithHoles() {
+  TriangleMesh m;
+  const int nx = 240, ny = 160;  // 1 mm grid
+  auto z = [](double x, double y) { return 8.0 * std::sin(x / 30.0) * std::cos(y / 45.0); };
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double x = i - 120.0, y = j - 80.0;
+      m.vertices.emplace_back(x, y, z(x, y));
+    }
+  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * (nx + 1) + i); };
+  auto inHole = [](double x, double y) {
+    const double ex = (x + 50) / 25.0, ey = (y - 10) / 15.0;
+    return ex * ex + ey * ey < 1.0 || (std::abs(x - 55) < 12 && std::abs(y + 20) < 12);
+  };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (inHole(i - 119.5, j - 79.5)) continue;
+      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return validateMesh(std::move(m), "wavy panel").mesh;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::freshTempDir(::testing::UnitTest::GetInstance()->current_test_info()->name()); }
+  fs::path dir_;
+};
+
+TEST_F(Cli, UnseenPartWithHolesIsCoveredAndEvalAgrees) {
+  const fs::path stl = dir_ / "panel.stl";
+  writeStl(wavyPanelWithHoles(), stl);
+  const fs::path out = dir_ / "scan";
+  const CliRun r = csfa("scan --mesh " + stl.string() + " --step 3 --kappa 0.012 --start 0,0,0 --out " + out.string() +
+                         " --quiet",
+                     dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
+  for (const char* f : {"points.ply", "path.csv", "path.ply", "metrics.json", "run.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto metrics = nlohmann::json::parse(slurp(out / "metrics.json"));
+  EXPECT_GE(metrics["coverage"].get<double>(), 0.99);
+
+  const CliRun e = csfa("eval --mesh " + stl.string() + " --points " + (out / "points.ply").string() + " --step 3", dir_);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const auto eval = nlohmann::json::parse(e.out);
+  // Same mesh, same ground-truth seed and count: the same figures from the written cloud (PLY keeps
+  // 6 decimals, far below the 3 mm radius).
+  EXPECT_NEAR(eval["coverage"].get<double>(), metrics["coverage"].get<double>(), 1e-4);
+  EXPECT_EQ(eval["points"], metrics["points"]);
+  const auto run = nlohmann::json::parse(slurp(out / "run.json"));
+  EXPECT_EQ(run["configuration"]["seed"], 1);
+  EXPECT_TRUE(run["versions"].contains("CGAL"));
+}
+
+TEST_F(Cli, SameSeedGivesIdenticalFiles) {
+  const std::string args = "scan --piece plate_with_voids --step 4 --kappa 0 --seed 3 --quiet --out ";
+  ASSERT_EQ(csfa(args + (dir_ / "a").string(), dir_).code, 0);
+  ASSERT_EQ(csfa(args + (dir_ / "b").string(), dir_).code, 0);
+  for (const char* f : {"points.ply", "path.csv", "path.ply", "metrics.json"})
+    EXPECT_EQ(slurp(dir_ / "a" / f), slurp(dir_ / "b" / f)) << f;
+  ASSERT_EQ(csfa("scan --piece plate_with_voids --step 4 --kappa 0 --seed 4 --quiet --out " + (dir_ / "c").string(), dir_).code, 0);
+  EXPECT_NE(slurp(dir_ / "a" / "points.ply"), slurp(dir_ / "c" / "points.ply"));
+}
+
+// Each bad input: exit 2, one line on stderr naming the problem, no output folder.
+struct BadCase {
+  std::string name, args, expect;
+};
+
+TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
+  const fs::path nonManifold = dir_ / "fin.obj";
+  std::ofstream(nonManifold) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
+  const fs::path nanMesh = dir_ / "nan.obj";
+  std::ofstream(nanMesh) << "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n";
+  const fs::path garbage = dir_ / "garbage.stl";
+  std::ofstream(garbage) << "this is not an stl file at all";
+  std::ofstream(dir_ / "part.xyz") << "0 0 0\n";
+  const fs::path plate = dir_ / "plate.stl";
+  writeStl(testing::gridPlane(50, 10), plate);
+  const std::vector<BadCase> cases = {
+      {"missing file", "scan --mesh /nonexistent/part.stl --kappa 0", "no such file"},
+      {"unknown format", "scan --mesh " + (dir_ / "part.xyz").string() + " --kappa 0", "unknown mesh format"},
+      {"parse failure", "scan --mesh " + garbage.string() + " --kappa 0", garbage.string()},
+      {"non-manifold", "scan --mesh " + nonManifold.string() + " --kappa 0", "non-manifold"},
+      {"nan coordinates", "scan --mesh " + nanMesh.string() + " --kappa 0", "non-finite"},
+      {"nan start", "scan --mesh " + plate.string() + " --kappa 0 --start nan,0,0", "--start"},
+      {"zero step", "scan --mesh " + plate.string() + " --kappa 0 --step 0", "--step"},
+      {"step too large for kappa", "scan --mesh " + plate.string() + " --kappa 1 --step 3", "--kappa"},
+      {"negative leaf", "scan --mesh " + plate.string() + " --leaf -1", "--leaf"},
+      {"no curvature", "scan --mesh " + plate.string(), "--kappa"},
+      {"start off the part", "scan --mesh " + plate.string() + " --kappa 0 --start 0,0,500", "--start"},
+      {"start sees nothing", "scan --mesh " + plate.string() + " --kappa 0 --start 0,0,0 --start-normal 1,0,0",
+       "sees no surface"},
+      {"bad scale", "scan --mesh " + plate.string() + " --kappa 0 --scale -2", "--scale"},
+      {"unknown piece", "scan --piece teapot --kappa 0", "teapot"},
+      {"absurd beam radius", "scan --mesh " + plate.string() + " --kappa 0 --beam-radius 0", "--beam-radius"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir_ / "out";
+    const CliRun r = csfa(c.args + " --quiet --out " + out.string(), dir_);
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.name;
+    EXPECT_TRUE(r.out.empty()) << c.name;
+  }
+}
+
+}  // namespace
+}  // namespace csfa

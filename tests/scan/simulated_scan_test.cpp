@@ -1,0 +1,69 @@
+// End-to-end scans of the paper's test pieces: the acceptance properties of the planner + sensor +
+// memory + metrics together.
+#include "csfa/scan/simulated_scan.h"
+
+#include <gtest/gtest.h>
+
+#include "csfa/meshes/test_pieces.h"
+#include "csfa/planner/leaf_width.h"
+
+namespace csfa {
+namespace {
+
+SimulatedScan scanPiece(const std::string& name, double step, std::optional<double> leaf = {}) {
+  SimulatedScanOptions o;
+  o.step = step;
+  o.kappa = meshes::pieceInfo(name).kappaMax;
+  o.leafWidth = leaf;
+  return simulateScan(meshes::makePiece(name), o);
+}
+
+class CompletePiece : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CompletePiece, Eq3LeafCoversAtLeast995Percent) {
+  const SimulatedScan s = scanPiece(GetParam(), 3.0);
+  EXPECT_GE(s.coverage.coverage, 0.995) << GetParam();
+  EXPECT_LE(s.coverage.largestGap, 3.0) << GetParam();
+  EXPECT_FALSE(s.scan.budgetExhausted);
+  EXPECT_LE(s.scan.probes.size(), s.scan.occupiedLeaves);  // termination bound
+  // Over-sampling is honest: at least the ideal raster's density where the part is covered.
+  EXPECT_GT(s.coverage.overSampling, 0.8);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperPieces, CompletePiece,
+                         ::testing::Values("flat_plate", "plate_with_voids", "plate_with_cutout", "sphere", "bowl",
+                                           "pipe_with_hole", "aerofoil", "doubly_curved_aerofoil", "saddle"));
+
+TEST(Fig10Aliasing, WideLeafStopsEarlyOnTheBowlWhileEq3Completes) {
+  // Bowl R = 150 mm at d = 1 mm (Fig. 10). A leaf of 1.5 d holds the point before and after a step:
+  // every hypothesis aliases and the scan dies near its start.
+  const SimulatedScan wide = scanPiece("bowl", 1.0, 1.5);
+  EXPECT_LT(wide.coverage.coverage, 0.05);
+  EXPECT_GT(wide.scan.aliased, 0u);
+  EXPECT_LT(wide.scan.points.size(), 1000u);
+
+  const SimulatedScan eq3 = scanPiece("bowl", 1.0);
+  EXPECT_NEAR(eq3.leafWidth, leafWidthForCurvature(1.0, 1.0 / 150.0), 1e-12);
+  EXPECT_GE(eq3.coverage.coverage, 0.995);
+  EXPECT_LE(eq3.coverage.largestGap, 1.0);
+}
+
+TEST(SimulatedScan, SameSeedSameScanOtherSeedOtherNoise) {
+  auto run = [](std::uint64_t seed) {
+    SimulatedScanOptions o;
+    o.step = 3.0;
+    o.kappa = 1.0 / 150.0;
+    o.sensor.seed = seed;
+    o.evaluate = false;
+    return simulateScan(meshes::makePiece("saddle"), o).scan;
+  };
+  const ScanResult a = run(5), b = run(5), c = run(6);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]);
+  bool differs = a.points.size() != c.points.size();
+  for (std::size_t i = 0; !differs && i < a.points.size(); ++i) differs = a.points[i] != c.points[i];
+  EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace csfa
