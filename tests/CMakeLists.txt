@@ -21,3 +21,11 @@ foreach(area IN LISTS CSFA_TEST_AREAS)
     endif()
   endif()
 endforeach()
+
+# find_package(csfa) from an installed tree (STYLE.md 10): install into the build folder, then build
+# and run tests/consumer against it.
+add_test(NAME InstalledPackage.ConsumerBuildsAndRuns
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(InstalledPackage.ConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
