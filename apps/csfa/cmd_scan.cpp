@@ -6,6 +6,7 @@
 #include "command.h"
 #include "csfa/error.h"
 #include "csfa/io/scan_files.h"
+#include "csfa/planner/online_curvature.h"
 #include "csfa/scan/simulated_scan.h"
 #include "mesh_source.h"
 
@@ -23,6 +24,7 @@ struct ScanArgs {
   std::size_t samples = 0, budget = 0;
   std::string rule = "consuming", memory = "octree", out;
   bool quiet = false;
+  bool online = false;
 };
 
 Aabb parseBox(const std::string& text) {
@@ -39,6 +41,7 @@ void run(const ScanArgs& a) {
   o.step = a.step;
   o.kappa = a.kappa;
   o.leafWidth = a.leaf;
+  o.online = a.online;
   if (!a.start.empty()) o.start = parseVec3(a.start, "--start");
   if (!a.startNormal.empty()) o.startNormal = parseVec3(a.startNormal, "--start-normal");
   if (!a.reach.empty()) o.reach = parseBox(a.reach);
@@ -75,6 +78,9 @@ void run(const ScanArgs& a) {
   metrics["outside_workspace"] = s.scan.outsideWorkspace;
   metrics["occupied_leaves"] = s.scan.occupiedLeaves;
   metrics["budget_exhausted"] = s.scan.budgetExhausted;
+  const OnlineCurvatureSummary measured = summarize(s.scan.stepCurvature);
+  metrics["measured_curvature_per_mm"] = {
+      {"max_abs", measured.maxAbs}, {"q99_abs", measured.q99Abs}, {"median_abs", measured.medianAbs}};
   metrics["path_length_mm"] = s.path.pathLength;
   metrics["rearrangements"] = s.path.rearrangements;
   metrics["rearrangement_length_mm"] = s.path.rearrangementLength;
@@ -91,6 +97,7 @@ void run(const ScanArgs& a) {
       {"kappa_per_mm", a.kappa ? nlohmann::json(*a.kappa) : nlohmann::json()},
       {"leaf_width_mm", s.leafWidth},
       {"leaf_width_source", s.leafSource},
+      {"online", a.online},
       {"start_point", toJson(s.start.point)},
       {"start_normal", toJson(s.start.normal)},
       {"workspace_min", toJson(s.workspace.min)},
@@ -127,6 +134,8 @@ const CommandRegistration kScan{
       sub.add_option("--step", a->step, "Step d between neighbouring positions, mm")->default_val(3.0);
       sub.add_option("--kappa", a->kappa, "Maximum principal curvature of the part, 1/mm (sets the leaf by Eq. 3)");
       sub.add_option("--leaf", a->leaf, "Octree leaf width w, mm (overrides --kappa)");
+      sub.add_flag("--online", a->online,
+                   "No curvature input: proximity memory with exclusion radius d/sqrt(2) instead of octree leaves");
       sub.add_option("--start", a->start, "X,Y,Z: where the operator puts the sensor (nearest surface point is used)");
       sub.add_option("--start-normal", a->startNormal, "NX,NY,NZ: sensor side at the start (default: face normal)");
       sub.add_option("--reach", a->reach, "MINX,MINY,MINZ,MAXX,MAXY,MAXZ workspace box, mm");

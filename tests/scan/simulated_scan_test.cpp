@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "csfa/error.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/planner/leaf_width.h"
 
@@ -63,6 +64,38 @@ TEST(SimulatedScan, SameSeedSameScanOtherSeedOtherNoise) {
   bool differs = a.points.size() != c.points.size();
   for (std::size_t i = 0; !differs && i < a.points.size(); ++i) differs = a.points[i] != c.points[i];
   EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace csfa
+
+namespace csfa {
+namespace {
+
+class OnlinePiece : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(OnlinePiece, NoCurvatureInputCoversAtRasterDensity) {
+  // The online mode's targets: coverage >= 99.9 %, no gap wider than 1.5 d, over-sampling <= 1.2,
+  // with neither --kappa nor the mesh's curvature.
+  SimulatedScanOptions o;
+  o.step = 3.0;
+  o.online = true;
+  const SimulatedScan s = simulateScan(meshes::makePiece(GetParam()), o);
+  EXPECT_GE(s.coverage.coverage, 0.999) << GetParam();
+  EXPECT_LE(s.coverage.largestGap, 1.5 * o.step) << GetParam();
+  EXPECT_LE(s.coverage.overSampling, 1.2) << GetParam();
+  EXPECT_LE(s.scan.probes.size(), s.scan.occupiedLeaves + s.scan.boundaryProbes);
+}
+
+INSTANTIATE_TEST_SUITE_P(CurvedPieces, OnlinePiece,
+                         ::testing::Values("bowl", "sphere", "saddle", "doubly_curved_aerofoil", "pipe_with_hole",
+                                           "plate_with_voids"));
+
+TEST(OnlineMode, RefusesCurvatureInputs) {
+  SimulatedScanOptions o;
+  o.online = true;
+  o.kappa = 0.01;
+  EXPECT_THROW(simulateScan(meshes::makePiece("saddle"), o), ParameterError);
 }
 
 }  // namespace

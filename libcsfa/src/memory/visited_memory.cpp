@@ -5,18 +5,22 @@
 
 #include "csfa/error.h"
 #include "internal/octree_memory.h"
+#include "internal/proximity_memory.h"
 
 namespace csfa {
 
 MemoryBackend parseMemoryBackend(const std::string& name) {
   if (name == "octree") return MemoryBackend::Octree;
-  throw ParameterError("--memory: unknown backend '" + name + "' (expected octree)");
+  if (name == "proximity") return MemoryBackend::Proximity;
+  throw ParameterError("--memory: unknown backend '" + name + "' (expected octree or proximity)");
 }
 
 std::string toString(MemoryBackend backend) {
   switch (backend) {
     case MemoryBackend::Octree:
       return "octree";
+    case MemoryBackend::Proximity:
+      return "proximity";
   }
   return "unknown";
 }
@@ -34,6 +38,8 @@ std::unique_ptr<VisitedMemory> makeVisitedMemory(const MemoryOptions& options) {
   switch (options.backend) {
     case MemoryBackend::Octree:
       return internal::makeOctreeMemory(options);
+    case MemoryBackend::Proximity:
+      return internal::makeProximityMemory(options);
   }
   throw ParameterError("unknown memory backend");
 }

@@ -1,9 +1,11 @@
 #include "csfa/planner/csfa.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "csfa/error.h"
+#include "csfa/planner/online_curvature.h"
 #include "csfa/planner/tangent_frame.h"
 
 namespace csfa {
@@ -106,6 +108,9 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose, const std:
   const auto parent = static_cast<std::int64_t>(s.result.points.size());
   s.result.points.push_back(p);
   s.result.normals.push_back(n);
+  s.result.stepCurvature.push_back(
+      h.parent >= 0 ? chordNormalCurvature(s.result.points[h.parent], s.result.normals[h.parent], p, n)
+                    : std::numeric_limits<double>::quiet_NaN());
 
   // Lines 17-23, in the paper's order UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y.
   const TangentFrame f = tangentFrame(n);

@@ -43,7 +43,13 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   validate(o.sensor);
   SimulatedScan out;
 
-  if (o.leafWidth) {
+  MemoryBackend memory = o.memory;
+  if (o.online) {
+    if (o.leafWidth || o.kappa) throw ParameterError("--online needs neither --kappa nor --leaf: give none of them");
+    out.leafWidth = kOnlineRadiusPerStep * o.step;
+    out.leafSource = "online: proximity memory, exclusion radius d/sqrt(2)";
+    memory = MemoryBackend::Proximity;
+  } else if (o.leafWidth) {
     out.leafWidth = *o.leafWidth;
     out.leafSource = "--leaf";
   } else if (o.kappa) {
@@ -70,7 +76,7 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   planner.leafWidth = out.leafWidth;
   planner.workspace = out.workspace;
   planner.rule = o.rule;
-  planner.memory = o.memory;
+  planner.memory = memory;
   planner.probeBudget = o.probeBudget;
   planner.recordDropped = o.recordDropped;
   validate(planner);

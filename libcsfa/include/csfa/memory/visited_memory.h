@@ -13,10 +13,12 @@
 namespace csfa {
 
 enum class MemoryBackend {
-  Octree,  // PCL's OctreePointCloudOccupancy: the paper's structure
+  Octree,     // PCL's OctreePointCloudOccupancy: the paper's structure
+  Proximity,  // balls instead of leaves: a point is taken when within `leafWidth` (the exclusion
+              // radius) of a stored point; orientation-free, used by the online mode
 };
 
-MemoryBackend parseMemoryBackend(const std::string& name);  // "octree"; throws ParameterError
+MemoryBackend parseMemoryBackend(const std::string& name);  // "octree" | "proximity"; throws ParameterError
 std::string toString(MemoryBackend backend);
 
 struct MemoryOptions {

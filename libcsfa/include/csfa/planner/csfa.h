@@ -66,6 +66,8 @@ struct ProbeRecord {
 struct ScanResult {
   std::vector<Eigen::Vector3d> points;   // discovered surface points, in discovery order, mm
   std::vector<Eigen::Vector3d> normals;  // their measured unit normals (sensor side)
+  std::vector<double> stepCurvature;     // per point: normal curvature along the step from its parent
+                                         // (planner/online_curvature.h), 1/mm; NaN for the start
   std::vector<ProbeRecord> probes;       // every probe in order
   std::size_t hypotheses = 0;            // hypotheses put on the open list
   std::size_t aliased = 0;               // hypotheses dropped because their leaf was already taken

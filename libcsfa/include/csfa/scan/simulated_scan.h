@@ -15,6 +15,9 @@ struct SimulatedScanOptions {
   double step = 3.0;                           // d, mm; (0, 1000]
   std::optional<double> kappa;                 // max principal curvature for Eq. (3), 1/mm; >= 0
   std::optional<double> leafWidth;             // overrides Eq. (3), mm; > 0
+  bool online = false;                         // no curvature input at all: proximity memory with
+                                               // exclusion radius d / sqrt(2) (see below); the leaf
+                                               // options must then be unset
   std::optional<Eigen::Vector3d> start;        // operator's start point (nearest surface point is used);
                                                // default: the vertex nearest the box centre that is at
                                                // least 2 beam radii from any rim
@@ -30,6 +33,15 @@ struct SimulatedScanOptions {
   CoverageOptions coverage;                    // step and rimBand are taken from the scan
   ProgressCallback progress;                   // called every 10^5 probes
 };
+
+// The online mode. A hypothesis is dropped when a point already taken lies within r = d / sqrt(2) of
+// it: the radius within which an ideal square raster of pitch d covers every surface point, so a
+// hypothesis that close adds nothing such a raster would add. A ball, unlike a leaf, does not depend on
+// the surface's orientation against the world axes, and a step of length d leaves the ball of its
+// start whatever the curvature (the measured chord is ~d(1 + (kappa d)^2 / 8) >= d > r), so no
+// curvature bound is needed. The curvature the sensor measures between neighbouring readings is
+// reported (planner/online_curvature.h) so the operator can see whether the step suits the part.
+constexpr double kOnlineRadiusPerStep = 0.70710678118654752;  // 1 / sqrt(2)
 
 struct SimulatedScan {
   ScanResult scan;
