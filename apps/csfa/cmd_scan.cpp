@@ -6,13 +6,91 @@
 #include "command.h"
 #include "csfa/error.h"
 #include "csfa/io/scan_files.h"
+#include "csfa/robot/robot_scan.h"
 #include "csfa/scan/simulated_scan.h"
 #include "mesh_source.h"
 
 namespace csfa::cli {
 namespace {
 
+// --- UR10e in the loop (--robot): options, the scan branch and its outputs --------------------------
+struct RobotArgs {
+  std::string robot, base;                 // "" = no robot
+  std::optional<double> motionLimit;       // rad; none = no push-back threshold
+  double toolOffset = 100.0, acceleration = 4.0, dwell = 0.05;
+  std::size_t candidates = 8;
+  double retract = 100.0;
+};
+
+void addRobotOptions(CLI::App& sub, RobotArgs& r) {
+  sub.add_option("--robot", r.robot, "Drive a simulated robot through the scan (Section 3): ur10e");
+  sub.add_option("--base", r.base, "X,Y,Z[,RX,RY,RZ]: robot base in world, mm, rotation vector in rad");
+  sub.add_option("--motion-limit", r.motionLimit, "Push back targets whose least joint motion exceeds this, rad");
+  sub.add_option("--motion-candidates", r.candidates, "Targets tried from the top of the open list before a transit")
+      ->default_val(8);
+  sub.add_option("--tool-offset", r.toolOffset, "Tri-laser TCP distance along the flange z axis, mm")->default_val(100.0);
+  sub.add_option("--retract", r.retract, "Safe point height above the workspace top, mm")->default_val(100.0);
+  sub.add_option("--joint-acceleration", r.acceleration, "Joint acceleration limit, rad/s^2")->default_val(4.0);
+  sub.add_option("--dwell", r.dwell, "Time per measurement, s")->default_val(0.05);
+}
+
+std::optional<RobotSimulatedScan> scanMaybeWithRobot(const TriangleMesh& mesh, const SimulatedScanOptions& o,
+                                                     const RobotArgs& r, SimulatedScan& s) {
+  if (r.robot.empty()) {
+    if (!r.base.empty() || r.motionLimit) throw ParameterError("--base / --motion-limit need --robot ur10e");
+    s = simulateScan(mesh, o);
+    return std::nullopt;
+  }
+  if (r.robot != "ur10e") throw ParameterError("--robot: unknown robot '" + r.robot + "' (expected ur10e)");
+  if (r.base.empty()) throw ParameterError("--robot needs --base X,Y,Z[,RX,RY,RZ]");
+  if (!(r.toolOffset >= 0.0 && r.toolOffset <= 1000.0)) throw ParameterError("--tool-offset must be in [0, 1000] mm");
+  Ur10eOptions robot;
+  robot.base = parsePose(r.base, "--base");
+  robot.tool.translation().z() = r.toolOffset;
+  MotionOptions motion;
+  if (r.motionLimit) motion.motionLimit = *r.motionLimit;
+  motion.candidates = r.candidates;
+  motion.retractHeight = r.retract;
+  motion.acceleration.setConstant(r.acceleration);
+  motion.dwell = r.dwell;
+  return simulateRobotScan(mesh, o, robot, motion, s);
+}
+
+void addRobotOutputs(const StagedFolder& folder, const RobotSimulatedScan& r, const RobotArgs& a,
+                     nlohmann::json& metrics, nlohmann::json& run) {
+  writeJointsCsv(folder.file("joints.csv"), r.robot);
+  writeRoboDkCsv(folder.file("path_robodk.csv"), r.robot);
+  const RobotScanReport& rr = r.robot;
+  std::vector<double> travel(rr.travel.data(), rr.travel.data() + 6);
+  metrics["robot"] = {
+      {"start_reachable", rr.startReachable},
+      {"reachable", rr.reachable},
+      {"unreachable", rr.unreachable.size()},
+      {"unreachable_area_mm2", r.unreachableArea},
+      {"reference_raw_coverage", r.referenceCoverage},
+      {"push_backs", rr.pushBacks},
+      {"push_back_picks", rr.pushBackPicks},
+      {"transits", rr.transits},
+      {"transits_without_safe_point", rr.transitsWithoutSafePoint},
+      {"joint_travel_rad", travel},
+      {"joint_travel_total_rad", rr.travel.sum()},
+      {"motion_time_s", rr.motionSeconds},
+      {"dwell_time_s", rr.dwellSeconds},
+      {"scan_time_s", rr.totalSeconds()},
+  };
+  run["robot"] = {{"model", a.robot},
+                  {"base", a.base},
+                  {"motion_limit_rad", a.motionLimit ? nlohmann::json(*a.motionLimit) : nlohmann::json()},
+                  {"motion_candidates", a.candidates},
+                  {"tool_offset_mm", a.toolOffset},
+                  {"retract_mm", a.retract},
+                  {"joint_acceleration_rad_s2", a.acceleration},
+                  {"dwell_s", a.dwell}};
+}
+// --- end of the robot block -----------------------------------------------------------------------
+
 struct ScanArgs {
+  RobotArgs robot;
   MeshSource mesh;
   double step = 3.0;
   std::optional<double> kappa, leaf;
@@ -59,7 +137,8 @@ void run(const ScanArgs& a) {
   StagedFolder folder(a.out);  // checks --out before the work starts
   const TriangleMesh mesh = a.mesh.load();
   progress("scan: " + a.mesh.describe() + ": " + std::to_string(mesh.faces.size()) + " faces");
-  const SimulatedScan s = simulateScan(mesh, o);
+  SimulatedScan s;
+  const std::optional<RobotSimulatedScan> robot = scanMaybeWithRobot(mesh, o, a.robot, s);
 
   writePointCloudPly(folder.file("points.ply"), s.scan.points, s.scan.normals);
   writePathCsv(folder.file("path.csv"), s.scan);
@@ -78,6 +157,8 @@ void run(const ScanArgs& a) {
   metrics["path_length_mm"] = s.path.pathLength;
   metrics["rearrangements"] = s.path.rearrangements;
   metrics["rearrangement_length_mm"] = s.path.rearrangementLength;
+  nlohmann::json robotRun;
+  if (robot) addRobotOutputs(folder, *robot, a.robot, metrics, robotRun);
   writeText(folder.file("metrics.json"), metrics.dump(2) + "\n");
 
   // run.json: everything needed to rerun. Wall times live here (not in metrics.json) so that the same
@@ -106,6 +187,7 @@ void run(const ScanArgs& a) {
       {"ground_truth_seed", a.gtSeed},
       {"ground_truth_samples", s.coverage.samples},
   };
+  if (robot) run["robot"] = robotRun["robot"];
   run["versions"] = versionsJson();
   run["timing_s"] = {{"scan", s.scanSeconds}, {"evaluate", s.evalSeconds}};
   writeText(folder.file("run.json"), run.dump(2) + "\n");
@@ -124,6 +206,7 @@ const CommandRegistration kScan{
     [](CLI::App& sub) {
       auto a = std::make_shared<ScanArgs>();
       a->mesh.addOptions(sub);
+      addRobotOptions(sub, a->robot);
       sub.add_option("--step", a->step, "Step d between neighbouring positions, mm")->default_val(3.0);
       sub.add_option("--kappa", a->kappa, "Maximum principal curvature of the part, 1/mm (sets the leaf by Eq. 3)");
       sub.add_option("--leaf", a->leaf, "Octree leaf width w, mm (overrides --kappa)");

@@ -78,7 +78,7 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   const EmbreeScene scene(mesh);
   TriLaser sensor(scene, o.sensor);
   const auto t0 = std::chrono::steady_clock::now();
-  out.scan = runCsfa(sensor, out.start, planner, o.progress);
+  out.scan = o.driver ? o.driver(sensor, out.start, planner, o.progress) : runCsfa(sensor, out.start, planner, o.progress);
   out.scanSeconds = seconds(t0);
   out.path = pathMetrics(out.scan, o.step);
 

@@ -1,6 +1,7 @@
 #pragma once
 // One simulated scan end to end (DESIGN.md, "Data flow"): mesh -> Embree scene -> tri-laser -> CSFA,
 // then the metrics against the mesh. What `csfa scan` runs, usable from experiments and tests.
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -10,6 +11,10 @@
 #include "csfa/sensor/tri_laser.h"
 
 namespace csfa {
+
+// Runs the planner against the sensor (runCsfa's signature); a robot-aware driver replaces it
+// (csfa/robot/robot_scan.h).
+using ScanDriver = std::function<ScanResult(Sensor&, const Hypothesis&, const CsfaOptions&, const ProgressCallback&)>;
 
 struct SimulatedScanOptions {
   double step = 3.0;                           // d, mm; (0, 1000]
@@ -29,6 +34,7 @@ struct SimulatedScanOptions {
   bool evaluate = true;                        // compute coverage against the mesh
   CoverageOptions coverage;                    // step and rimBand are taken from the scan
   ProgressCallback progress;                   // called every 10^5 probes
+  ScanDriver driver;                           // default (empty): runCsfa
 };
 
 struct SimulatedScan {
