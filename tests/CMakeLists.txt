@@ -27,3 +27,11 @@ if(TARGET test_robot)
   target_link_libraries(test_robot PRIVATE ${orocos_kdl_LIBRARIES})
   target_include_directories(test_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 endif()
+
+# find_package(csfa) from an installed tree (STYLE.md 10): install into the build folder, then build
+# and run tests/consumer against it.
+add_test(NAME InstalledPackage.ConsumerBuildsAndRuns
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(InstalledPackage.ConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
