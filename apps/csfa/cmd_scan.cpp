@@ -67,7 +67,7 @@ void addRobotOutputs(const StagedFolder& folder, const RobotSimulatedScan& r, co
       {"reachable", rr.reachable},
       {"unreachable", rr.unreachable.size()},
       {"unreachable_area_mm2", r.unreachableArea},
-      {"reference_raw_coverage", r.referenceCoverage},
+      {"unreachable_samples", r.unreachableSamples},
       {"push_backs", rr.pushBacks},
       {"push_back_picks", rr.pushBackPicks},
       {"transits", rr.transits},

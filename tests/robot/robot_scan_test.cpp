@@ -123,7 +123,7 @@ TEST(RobotScan, MotionLimitPushesBackAndTransitsThroughTheSafePoint) {
   expectMovesReachTargets(robot, r.robot, out.scan);
   // Reordering does not lose surface: coverage matches the unconstrained scan within a few samples.
   EXPECT_GT(out.coverage.coverage, 0.97);
-  EXPECT_LT(r.unreachableArea, 0.02 * out.coverage.area);
+  EXPECT_DOUBLE_EQ(r.unreachableArea, 0.0);  // everything was reachable
 }
 
 TEST(RobotScan, JointLimitsLeaveUnreachableSurfaceRecorded) {
@@ -139,6 +139,10 @@ TEST(RobotScan, JointLimitsLeaveUnreachableSurfaceRecorded) {
   ASSERT_TRUE(r.robot.startReachable);
   EXPECT_FALSE(r.robot.unreachable.empty());
   EXPECT_GT(r.unreachableArea, 0.1 * out.coverage.area);
+  // A subset of the uncovered surface, and most of it (the rest is the rim band of the plate).
+  const double uncovered = (1.0 - out.coverage.rawCoverage) * out.coverage.area;
+  EXPECT_LE(r.unreachableArea, uncovered + 1e-6);
+  EXPECT_GT(r.unreachableArea, 0.5 * uncovered);
   EXPECT_EQ(out.scan.probes.size(), r.robot.reachable + r.robot.unreachable.size());
   const Ur10e robot(s.robot);
   for (const RobotMove& m : r.robot.moves) EXPECT_TRUE(m.q[0] >= q1 - 0.05 && m.q[0] <= q1 + 0.05);
@@ -155,8 +159,8 @@ TEST(RobotScan, BaseFarAwayReportsInsteadOfFailing) {
   EXPECT_EQ(r.robot.reachable, 0u);
   EXPECT_EQ(r.robot.unreachable.size(), 1u);
   EXPECT_TRUE(out.scan.points.empty());
-  EXPECT_NEAR(r.unreachableArea, r.referenceCoverage * out.coverage.area, 1e-6);
-  EXPECT_GT(r.unreachableArea, 0.5 * out.coverage.area);
+  EXPECT_EQ(r.unreachableSamples, out.coverage.samples);  // nothing found: all of it is lost to reach
+  EXPECT_NEAR(r.unreachableArea, out.coverage.area, 1e-6);
 }
 
 TEST(RobotScan, FilesHaveOneRowPerMoveAndTarget) {

@@ -10,6 +10,8 @@
 
 #include "csfa/error.h"
 #include "csfa/io/scan_files.h"
+#include "csfa/mesh/sample.h"
+#include "csfa/metrics/coverage.h"
 #include "csfa/scan/simulated_scan.h"
 
 namespace csfa {
@@ -239,14 +241,21 @@ RobotSimulatedScan simulateRobotScan(const TriangleMesh& mesh, const SimulatedSc
     return std::move(r.scan);
   };
   out = simulateScan(mesh, o);
-  if (options.evaluate) {
-    SimulatedScanOptions reference = options;
-    reference.driver = {};
-    reference.progress = {};
-    const SimulatedScan free = simulateScan(mesh, reference);
-    result.referenceCoverage = free.coverage.rawCoverage;
-    result.unreachableArea =
-        std::max(0.0, free.coverage.rawCoverage - out.coverage.rawCoverage) * out.coverage.area;
+  if (options.evaluate && !result.robot.unreachable.empty()) {
+    // The ground truth the coverage was measured on (same count and seed), each uncovered sample
+    // attributed to the nearest probe target.
+    const SurfaceSamples truth = sampleSurface(mesh, {out.coverage.samples, options.coverage.seed});
+    std::vector<Eigen::Vector3d> reached;
+    for (const RobotMove& m : result.robot.moves)
+      if (m.probe >= 0) reached.push_back(out.scan.probes[static_cast<std::size_t>(m.probe)].target);
+    const std::vector<double> found = nearestDistances(out.scan.points, truth.points);
+    const std::vector<double> toUnreachable = nearestDistances(result.robot.unreachable, truth.points);
+    const std::vector<double> toReached = nearestDistances(reached, truth.points);
+    std::size_t lost = 0;
+    for (std::size_t i = 0; i < truth.points.size(); ++i)
+      if (found[i] > options.step && toUnreachable[i] < toReached[i]) ++lost;
+    result.unreachableSamples = lost;
+    result.unreachableArea = out.coverage.area * static_cast<double>(lost) / static_cast<double>(truth.points.size());
   }
   return result;
 }

@@ -112,13 +112,15 @@ RobotScanResult runRobotCsfa(Sensor& sensor, const Hypothesis& start, const Csfa
 
 struct RobotSimulatedScan {
   RobotScanReport robot;
-  double unreachableArea = 0.0;     // mm^2: area covered by the scan without the robot but not with it
-  double referenceCoverage = 0.0;   // raw coverage of the same scan without the robot (when evaluating)
+  // The surface the robot's reach leaves uncovered: ground-truth samples (the coverage sampling) not
+  // within d of a discovered point whose nearest probe target is an unreachable one. Zero when every
+  // target was reachable; the whole part when the start is out of reach.
+  std::size_t unreachableSamples = 0;
+  double unreachableArea = 0.0;  // mm^2: their share of the ground truth x mesh area
 };
 
 // simulateScan() with runRobotCsfa() as its driver; `out` receives the scan as simulateScan() returns
-// it. When options.evaluate, a second scan without the robot gives the unreachable area (the surface
-// the robot's limits leave uncovered: raw coverage difference x mesh area, clamped at 0).
+// it. The unreachable area needs options.evaluate (else it stays 0).
 RobotSimulatedScan simulateRobotScan(const TriangleMesh& mesh, const SimulatedScanOptions& options,
                                      const Ur10eOptions& robot, const MotionOptions& motion, SimulatedScan& out);
 
