@@ -72,6 +72,7 @@ void addRobotOutputs(const StagedFolder& folder, const RobotSimulatedScan& r, co
       {"push_back_picks", rr.pushBackPicks},
       {"transits", rr.transits},
       {"transits_without_safe_point", rr.transitsWithoutSafePoint},
+      {"unwinds", rr.unwinds},
       {"joint_travel_rad", travel},
       {"joint_travel_total_rad", rr.travel.sum()},
       {"motion_time_s", rr.motionSeconds},

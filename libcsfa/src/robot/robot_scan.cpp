@@ -53,6 +53,7 @@ class Driver {
   void move(const JointVector& to, MoveKind kind, std::int64_t probe) {
     RobotMove mv{to, kind, motionCost(q_, to, m_.weights), moveSeconds(q_, to, m_.speed, m_.acceleration), probe};
     report_.travel += (to - q_).cwiseAbs();
+    if ((to - q_).cwiseAbs().maxCoeff() > std::numbers::pi) ++report_.unwinds;
     report_.weightedTravel += mv.cost;
     report_.motionSeconds += mv.seconds;
     report_.moves.push_back(mv);

@@ -91,6 +91,8 @@ struct RobotScanReport {
   std::size_t pushBackPicks = 0;            // probes of a hypothesis below the top of the open list
   std::size_t transits = 0;                 // moves through the safe point (or direct when unreachable)
   std::size_t transitsWithoutSafePoint = 0; // transits that went direct: the safe point is out of reach
+  std::size_t unwinds = 0;                  // moves in which a joint turns by more than pi (a joint
+                                            // at its limit unwinding, or an IK branch change)
   bool startReachable = false;
   JointVector travel = JointVector::Zero();  // total |dq| per joint, rad
   double weightedTravel = 0.0;              // sum of move costs
