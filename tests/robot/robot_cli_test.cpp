@@ -1,0 +1,96 @@
+// `csfa scan --robot ur10e` as a user runs it: the robot files and metrics, a base out of reach that
+// reports instead of failing, one-line errors for bad robot options.
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+#ifdef CSFA_CLI_PATH
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CliResult csfa(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = std::string(CSFA_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  return {WEXITSTATUS(status), slurp(out), slurp(err)};
+}
+
+std::size_t lineCount(const fs::path& p) {
+  std::ifstream in(p);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+class RobotCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("csfa_robot_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+const std::string kPlate = "scan --piece flat_plate --step 6 --kappa 0 --quiet ";
+
+TEST_F(RobotCli, WritesJointsRoboDkAndRobotMetrics) {
+  const fs::path out = dir_ / "scan";
+  const CliResult r = csfa(kPlate + "--robot ur10e --base 0,-700,-300 --motion-limit 0.05 --out " + out.string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(slurp(out / "metrics.json"));
+  const nlohmann::json& robot = m.at("robot");
+  EXPECT_EQ(robot.at("unreachable").get<int>(), 0);
+  EXPECT_EQ(robot.at("reachable").get<std::size_t>(), m.at("probes").get<std::size_t>());
+  EXPECT_EQ(robot.at("joint_travel_rad").size(), 6u);
+  EXPECT_GT(robot.at("scan_time_s").get<double>(), robot.at("dwell_time_s").get<double>());
+  // joints.csv: header + start + one row per probe + one safe-point row per transit.
+  EXPECT_EQ(lineCount(out / "joints.csv"),
+            2 + robot.at("reachable").get<std::size_t>() + robot.at("transits").get<std::size_t>());
+  EXPECT_EQ(lineCount(out / "path_robodk.csv"), robot.at("reachable").get<std::size_t>());
+  const nlohmann::json run = nlohmann::json::parse(slurp(out / "run.json"));
+  EXPECT_EQ(run.at("robot").at("base").get<std::string>(), "0,-700,-300");
+}
+
+TEST_F(RobotCli, BaseOutOfReachReportsUnreachableArea) {
+  const fs::path out = dir_ / "far";
+  const CliResult r = csfa(kPlate + "--robot ur10e --base 0,-3000,-300 --out " + out.string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(slurp(out / "metrics.json"));
+  EXPECT_FALSE(m.at("robot").at("start_reachable").get<bool>());
+  EXPECT_NEAR(m.at("robot").at("unreachable_area_mm2").get<double>(), m.at("area_mm2").get<double>(), 1e-6);
+}
+
+TEST_F(RobotCli, BadRobotOptionsAreOneLineErrors) {
+  for (const std::string args : {"--robot ur5 --base 0,0,0", "--robot ur10e", "--robot ur10e --base 1,2",
+                                 "--robot ur10e --base 0,-700,-300 --motion-limit -1", "--base 0,0,0"}) {
+    const CliResult r = csfa(kPlate + args + " --out " + (dir_ / "bad").string(), dir_);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bad")) << args;
+  }
+}
+#endif
+
+}  // namespace
