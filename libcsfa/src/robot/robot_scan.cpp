@@ -169,7 +169,7 @@ std::string formatRow(const JointVector& q) {
   std::string s;
   char buf[32];
   for (int j = 0; j < 6; ++j) {
-    std::snprintf(buf, sizeof buf, ",%.9f", q[j]);
+    std::snprintf(buf, sizeof buf, ",%.9f", q[j] + 0.0);  // + 0.0: no "-0"
     s += buf;
   }
   return s;
@@ -278,8 +278,8 @@ void writeRoboDkCsv(const std::filesystem::path& path, const RobotScanReport& re
   std::ostringstream s;
   char buf[160];
   for (const SensorPose& p : report.targets) {
-    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.9f,%.9f,%.9f\n", p.origin.x(), p.origin.y(), p.origin.z(),
-                  p.axis.x(), p.axis.y(), p.axis.z());
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.9f,%.9f,%.9f\n", p.origin.x() + 0.0, p.origin.y() + 0.0,
+                  p.origin.z() + 0.0, p.axis.x() + 0.0, p.axis.y() + 0.0, p.axis.z() + 0.0);
     s << buf;
   }
   writeText(path, s.str());
