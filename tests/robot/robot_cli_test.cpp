@@ -1,16 +1,16 @@
 // `csfa scan --robot ur10e` as a user runs it: the robot files and metrics, a base out of reach that
 // reports instead of failing, one-line errors for bad robot options.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -31,7 +31,8 @@ std::string slurp(const fs::path& p) {
 
 CliResult csfa(const std::string& args, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(CSFA_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string cmd =
+      std::string(CSFA_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   return {WEXITSTATUS(status), slurp(out), slurp(err)};
 }
@@ -57,7 +58,8 @@ const std::string kPlate = "scan --piece flat_plate --step 6 --kappa 0 --quiet "
 
 TEST_F(RobotCli, WritesJointsRoboDkAndRobotMetrics) {
   const fs::path out = dir_ / "scan";
-  const CliResult r = csfa(kPlate + "--robot ur10e --base 0,-700,-300 --motion-limit 0.05 --out " + out.string(), dir_);
+  const CliResult r =
+      csfa(kPlate + "--robot ur10e --base 0,-700,-300 --motion-limit 0.05 --out " + out.string(), dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json m = nlohmann::json::parse(slurp(out / "metrics.json"));
   const nlohmann::json& robot = m.at("robot");

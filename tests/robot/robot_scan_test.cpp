@@ -2,12 +2,12 @@
 // transits under a motion limit, unreachable targets recorded (not dropped), the timing model.
 #include "csfa/robot/robot_scan.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "csfa/error.h"
 #include "csfa/meshes/test_pieces.h"

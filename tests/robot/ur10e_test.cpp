@@ -2,17 +2,17 @@
 // solution counts, the wrist and shoulder singularities and poses out of reach.
 #include "csfa/robot/ur10e.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-#include <string>
-#include <numbers>
-#include <random>
-
-#include <gtest/gtest.h>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
+#include <numbers>
+#include <random>
+#include <string>
 
 namespace csfa {
 namespace {
@@ -168,7 +168,8 @@ TEST(Ur10eInverse, WristSingularityUsesTheReferenceQ6) {
     }
     EXPECT_TRUE(singularSeen);
     if (ref == 0.9) {
-      EXPECT_TRUE(std::any_of(sols.begin(), sols.end(), [&](const IkSolution& s) { return sameJoints(s.q, q, 1e-9); }));
+      EXPECT_TRUE(std::any_of(sols.begin(), sols.end(),
+                              [&](const IkSolution& s) { return sameJoints(s.q, q, 1e-9); }));
     }
   }
 }
@@ -233,7 +234,8 @@ TEST(Ur10e, SolveRespectsLimitsAndTakesTheNearestTurn) {
     for (const JointVector& s : sols) {
       EXPECT_TRUE((s.array() >= o.lower.array()).all() && (s.array() <= o.upper.array()).all());
       EXPECT_LT(poseError(robot.toolPose(s), tool).position, 1e-6);
-      exact = exact || (s - q).cwiseAbs().maxCoeff() < 1e-6;  // the same turn as the reference, not just mod 2 pi
+      exact =
+          exact || (s - q).cwiseAbs().maxCoeff() < 1e-6;  // the same turn as the reference, not just mod 2 pi
     }
     EXPECT_TRUE(exact) << "trial " << trial;
   }

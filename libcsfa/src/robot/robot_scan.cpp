@@ -51,7 +51,8 @@ class Driver {
   }
 
   void move(const JointVector& to, MoveKind kind, std::int64_t probe) {
-    RobotMove mv{to, kind, motionCost(q_, to, m_.weights), moveSeconds(q_, to, m_.speed, m_.acceleration), probe};
+    RobotMove mv{to, kind, motionCost(q_, to, m_.weights), moveSeconds(q_, to, m_.speed, m_.acceleration),
+                 probe};
     report_.travel += (to - q_).cwiseAbs();
     if ((to - q_).cwiseAbs().maxCoeff() > std::numbers::pi) ++report_.unwinds;
     report_.weightedTravel += mv.cost;
@@ -79,8 +80,9 @@ class Driver {
       report_.startReachable = !sols.empty();
       if (report_.startReachable) {
         if (!sensor_.measure(pose))
-          throw InputError("the sensor sees no surface at the start point (is --start on the part and "
-                           "--start-normal on the scanned side?)");
+          throw InputError(
+              "the sensor sees no surface at the start point (is --start on the part and "
+              "--start-normal on the scanned side?)");
         q_ = leastMotion(sols, m_.home, m_.weights).first;
         report_.moves.push_back({q_, MoveKind::Start, 0.0, 0.0, -1});
       }
@@ -116,9 +118,9 @@ class Driver {
         if (!aside.empty()) kind = MoveKind::PushBackPick;
       } else {
         if (aside.empty()) break;  // open list exhausted
-        const auto smallest = std::min_element(aside.begin(), aside.end(), [](const Candidate& a, const Candidate& b) {
-          return a.cost < b.cost;
-        });
+        const auto smallest =
+            std::min_element(aside.begin(), aside.end(),
+                             [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
         pick = *smallest;
         aside.erase(smallest);
         kind = MoveKind::Transit;
@@ -212,17 +214,23 @@ double moveSeconds(const JointVector& from, const JointVector& to, const JointVe
 
 std::string toString(MoveKind kind) {
   switch (kind) {
-    case MoveKind::Start: return "start";
-    case MoveKind::Step: return "step";
-    case MoveKind::PushBackPick: return "push_back_pick";
-    case MoveKind::SafePoint: return "safe_point";
-    case MoveKind::Transit: return "transit";
+    case MoveKind::Start:
+      return "start";
+    case MoveKind::Step:
+      return "step";
+    case MoveKind::PushBackPick:
+      return "push_back_pick";
+    case MoveKind::SafePoint:
+      return "safe_point";
+    case MoveKind::Transit:
+      return "transit";
   }
   return "?";
 }
 
-RobotScanResult runRobotCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options, const Ur10e& robot,
-                             const MotionOptions& motion, const ProgressCallback& progress, std::size_t progressEvery) {
+RobotScanResult runRobotCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options,
+                             const Ur10e& robot, const MotionOptions& motion,
+                             const ProgressCallback& progress, std::size_t progressEvery) {
   validate(motion);
   validate(options);
   Driver driver(sensor, robot, motion, options.workspace);
@@ -236,7 +244,8 @@ RobotSimulatedScan simulateRobotScan(const TriangleMesh& mesh, const SimulatedSc
   const Ur10e robot(robotOptions);
   RobotSimulatedScan result;
   SimulatedScanOptions o = options;
-  o.driver = [&](Sensor& sensor, const Hypothesis& start, const CsfaOptions& planner, const ProgressCallback& progress) {
+  o.driver = [&](Sensor& sensor, const Hypothesis& start, const CsfaOptions& planner,
+                 const ProgressCallback& progress) {
     RobotScanResult r = runRobotCsfa(sensor, start, planner, robot, motion, progress);
     result.robot = std::move(r.robot);
     return std::move(r.scan);
@@ -256,7 +265,8 @@ RobotSimulatedScan simulateRobotScan(const TriangleMesh& mesh, const SimulatedSc
     for (std::size_t i = 0; i < truth.points.size(); ++i)
       if (found[i] > options.step && toUnreachable[i] < toReached[i]) ++lost;
     result.unreachableSamples = lost;
-    result.unreachableArea = out.coverage.area * static_cast<double>(lost) / static_cast<double>(truth.points.size());
+    result.unreachableArea =
+        out.coverage.area * static_cast<double>(lost) / static_cast<double>(truth.points.size());
   }
   return result;
 }

@@ -137,7 +137,8 @@ void validate(const Ur10eOptions& o) {
   for (const Eigen::Isometry3d* t : {&o.base, &o.tool}) {
     const Eigen::Matrix3d r = t->linear();
     if (!(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 1e-9) || r.determinant() < 0.0)
-      throw ParameterError(std::string(t == &o.base ? "--base" : "tool transform") + ": rotation is not a rotation");
+      throw ParameterError(std::string(t == &o.base ? "--base" : "tool transform") +
+                           ": rotation is not a rotation");
   }
   for (int j = 0; j < 6; ++j)
     if (!std::isfinite(o.lower[j]) || !std::isfinite(o.upper[j]) || !(o.lower[j] < o.upper[j]))
@@ -150,14 +151,16 @@ Ur10e::Ur10e(const Ur10eOptions& options) : options_(options) {
   baseInverse_ = options_.base.inverse();
   toolInverse_ = options_.tool.inverse();
   const Eigen::Vector3d z = options_.tool.linear().col(2);
-  axial_ = (z - Eigen::Vector3d::UnitZ()).norm() < 1e-12 && options_.tool.translation().head<2>().norm() < 1e-9;
+  axial_ =
+      (z - Eigen::Vector3d::UnitZ()).norm() < 1e-12 && options_.tool.translation().head<2>().norm() < 1e-9;
 }
 
 Eigen::Isometry3d Ur10e::toolPose(const JointVector& q) const {
   return options_.base * ur10eForward(q) * options_.tool;
 }
 
-std::vector<JointVector> Ur10e::solve(const Eigen::Isometry3d& toolInWorld, const JointVector& reference) const {
+std::vector<JointVector> Ur10e::solve(const Eigen::Isometry3d& toolInWorld,
+                                      const JointVector& reference) const {
   std::vector<JointVector> out;
   if (!finitePose(toolInWorld)) return out;
   const Eigen::Isometry3d flange = baseInverse_ * toolInWorld * toolInverse_;
@@ -197,7 +200,8 @@ std::vector<JointVector> Ur10e::solveAxis(const Eigen::Vector3d& origin, const E
   std::vector<JointVector> out;
   const auto n = static_cast<double>(options_.rollSamples);
   for (std::size_t k = 0; k < options_.rollSamples; ++k) {
-    const std::vector<JointVector> s = solve(toolFrame(origin, axis, 2.0 * kPi * static_cast<double>(k) / n), reference);
+    const std::vector<JointVector> s =
+        solve(toolFrame(origin, axis, 2.0 * kPi * static_cast<double>(k) / n), reference);
     out.insert(out.end(), s.begin(), s.end());
   }
   return out;

@@ -47,12 +47,12 @@ struct MotionOptions {
                                               // (plain joint-space L1, rad); >= 0, not all zero
   double motionLimit = std::numeric_limits<double>::infinity();  // push-back threshold on the cost, rad;
                                                                  // default none (inf); > 0
-  std::size_t candidates = 8;     // K: hypotheses tried from the top of the open list before the
-                                  // smallest motion is taken via the safe point; default 8; >= 1
-  double retractHeight = 100.0;   // safe point height above the workspace box top, mm; default 100; >= 0
-  JointVector speed = ur10eSpeedLimits();                // per-joint speed limit, rad/s; > 0
+  std::size_t candidates = 8;    // K: hypotheses tried from the top of the open list before the
+                                 // smallest motion is taken via the safe point; default 8; >= 1
+  double retractHeight = 100.0;  // safe point height above the workspace box top, mm; default 100; >= 0
+  JointVector speed = ur10eSpeedLimits();                 // per-joint speed limit, rad/s; > 0
   JointVector acceleration = JointVector::Constant(4.0);  // per-joint acceleration, rad/s^2; default 4; > 0
-  double dwell = 0.05;            // time per measurement (settle + read), s; default 0.05; >= 0
+  double dwell = 0.05;  // time per measurement (settle + read), s; default 0.05; >= 0
   JointVector home = (JointVector() << 0.0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966,
                       -1.5707963267948966, 0.0)
                          .finished();  // configuration the start pose's branch is chosen nearest to, rad
@@ -75,29 +75,29 @@ enum class MoveKind {
 std::string toString(MoveKind kind);  // "start", "step", "push_back_pick", "safe_point", "transit"
 
 struct RobotMove {
-  JointVector q;                  // configuration reached, rad
+  JointVector q;  // configuration reached, rad
   MoveKind kind = MoveKind::Step;
-  double cost = 0.0;              // weighted motion of this move
-  double seconds = 0.0;           // duration of this move, s
-  std::int64_t probe = -1;        // index into ScanResult::probes (-1 for Start / SafePoint)
+  double cost = 0.0;        // weighted motion of this move
+  double seconds = 0.0;     // duration of this move, s
+  std::int64_t probe = -1;  // index into ScanResult::probes (-1 for Start / SafePoint)
 };
 
 struct RobotScanReport {
-  std::vector<RobotMove> moves;             // in execution order
-  std::vector<SensorPose> targets;          // tool poses visited by the robot, in probe order
+  std::vector<RobotMove> moves;              // in execution order
+  std::vector<SensorPose> targets;           // tool poses visited by the robot, in probe order
   std::vector<Eigen::Vector3d> unreachable;  // hypothesis points with no configuration
-  std::size_t reachable = 0;                // probes the robot executed
-  std::size_t pushBacks = 0;                // hypotheses set aside and reinserted
-  std::size_t pushBackPicks = 0;            // probes of a hypothesis below the top of the open list
-  std::size_t transits = 0;                 // moves through the safe point (or direct when unreachable)
-  std::size_t transitsWithoutSafePoint = 0; // transits that went direct: the safe point is out of reach
-  std::size_t unwinds = 0;                  // moves in which a joint turns by more than pi (a joint
-                                            // at its limit unwinding, or an IK branch change)
+  std::size_t reachable = 0;                 // probes the robot executed
+  std::size_t pushBacks = 0;                 // hypotheses set aside and reinserted
+  std::size_t pushBackPicks = 0;             // probes of a hypothesis below the top of the open list
+  std::size_t transits = 0;                  // moves through the safe point (or direct when unreachable)
+  std::size_t transitsWithoutSafePoint = 0;  // transits that went direct: the safe point is out of reach
+  std::size_t unwinds = 0;                   // moves in which a joint turns by more than pi (a joint
+                                             // at its limit unwinding, or an IK branch change)
   bool startReachable = false;
   JointVector travel = JointVector::Zero();  // total |dq| per joint, rad
-  double weightedTravel = 0.0;              // sum of move costs
-  double motionSeconds = 0.0;               // sum of move durations, s
-  double dwellSeconds = 0.0;                // probes x dwell, s
+  double weightedTravel = 0.0;               // sum of move costs
+  double motionSeconds = 0.0;                // sum of move durations, s
+  double dwellSeconds = 0.0;                 // probes x dwell, s
   double totalSeconds() const { return motionSeconds + dwellSeconds; }
 };
 
@@ -108,9 +108,9 @@ struct RobotScanResult {
 
 // The robot-aware counterpart of runCsfa(). Throws InputError when the start pose is reachable but its
 // probe sees no surface (like runCsfa); an unreachable start gives an empty scan, not an exception.
-RobotScanResult runRobotCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options, const Ur10e& robot,
-                             const MotionOptions& motion, const ProgressCallback& progress = {},
-                             std::size_t progressEvery = 100000);
+RobotScanResult runRobotCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options,
+                             const Ur10e& robot, const MotionOptions& motion,
+                             const ProgressCallback& progress = {}, std::size_t progressEvery = 100000);
 
 struct RobotSimulatedScan {
   RobotScanReport robot;
@@ -124,7 +124,8 @@ struct RobotSimulatedScan {
 // simulateScan() with runRobotCsfa() as its driver; `out` receives the scan as simulateScan() returns
 // it. The unreachable area needs options.evaluate (else it stays 0).
 RobotSimulatedScan simulateRobotScan(const TriangleMesh& mesh, const SimulatedScanOptions& options,
-                                     const Ur10eOptions& robot, const MotionOptions& motion, SimulatedScan& out);
+                                     const Ur10eOptions& robot, const MotionOptions& motion,
+                                     SimulatedScan& out);
 
 // joints.csv: one row per move: index,kind,probe,q1..q6 (rad),cost,seconds.
 void writeJointsCsv(const std::filesystem::path& path, const RobotScanReport& report);

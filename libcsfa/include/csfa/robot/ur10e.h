@@ -17,12 +17,11 @@
 //     determined by the pose; the solver sets q6 to the caller's reference q6 (default 0) and folds the
 //     rest of the wrist rotation into q4, so the solution reproduces the pose exactly.
 //   * Elbow: at full stretch the two elbow branches coincide (one is returned); beyond it there is none.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstddef>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace csfa {
 
@@ -41,15 +40,15 @@ Eigen::Isometry3d ur10eForward(const JointVector& q);
 std::array<Eigen::Isometry3d, 7> ur10eFrames(const JointVector& q);
 
 struct IkOptions {
-  double referenceQ6 = 0.0;    // q6 chosen at the wrist singularity, rad; default 0
-  double singularTol = 1e-9;   // |sin q5| below this counts as wrist-singular; default 1e-9; (0, 1e-3]
-  double branchTol = 1e-9;     // acos/asin arguments within this of +-1 are clamped (branches merge);
-                               // default 1e-9; (0, 1e-3]
+  double referenceQ6 = 0.0;   // q6 chosen at the wrist singularity, rad; default 0
+  double singularTol = 1e-9;  // |sin q5| below this counts as wrist-singular; default 1e-9; (0, 1e-3]
+  double branchTol = 1e-9;    // acos/asin arguments within this of +-1 are clamped (branches merge);
+                              // default 1e-9; (0, 1e-3]
 };
 
 struct IkSolution {
-  JointVector q;               // each joint in (-pi, pi]
-  bool wristSingular = false;  // q6 was chosen (IkOptions::referenceQ6), not solved
+  JointVector q;                           // each joint in (-pi, pi]
+  bool wristSingular = false;              // q6 was chosen (IkOptions::referenceQ6), not solved
   int shoulder = 0, wrist = 0, elbow = 0;  // branch signs (+1 / -1)
 };
 
@@ -63,7 +62,7 @@ Eigen::Isometry3d defaultToolTransform();
 
 struct Ur10eOptions {
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // robot base (DH frame 0) in world, mm
-  Eigen::Isometry3d tool = defaultToolTransform();          // TCP in flange frame, mm; tool z = beam
+  Eigen::Isometry3d tool = defaultToolTransform();         // TCP in flange frame, mm; tool z = beam
   JointVector lower = JointVector::Constant(-2.0 * 3.14159265358979323846);  // joint limits, rad;
   JointVector upper = JointVector::Constant(2.0 * 3.14159265358979323846);   // default +-360 deg
   std::size_t rollSamples = 36;  // rotations about the tool axis tried for a non-axial tool; >= 1
