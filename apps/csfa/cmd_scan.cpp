@@ -15,7 +15,7 @@ namespace {
 
 // --- UR10e in the loop (--robot): options, the scan branch and its outputs --------------------------
 struct RobotArgs {
-  std::string robot, base;                 // "" = no robot
+  std::string robot, base, weights;        // "" = no robot
   std::optional<double> motionLimit;       // rad; none = no push-back threshold
   double toolOffset = 100.0, acceleration = 4.0, dwell = 0.05;
   std::size_t candidates = 8;
@@ -28,6 +28,7 @@ void addRobotOptions(CLI::App& sub, RobotArgs& r) {
   sub.add_option("--motion-limit", r.motionLimit, "Push back targets whose least joint motion exceeds this, rad");
   sub.add_option("--motion-candidates", r.candidates, "Targets tried from the top of the open list before a transit")
       ->default_val(8);
+  sub.add_option("--joint-weights", r.weights, "W1,...,W6: weights of the joint motion cost sum w_j |dq_j| (default 1 each)");
   sub.add_option("--tool-offset", r.toolOffset, "Tri-laser TCP distance along the flange z axis, mm")->default_val(100.0);
   sub.add_option("--retract", r.retract, "Safe point height above the workspace top, mm")->default_val(100.0);
   sub.add_option("--joint-acceleration", r.acceleration, "Joint acceleration limit, rad/s^2")->default_val(4.0);
@@ -50,6 +51,7 @@ std::optional<RobotSimulatedScan> scanMaybeWithRobot(const TriangleMesh& mesh, c
   MotionOptions motion;
   if (r.motionLimit) motion.motionLimit = *r.motionLimit;
   motion.candidates = r.candidates;
+  if (!r.weights.empty()) motion.weights = parseJointVector(r.weights, "--joint-weights");
   motion.retractHeight = r.retract;
   motion.acceleration.setConstant(r.acceleration);
   motion.dwell = r.dwell;
@@ -83,6 +85,7 @@ void addRobotOutputs(const StagedFolder& folder, const RobotSimulatedScan& r, co
                   {"base", a.base},
                   {"motion_limit_rad", a.motionLimit ? nlohmann::json(*a.motionLimit) : nlohmann::json()},
                   {"motion_candidates", a.candidates},
+                  {"joint_weights", a.weights.empty() ? std::string("1,1,1,1,1,1") : a.weights},
                   {"tool_offset_mm", a.toolOffset},
                   {"retract_mm", a.retract},
                   {"joint_acceleration_rad_s2", a.acceleration},

@@ -199,6 +199,8 @@ TEST(RobotScan, BadOptionsThrowTypedErrors) {
   u.lower[2] = 1.0;
   u.upper[2] = 0.0;
   EXPECT_THROW(Ur10e{u}, ParameterError);
+  EXPECT_THROW(parseJointVector("1,2,3,4,5", "--joint-weights"), ParameterError);
+  EXPECT_EQ(parseJointVector("1,2,3,4,5,6", "--joint-weights")[5], 6.0);
   EXPECT_THROW(parsePose("1,2", "--base"), ParameterError);
   EXPECT_THROW(parsePose("1,2,x", "--base"), ParameterError);
   const Eigen::Isometry3d p = parsePose("1,2,3,0,0," + std::to_string(kPi / 2), "--base");

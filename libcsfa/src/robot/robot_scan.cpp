@@ -295,7 +295,9 @@ void writeRoboDkCsv(const std::filesystem::path& path, const RobotScanReport& re
   writeText(path, s.str());
 }
 
-Eigen::Isometry3d parsePose(const std::string& text, const std::string& option) {
+namespace {
+std::vector<double> parseNumbers(const std::string& text, const std::string& option,
+                                 const std::string& expected) {
   std::vector<double> v;
   std::stringstream in(text);
   std::string item;
@@ -305,12 +307,23 @@ Eigen::Isometry3d parsePose(const std::string& text, const std::string& option) 
       v.push_back(std::stod(item, &used));
       if (used != item.size()) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw ParameterError(option + ": '" + item + "' is not a number (expected X,Y,Z[,RX,RY,RZ])");
+      throw ParameterError(option + ": '" + item + "' is not a number (expected " + expected + ")");
     }
+    if (!std::isfinite(v.back())) throw ParameterError(option + ": values must be finite");
   }
+  return v;
+}
+}  // namespace
+
+JointVector parseJointVector(const std::string& text, const std::string& option) {
+  const std::vector<double> v = parseNumbers(text, option, "Q1,...,Q6");
+  if (v.size() != 6) throw ParameterError(option + ": expected six comma-separated numbers");
+  return Eigen::Map<const JointVector>(v.data());
+}
+
+Eigen::Isometry3d parsePose(const std::string& text, const std::string& option) {
+  const std::vector<double> v = parseNumbers(text, option, "X,Y,Z[,RX,RY,RZ]");
   if (v.size() != 3 && v.size() != 6) throw ParameterError(option + ": expected X,Y,Z[,RX,RY,RZ]");
-  for (double x : v)
-    if (!std::isfinite(x)) throw ParameterError(option + ": values must be finite");
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
   if (v.size() == 6) {

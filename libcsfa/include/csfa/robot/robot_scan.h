@@ -133,6 +133,9 @@ void writeJointsCsv(const std::filesystem::path& path, const RobotScanReport& re
 // direction, unit), no header (RoboDK's curve import format).
 void writeRoboDkCsv(const std::filesystem::path& path, const RobotScanReport& report);
 
+// Parses "Q1,Q2,Q3,Q4,Q5,Q6" (six numbers); throws ParameterError naming `option`.
+JointVector parseJointVector(const std::string& text, const std::string& option);
+
 // Parses "X,Y,Z[,RX,RY,RZ]" (mm, and a rotation vector in rad: axis * angle) into a pose; throws
 // ParameterError naming `option`.
 Eigen::Isometry3d parsePose(const std::string& text, const std::string& option);
