@@ -174,6 +174,23 @@ TEST(Ur10eInverse, WristSingularityUsesTheReferenceQ6) {
   }
 }
 
+TEST(Ur10eInverse, NearWristSingularityStaysAccurate) {
+  for (const double q5 : {1e-3, 1e-6, 1e-8, 1e-10, 1e-13, kPi - 1e-9}) {
+    const JointVector q = (JointVector() << -0.8, -1.4, 1.1, 0.4, q5, -1.3).finished();
+    const Eigen::Isometry3d pose = ur10eForward(q);
+    IkOptions o;
+    o.referenceQ6 = q[5];
+    const std::vector<IkSolution> sols = ur10eInverse(pose, o);
+    ASSERT_FALSE(sols.empty()) << q5;
+    for (const IkSolution& s : sols) {
+      ASSERT_TRUE(s.q.allFinite());
+      const PoseError e = poseError(ur10eForward(s.q), pose);
+      EXPECT_LT(e.position, 1e-6) << q5;
+      EXPECT_LT(e.orientation, 1e-9) << q5;
+    }
+  }
+}
+
 TEST(Ur10eInverse, ShoulderSingularityMergesTheShoulderBranches) {
   // Wrist centre at horizontal distance exactly d4 from the base axis: both q1 branches coincide.
   const double d4 = 174.15, d6 = 116.55;
