@@ -110,9 +110,8 @@ struct ScanArgs {
 };
 
 Aabb parseBox(const std::string& text) {
-  const auto comma = text.find(',', text.find(',', text.find(',') + 1) + 1);
-  if (comma == std::string::npos) throw ParameterError("--reach: expected MINX,MINY,MINZ,MAXX,MAXY,MAXZ");
-  Aabb box{parseVec3(text.substr(0, comma), "--reach"), parseVec3(text.substr(comma + 1), "--reach")};
+  const std::vector<double> v = parseNumbers(text, "--reach (MINX,MINY,MINZ,MAXX,MAXY,MAXZ)", 6);
+  Aabb box{Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};
   if (box.empty()) throw ParameterError("--reach: the box is empty (a MIN exceeds its MAX)");
   return box;
 }
@@ -188,7 +187,7 @@ void run(const ScanArgs& a) {
       {"workspace_min", toJson(s.workspace.min)},
       {"workspace_max", toJson(s.workspace.max)},
       {"alias_rule", a.rule},
-      {"memory", a.memory},
+      {"memory", toString(s.memory)},
       {"probe_budget", a.budget},
       {"beam_radius_mm", a.beamRadius},
       {"standoff_mm", o.sensor.standoff},
@@ -229,12 +228,12 @@ const CommandRegistration kScan{
       sub.add_option("--reach-margin", a->reachMargin, "Default workspace: mesh box grown by this, mm")->default_val(50.0);
       sub.add_option("--beam-radius", a->beamRadius, "Tri-laser beam circle radius, mm")->default_val(5.0);
       sub.add_option("--noise", a->noise, "Range noise sigma, mm")->default_val(0.01);
-      sub.add_option("--seed", a->seed, "Sensor noise seed")->default_val(1);
-      sub.add_option("--gt-seed", a->gtSeed, "Ground-truth sampling seed")->default_val(1);
-      sub.add_option("--samples", a->samples, "Ground-truth samples (0: 4 per d^2)")->default_val(0);
+      sub.add_option("--seed", a->seed, "Sensor noise seed")->default_val(1)->check(CLI::NonNegativeNumber);
+      sub.add_option("--gt-seed", a->gtSeed, "Ground-truth sampling seed")->default_val(1)->check(CLI::NonNegativeNumber);
+      sub.add_option("--samples", a->samples, "Ground-truth samples (0: 4 per d^2)")->default_val(0)->check(CLI::NonNegativeNumber);
       sub.add_option("--alias-rule", a->rule, "consuming (terminates by construction) or literal (Algorithm 2 as printed)")
           ->default_val("consuming");
-      sub.add_option("--probe-budget", a->budget, "Stop after this many probes (0: none; literal: 2e7)")->default_val(0);
+      sub.add_option("--probe-budget", a->budget, "Stop after this many probes (0: none; literal: 2e7)")->default_val(0)->check(CLI::NonNegativeNumber);
       sub.add_option("--memory", a->memory, "Visited-memory backend")->default_val("octree");
       sub.add_option("--out", a->out, "Output folder")->required();
       sub.add_flag("--quiet", a->quiet, "No progress on stderr");

@@ -26,6 +26,8 @@ std::vector<RegisteredCommand>& commandRegistry();
 
 // "X,Y,Z" -> vector; throws ParameterError naming `option` on anything else (including NaN/inf).
 Eigen::Vector3d parseVec3(const std::string& text, const std::string& option);
+// Exactly `count` comma-separated finite numbers; throws ParameterError naming `option` otherwise.
+std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t count);
 
 // The command line as typed, for run.json.
 const std::vector<std::string>& commandLine();

@@ -20,24 +20,30 @@ CommandRegistration::CommandRegistration(std::string name, std::string descripti
 }
 
 Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
-  std::stringstream in(text);
-  Eigen::Vector3d v;
-  std::string part;
-  int n = 0;
-  while (std::getline(in, part, ',')) {
-    if (n == 3) break;
+  const std::vector<double> v = parseNumbers(text, option, 3);
+  return {v[0], v[1], v[2]};
+}
+
+std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t count) {
+  const std::string expected = option + ": '" + text + "' is not " + std::to_string(count) + " comma-separated numbers";
+  std::vector<double> v;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', begin);
+    const std::string part = text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
     try {
       std::size_t used = 0;
-      v[n] = std::stod(part, &used);
+      v.push_back(std::stod(part, &used));
       if (used != part.size()) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw ParameterError(option + ": '" + text + "' is not three comma-separated numbers X,Y,Z");
+      throw ParameterError(expected);
     }
-    ++n;
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
   }
-  if (n != 3 || in.rdbuf()->in_avail() > 0)
-    throw ParameterError(option + ": '" + text + "' is not three comma-separated numbers X,Y,Z");
-  if (!v.allFinite()) throw ParameterError(option + ": '" + text + "' has a non-finite coordinate");
+  if (v.size() != count) throw ParameterError(expected);
+  for (double x : v)
+    if (!std::isfinite(x)) throw ParameterError(option + ": '" + text + "' has a non-finite number");
   return v;
 }
 

@@ -141,6 +141,13 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
        "sees no surface"},
       {"bad scale", "scan --mesh " + plate.string() + " --kappa 0 --scale -2", "--scale"},
       {"unknown piece", "scan --piece teapot --kappa 0", "teapot"},
+      {"four numbers for --start", "scan --mesh " + plate.string() + " --kappa 0 --start 1,2,3,4", "--start"},
+      {"trailing comma", "scan --mesh " + plate.string() + " --kappa 0 --start 1,2,3,", "--start"},
+      {"negative seed", "scan --mesh " + plate.string() + " --kappa 0 --seed -1", "--seed"},
+      {"seven numbers for --reach", "scan --mesh " + plate.string() + " --kappa 0 --reach 0,0,0,1,1,1,1", "--reach"},
+      {"empty --reach box", "scan --mesh " + plate.string() + " --kappa 0 --reach 0,0,0,-1,1,1", "--reach"},
+      {"leaf below the noise", "scan --mesh " + plate.string() + " --kappa 0 --leaf 0.001", "--leaf"},
+      {"step far too small", "scan --piece bowl --kappa 0 --step 0.02", "--step"},
       {"absurd beam radius", "scan --mesh " + plate.string() + " --kappa 0 --beam-radius 0", "--beam-radius"},
   };
   for (const auto& c : cases) {

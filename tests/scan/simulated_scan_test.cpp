@@ -49,6 +49,23 @@ TEST(Fig10Aliasing, WideLeafStopsEarlyOnTheBowlWhileEq3Completes) {
   EXPECT_LE(eq3.coverage.largestGap, 1.0);
 }
 
+TEST(SimulatedScan, NoisyFlatPlateIsNotSplitAcrossALeafBoundary) {
+  // Regression: PCL centres its leaf grid on the workspace box, which the default reach makes
+  // symmetric about the plate's plane z = 0; sensor noise then put the plate's points on both sides of a
+  // leaf boundary and repeat visits stopped aliasing (over-sampling 1.36 where the noise-free scan gives
+  // 0.91). With the grid phase shifted off round coordinates the noisy scan matches the noise-free one.
+  auto run = [](double noise) {
+    SimulatedScanOptions o;
+    o.step = 3.0;
+    o.kappa = 0.0;
+    o.sensor.noiseSigma = noise;
+    return simulateScan(meshes::makePiece("flat_plate"), o);
+  };
+  const SimulatedScan noisy = run(0.01), exact = run(0.0);
+  EXPECT_GE(noisy.coverage.coverage, 0.995);
+  EXPECT_LT(noisy.coverage.overSampling, 1.05 * exact.coverage.overSampling);
+}
+
 TEST(SimulatedScan, SameSeedSameScanOtherSeedOtherNoise) {
   auto run = [](std::uint64_t seed) {
     SimulatedScanOptions o;

@@ -1,6 +1,8 @@
 #include "csfa/io/scan_files.h"
 
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -102,12 +104,27 @@ std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
     if (t == "double" || t == "float64") return 8;
     throw InputError(path.string() + ": unknown PLY type '" + t + "'");
   };
+  // A header may claim any count: check it against what the file can hold before allocating.
+  {
+    const auto here = in.tellg();
+    in.seekg(0, std::ios::end);
+    const auto left = static_cast<std::uint64_t>(in.tellg() - here);
+    in.seekg(here);
+    if (count > left / 2 + 1)
+      throw InputError(path.string() + ": header claims " + std::to_string(count) + " vertices, more than the file holds");
+  }
   std::vector<Eigen::Vector3d> pts(count);
   if (format == "ascii") {
     std::vector<double> v(props.size());
+    std::string token;
     for (std::size_t i = 0; i < count; ++i) {
-      for (auto& x : v)
-        if (!(in >> x)) throw InputError(path.string() + ": truncated at vertex " + std::to_string(i));
+      for (auto& x : v) {
+        if (!(in >> token)) throw InputError(path.string() + ": truncated at vertex " + std::to_string(i));
+        char* end = nullptr;
+        x = std::strtod(token.c_str(), &end);
+        if (end != token.c_str() + token.size())
+          throw InputError(path.string() + ": '" + token + "' is not a number at vertex " + std::to_string(i));
+      }
       pts[i] = {v[ix], v[iy], v[iz]};
     }
   } else if (format == "binary_little_endian") {
@@ -166,19 +183,31 @@ void writePathPly(const std::filesystem::path& path, const ScanResult& scan) {
   writeText(path, s);
 }
 
-StagedFolder::StagedFolder(std::filesystem::path final) : final_(std::move(final)) {
+namespace {
+// Names of the files the previous run put in a folder, so that a rerun replaces exactly those.
+constexpr const char* kManifest = ".csfa-files";
+}  // namespace
+
+StagedFolder::StagedFolder(std::filesystem::path final) {
   namespace fs = std::filesystem;
-  if (final_.empty()) throw ParameterError("--out: no output folder given");
-  const fs::path parent = fs::absolute(final_).parent_path();
+  if (final.empty()) throw ParameterError("--out: no output folder given");
   std::error_code ec;
+  // "out/", "." and "a/../b" all name a folder: normalise so that the staging folder is a sibling.
+  fs::path normal = fs::absolute(final).lexically_normal();
+  if (!normal.has_filename()) normal = normal.parent_path();  // "out/" -> "out"
+  final_ = fs::weakly_canonical(normal, ec);
+  if (ec) throw InputError("--out: cannot resolve " + final.string() + ": " + ec.message());
+  if (!final_.has_filename() || final_ == final_.root_path())
+    throw ParameterError("--out: " + final.string() + " is not a folder csfa can write into");
+  const fs::path parent = final_.parent_path();
   fs::create_directories(parent, ec);
   if (ec) throw InputError("--out: cannot create " + parent.string() + ": " + ec.message());
   if (fs::exists(final_) && !fs::is_directory(final_))
-    throw InputError("--out: " + final_.string() + " exists and is not a folder");
-  // Only an earlier csfa output (it has run.json) or an empty folder may be replaced.
+    throw InputError("--out: " + final.string() + " exists and is not a folder");
+  // Only an earlier csfa output (it has run.json) or an empty folder may be written into.
   if (fs::is_directory(final_) && !fs::is_empty(final_) && !fs::exists(final_ / "run.json"))
-    throw InputError("--out: " + final_.string() + " is a non-empty folder that is not a csfa output folder");
-  staging_ = parent / ("." + fs::absolute(final_).filename().string() + ".partial");
+    throw InputError("--out: " + final.string() + " is a non-empty folder that is not a csfa output folder");
+  staging_ = parent / ("." + final_.filename().string() + ".partial");
   fs::remove_all(staging_, ec);
   fs::create_directories(staging_, ec);
   if (ec) throw InputError("--out: cannot create " + staging_.string() + ": " + ec.message());
@@ -194,9 +223,33 @@ StagedFolder::~StagedFolder() {
 void StagedFolder::commit() {
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::remove_all(final_, ec);
-  fs::rename(staging_, final_, ec);
-  if (ec) throw InputError("--out: cannot move results into " + final_.string() + ": " + ec.message());
+  if (!fs::exists(final_)) {
+    std::string manifest;
+    for (const auto& e : fs::directory_iterator(staging_)) manifest += e.path().filename().string() + "\n";
+    writeText(staging_ / kManifest, manifest);
+    fs::rename(staging_, final_, ec);
+    if (ec) throw InputError("--out: cannot move results into " + final_.string() + ": " + ec.message());
+    committed_ = true;
+    return;
+  }
+  // Rerun into an earlier output folder: remove what the earlier run wrote, move the new files in, and
+  // leave anything else the user put there alone.
+  {
+    std::ifstream in(final_ / kManifest);
+    std::string name;
+    while (std::getline(in, name))
+      if (!name.empty() && name.find('/') == std::string::npos) fs::remove(final_ / name, ec);
+  }
+  std::string manifest;
+  for (const auto& e : fs::directory_iterator(staging_)) {
+    const std::string name = e.path().filename().string();
+    fs::remove_all(final_ / name, ec);
+    fs::rename(e.path(), final_ / name, ec);
+    if (ec) throw InputError("--out: cannot move " + name + " into " + final_.string() + ": " + ec.message());
+    manifest += name + "\n";
+  }
+  writeText(final_ / kManifest, manifest);
+  fs::remove_all(staging_, ec);
   committed_ = true;
 }
 

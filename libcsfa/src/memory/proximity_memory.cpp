@@ -1,7 +1,6 @@
 // Proximity backend: "visited" means "within the exclusion radius r of a point already taken". Unlike
-// leaves of a grid, a ball does not depend on how the surface is oriented against the world axes, so a
-// step of length d on any surface leaves the ball of its start as long as r < d (times the chord
-// shrink, see planner/online.h), whatever the curvature.
+// leaves of a grid, a ball does not depend on how the surface is oriented against the world axes; why a
+// step never lands in the ball of its start is in scan/simulated_scan.h (the online mode).
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>

@@ -23,6 +23,9 @@ void validate(const CsfaOptions& o) {
     throw ParameterError("--step must be in (0, 1000] mm, got " + std::to_string(o.step));
   if (!(o.leafWidth > 0.0) || !std::isfinite(o.leafWidth))
     throw ParameterError("--leaf must be a positive number of mm, got " + std::to_string(o.leafWidth));
+  if (o.leafWidth < 0.01 * o.step)
+    throw ParameterError("--leaf " + std::to_string(o.leafWidth) + " mm is absurd for --step " + std::to_string(o.step) +
+                         " mm (less than a hundredth of a step)");
   if (o.leafWidth > 100.0 * o.step)
     throw ParameterError("--leaf " + std::to_string(o.leafWidth) + " mm is absurd for --step " +
                          std::to_string(o.step) + " mm (more than 100 steps)");
@@ -32,6 +35,20 @@ void validate(const CsfaOptions& o) {
 
 namespace {
 constexpr std::size_t kLiteralDefaultBudget = 20'000'000;
+
+// Leaf grid phase. PCL centres its leaf grid on the box it is given, so with a workspace symmetric
+// about a part's plane (the default box is the mesh box grown evenly) a leaf boundary falls exactly on
+// a flat face and sensor noise splits that face's points between two layers of leaves, which then fail
+// to alias (over-sampling 1.36 instead of 0.92 on the flat plate). The memory's box is the workspace
+// grown by one leaf and shifted by a fixed irrational fraction of a leaf per axis (sqrt5-2, sqrt2-1,
+// sqrt3-1), so no face at a round coordinate lies on a leaf boundary.
+Aabb memoryBox(const Aabb& workspace, double w) {
+  const Eigen::Vector3d phase(0.2360679774997897, 0.4142135623730950, 0.7320508075688772);
+  Aabb box = workspace.grown(w);
+  box.min += phase * w;
+  box.max += phase * w;
+  return box;
+}
 }
 
 struct CsfaPlanner::State {
@@ -51,7 +68,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options, const Hypothesis& start) : 
   validate(options);
   State& s = *state_;
   s.options = options;
-  s.memory = makeVisitedMemory({options.leafWidth, options.workspace, options.memory});
+  s.memory = makeVisitedMemory({options.leafWidth, memoryBox(options.workspace, options.leafWidth), options.memory});
   s.budget = options.probeBudget;
   if (options.rule == AliasRule::Literal && s.budget == 0) s.budget = kLiteralDefaultBudget;
   if (!options.workspace.contains(start.point))
@@ -93,7 +110,7 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose, const std:
   if (consuming) s.memory->occupy(h.point);
 
   // A reading whose point falls outside the reach is treated like no data: the robot cannot go there.
-  const bool surface = reading && s.memory->inWorkspace(reading->point);
+  const bool surface = reading && s.options.workspace.contains(reading->point);
   ProbeRecord record{h.point, pose, surface ? ProbeOutcome::Surface : ProbeOutcome::Boundary,
                      surface ? reading->point : Eigen::Vector3d::Zero()};
   s.result.probes.push_back(record);
@@ -118,7 +135,7 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose, const std:
   const Eigen::Vector3d directions[4] = {-f.x, f.x, -f.y, f.y};
   for (const Eigen::Vector3d& dir : directions) {
     const Eigen::Vector3d q = p + d * dir;
-    if (!s.memory->inWorkspace(q)) {
+    if (!s.options.workspace.contains(q)) {
       ++s.result.outsideWorkspace;
       continue;
     }
@@ -144,14 +161,13 @@ ScanResult CsfaPlanner::takeResult() {
 
 ScanResult runCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options,
                    const ProgressCallback& progress, std::size_t progressEvery) {
-  CsfaPlanner planner(options, start);
-  {
-    // Algorithm 2, lines 3-5: the operator puts the sensor on the surface; it must see it.
-    const SensorPose pose = CsfaPlanner::poseFor(start, sensor.standoff());
-    if (!sensor.measure(pose))
-      throw InputError("the sensor sees no surface at the start point (is --start on the part and "
-                       "--start-normal on the scanned side?)");
-  }
+  // Algorithm 2, lines 3-5: the operator puts the sensor on the surface at `start`; what it measures
+  // there, P1 and N1, is the first entry of the open list.
+  const auto first = sensor.measure(CsfaPlanner::poseFor(start, sensor.standoff()));
+  if (!first)
+    throw InputError("the sensor sees no surface at the start point (is --start on the part and "
+                     "--start-normal on the scanned side?)");
+  CsfaPlanner planner(options, {first->point, first->normal, -1});
   std::size_t count = 0;
   while (auto h = planner.next()) {
     const SensorPose pose = CsfaPlanner::poseFor(*h, sensor.standoff());

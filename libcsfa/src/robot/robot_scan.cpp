@@ -71,22 +71,27 @@ class Driver {
 
   RobotScanResult run(const Hypothesis& start, const CsfaOptions& options, const ProgressCallback& progress,
                       std::size_t progressEvery) {
-    CsfaPlanner planner(options, start);
     q_ = m_.home;
+    // Algorithm 2, lines 3-5: the operator puts the sensor on the surface at the start; its reading
+    // (P1, N1) is the first hypothesis. An unreachable start leaves the operator's placement on the
+    // open list, where it is recorded as unreachable like any other target.
+    Hypothesis first = start;
     {
-      // Algorithm 2, lines 3-5: the operator puts the sensor on the surface at the start.
       const SensorPose pose = CsfaPlanner::poseFor(start, sensor_.standoff());
       const std::vector<JointVector> sols = robot_.solveAxis(pose.origin, pose.axis, m_.home);
       report_.startReachable = !sols.empty();
       if (report_.startReachable) {
-        if (!sensor_.measure(pose))
+        const auto reading = sensor_.measure(pose);
+        if (!reading)
           throw InputError(
               "the sensor sees no surface at the start point (is --start on the part and "
               "--start-normal on the scanned side?)");
+        first = {reading->point, reading->normal, -1};
         q_ = leastMotion(sols, m_.home, m_.weights).first;
         report_.moves.push_back({q_, MoveKind::Start, 0.0, 0.0, -1});
       }
     }
+    CsfaPlanner planner(options, first);
 
     std::size_t count = 0;
     std::vector<Candidate> aside;

@@ -1,6 +1,7 @@
 #include "csfa/scan/simulated_scan.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -77,9 +78,23 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   planner.workspace = out.workspace;
   planner.rule = o.rule;
   planner.memory = memory;
+  out.memory = memory;
   planner.probeBudget = o.probeBudget;
   planner.recordDropped = o.recordDropped;
   validate(planner);
+
+  // Size guard: the consuming rule takes at least one leaf (or ball) per probe, and the surface crosses
+  // about area / w^2 of them; refuse runs that would need more than 5e7 probes before spending the
+  // memory. --probe-budget lifts the guard.
+  {
+    const double area = surfaceArea(mesh);
+    const double expected = area / (std::min(o.step, out.leafWidth) * std::min(o.step, out.leafWidth));
+    if (o.probeBudget == 0 && expected > 5e7)
+      throw ParameterError("--step " + std::to_string(o.step) + " mm / leaf " + std::to_string(out.leafWidth) +
+                           " mm would need about " + std::to_string(static_cast<long long>(expected)) +
+                           " probes on this " + std::to_string(static_cast<long long>(area)) +
+                           " mm^2 part; use a larger step or give --probe-budget");
+  }
 
   const EmbreeScene scene(mesh);
   TriLaser sensor(scene, o.sensor);

@@ -27,8 +27,10 @@ void writePathPly(const std::filesystem::path& path, const ScanResult& scan);
 // Writes text to `path` (whole file at once).
 void writeText(const std::filesystem::path& path, const std::string& text);
 
-// An output folder written all-or-nothing: files go to a hidden staging folder beside `final`, which
-// replaces `final` on commit(); if the object dies uncommitted, the staging folder is removed.
+// An output folder written all-or-nothing: files go to a hidden staging folder beside `final` and are
+// moved into it on commit(); if the object dies uncommitted, the staging folder is removed and `final`
+// is untouched. `final` may be new, empty, or an earlier csfa output folder: then the files the earlier
+// run wrote (listed in its .csfa-files) are replaced and anything else in the folder is left alone.
 class StagedFolder {
  public:
   explicit StagedFolder(std::filesystem::path final);

@@ -1,7 +1,9 @@
 #pragma once
 // The planner's memory of visited space: a uniform grid of cubic leaves of width w over the workspace
 // box (Section 2: "a 3D analogue to 2D pixels"). Leaf (i, j, k) holds the points
-// min + w [i, i+1) x [j, j+1) x [k, k+1). Backends differ in speed and size, never in answers.
+// c + w [i, i+1) x [j, j+1) x [k, k+1), with the grid centred on the box as PCL's octree does. Grid
+// backends differ in speed and size, never in answers; the proximity backend is a different memory
+// (balls, not leaves) and answers differently by design.
 #include <cstddef>
 #include <memory>
 #include <string>

@@ -42,8 +42,9 @@ CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eige
 std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
                                      const std::vector<Eigen::Vector3d>& queries);
 
-// Distance from each query to the nearest boundary edge of `mesh` (+inf for a closed mesh), computed
-// exactly against the edge segments near each query.
+// Distance from each query to the nearest boundary edge of `mesh`, computed exactly against the edge
+// segments near each query; +inf where no boundary edge lies within `maxDistance` (always, for a
+// closed mesh).
 std::vector<double> distancesToBoundary(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& queries,
                                         double maxDistance);
 

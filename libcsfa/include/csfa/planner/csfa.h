@@ -109,8 +109,9 @@ struct ScanProgress {
 };
 using ProgressCallback = std::function<void(const ScanProgress&)>;
 
-// Algorithm 2 end to end: probe `start`, then flood-fill until the open list is empty (or the budget is
-// spent). Throws InputError if the start probe sees no surface.
+// Algorithm 2 end to end: the sensor is put at `start` (the operator's placement; lines 3-4), its
+// reading (P1, N1) is the first hypothesis (line 5), then the flood fill runs until the open list is
+// empty or the budget is spent. Throws InputError if the start placement sees no surface.
 ScanResult runCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options,
                    const ProgressCallback& progress = {}, std::size_t progressEvery = 100000);
 

@@ -53,7 +53,8 @@ struct SimulatedScan {
   ScanResult scan;
   CoverageReport coverage;          // when evaluate
   PathMetrics path;
-  double leafWidth = 0.0;           // w used, mm
+  double leafWidth = 0.0;           // w used (the exclusion radius for the proximity memory), mm
+  MemoryBackend memory = MemoryBackend::Octree;  // backend used
   std::string leafSource;           // "--leaf", "Eq. (3) with --kappa"
   Hypothesis start;                 // resolved start
   Aabb workspace;
