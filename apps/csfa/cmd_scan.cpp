@@ -23,6 +23,7 @@ struct ScanArgs {
   std::size_t samples = 0, budget = 0;
   std::string rule = "consuming", memory = "octree", out;
   bool quiet = false;
+  bool autoLeaf = false;
 };
 
 Aabb parseBox(const std::string& text) {
@@ -39,6 +40,7 @@ void run(const ScanArgs& a) {
   o.step = a.step;
   o.kappa = a.kappa;
   o.leafWidth = a.leaf;
+  o.autoLeaf = a.autoLeaf;
   if (!a.start.empty()) o.start = parseVec3(a.start, "--start");
   if (!a.startNormal.empty()) o.startNormal = parseVec3(a.startNormal, "--start-normal");
   if (!a.reach.empty()) o.reach = parseBox(a.reach);
@@ -88,7 +90,7 @@ void run(const ScanArgs& a) {
   run["mesh_faces"] = mesh.faces.size();
   run["configuration"] = {
       {"step_mm", a.step},
-      {"kappa_per_mm", a.kappa ? nlohmann::json(*a.kappa) : nlohmann::json()},
+      {"kappa_per_mm", s.kappa ? nlohmann::json(*s.kappa) : nlohmann::json()},
       {"leaf_width_mm", s.leafWidth},
       {"leaf_width_source", s.leafSource},
       {"start_point", toJson(s.start.point)},
@@ -127,6 +129,8 @@ const CommandRegistration kScan{
       sub.add_option("--step", a->step, "Step d between neighbouring positions, mm")->default_val(3.0);
       sub.add_option("--kappa", a->kappa, "Maximum principal curvature of the part, 1/mm (sets the leaf by Eq. 3)");
       sub.add_option("--leaf", a->leaf, "Octree leaf width w, mm (overrides --kappa)");
+      sub.add_flag("--auto-leaf", a->autoLeaf,
+                   "Leaf by Eq. 3 from the mesh's curvature (99.5% area quantile of max |k|, CGAL jet fitting)");
       sub.add_option("--start", a->start, "X,Y,Z: where the operator puts the sensor (nearest surface point is used)");
       sub.add_option("--start-normal", a->startNormal, "NX,NY,NZ: sensor side at the start (default: face normal)");
       sub.add_option("--reach", a->reach, "MINX,MINY,MINZ,MAXX,MAXY,MAXZ workspace box, mm");

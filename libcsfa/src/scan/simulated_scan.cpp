@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
+#include "csfa/curvature/principal_curvatures.h"
 #include "csfa/error.h"
 #include "csfa/planner/leaf_width.h"
 #include "csfa/raycast/embree_scene.h"
@@ -43,14 +45,24 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   validate(o.sensor);
   SimulatedScan out;
 
+  if (o.autoLeaf && o.kappa) throw ParameterError("--auto-leaf and --kappa exclude each other: give one");
   if (o.leafWidth) {
     out.leafWidth = *o.leafWidth;
     out.leafSource = "--leaf";
   } else if (o.kappa) {
     out.leafWidth = leafWidthForCurvature(o.step, *o.kappa);
     out.leafSource = "Eq. (3) with --kappa";
+    out.kappa = o.kappa;
+  } else if (o.autoLeaf) {
+    const CurvatureSummary c = summarizeCurvature(principalCurvatures(mesh));
+    out.kappa = c.robustMax;
+    out.leafWidth = leafWidthForCurvature(o.step, c.robustMax);
+    char text[160];
+    std::snprintf(text, sizeof text, "auto: Eq. (3) with the %.1f%% area quantile of max(|k1|,|k2|) = %.6g 1/mm",
+                  100.0 * c.robustQuantile, c.robustMax);
+    out.leafSource = text;
   } else {
-    throw ParameterError("give --kappa (max principal curvature, 1/mm) or --leaf (leaf width, mm)");
+    throw ParameterError("give --kappa (max principal curvature, 1/mm), --auto-leaf or --leaf (leaf width, mm)");
   }
   out.workspace = o.reach ? *o.reach : boundingBox(mesh).grown(o.reachMargin);
 

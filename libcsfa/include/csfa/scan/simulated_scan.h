@@ -15,6 +15,9 @@ struct SimulatedScanOptions {
   double step = 3.0;                           // d, mm; (0, 1000]
   std::optional<double> kappa;                 // max principal curvature for Eq. (3), 1/mm; >= 0
   std::optional<double> leafWidth;             // overrides Eq. (3), mm; > 0
+  bool autoLeaf = false;                       // Eq. (3) with the mesh's robust curvature maximum
+                                               // (csfa/curvature: area-weighted 99.5% quantile of
+                                               // max |k|) instead of kappa; default off; excludes kappa
   std::optional<Eigen::Vector3d> start;        // operator's start point (nearest surface point is used);
                                                // default: the vertex nearest the box centre that is at
                                                // least 2 beam radii from any rim
@@ -36,7 +39,8 @@ struct SimulatedScan {
   CoverageReport coverage;          // when evaluate
   PathMetrics path;
   double leafWidth = 0.0;           // w used, mm
-  std::string leafSource;           // "--leaf", "Eq. (3) with --kappa"
+  std::string leafSource;           // "--leaf", "Eq. (3) with --kappa", "auto: ..."
+  std::optional<double> kappa;      // curvature Eq. (3) was given (--kappa or --auto-leaf), 1/mm
   Hypothesis start;                 // resolved start
   Aabb workspace;
   double scanSeconds = 0.0;         // planner + sensor wall time
