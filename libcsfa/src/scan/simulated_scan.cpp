@@ -46,7 +46,14 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   SimulatedScan out;
 
   if (o.autoLeaf && o.kappa) throw ParameterError("--auto-leaf and --kappa exclude each other: give one");
-  if (o.leafWidth) {
+  MemoryBackend memory = o.memory;
+  if (o.online) {
+    if (o.leafWidth || o.kappa || o.autoLeaf)
+      throw ParameterError("--online needs neither --kappa, --auto-leaf nor --leaf: give none of them");
+    out.leafWidth = kOnlineRadiusPerStep * o.step;
+    out.leafSource = "online: proximity memory, exclusion radius d/sqrt(2)";
+    memory = MemoryBackend::Proximity;
+  } else if (o.leafWidth) {
     out.leafWidth = *o.leafWidth;
     out.leafSource = "--leaf";
   } else if (o.kappa) {
@@ -82,7 +89,7 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   planner.leafWidth = out.leafWidth;
   planner.workspace = out.workspace;
   planner.rule = o.rule;
-  planner.memory = o.memory;
+  planner.memory = memory;
   planner.probeBudget = o.probeBudget;
   planner.recordDropped = o.recordDropped;
   validate(planner);
@@ -90,7 +97,7 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   const EmbreeScene scene(mesh);
   TriLaser sensor(scene, o.sensor);
   const auto t0 = std::chrono::steady_clock::now();
-  out.scan = runCsfa(sensor, out.start, planner, o.progress);
+  out.scan = o.driver ? o.driver(sensor, out.start, planner, o.progress) : runCsfa(sensor, out.start, planner, o.progress);
   out.scanSeconds = seconds(t0);
   out.path = pathMetrics(out.scan, o.step);
 
