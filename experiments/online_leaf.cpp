@@ -1,5 +1,8 @@
-// Beyond the paper (its future work, Section 5): a scan that needs neither --kappa nor the mesh's
+// Beyond the paper (its future work, Section 5): scans that need neither --kappa nor the mesh's
 // curvature, compared with the uniform Eq. (3) leaf from the user's kappa and from `--auto-leaf`.
+// Modes per piece: "kappa" (Eq. 3, the piece's analytic kappa), "auto-leaf" (Eq. 3, the mesh's robust
+// curvature), "proximity" (`csfa scan --online`: ball memory of radius d / sqrt(2)), and "replay", the
+// two-pass scheme below.
 //
 // The Fig. 10 sweep (fig10_leaf_sweep.cpp) shows that the flood fill keeps going up to w ~ d; Eq. (3)'s
 // sqrt(3) is a worst case (a step along a leaf diagonal) that costs an over-sampling of ~3. So:
@@ -13,8 +16,8 @@
 //           the planner's consuming rule.
 // Inputs: none (generated pieces: bowl, sphere, saddle, doubly-curved aerofoil; d = 3 mm). Outputs in
 // --out (default experiments-out/online_leaf): online_leaf.csv (one row per piece and mode: kappa used,
-// leaf, coverage, largest gap, points, over-sampling, sensor probes; for online also the pass-2 probes
-// and the coverage after pass 1) and the online clouds <piece>_online.ply.
+// leaf, coverage, largest gap, points, over-sampling, sensor probes; for replay also the pass-2 probes
+// and the coverage after pass 1) and the replay clouds <piece>_replay.ply.
 // Command (from the build folder, about a minute):
 //   ./experiments/online_leaf --out ../experiments-out/online_leaf
 #include <algorithm>
@@ -89,8 +92,8 @@ struct Outcome {
   std::string mode;
   double kappa = 0.0, leaf = 0.0;
   std::size_t probes = 0;
-  std::size_t repairProbes = 0;        // online: pass-2 probes (the holes of pass 1)
-  double firstCoverage = std::nan("");  // online: coverage after pass 1
+  std::size_t repairProbes = 0;        // replay: pass-2 probes (the holes of pass 1)
+  double firstCoverage = std::nan("");  // replay: coverage after pass 1
   csfa::CoverageReport coverage;
   std::vector<Eigen::Vector3d> points, normals;
 };
@@ -101,23 +104,25 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-Outcome uniform(const csfa::TriangleMesh& mesh, double step, const std::string& mode, std::optional<double> kappa,
-                bool autoLeaf) {
+// One simulateScan() run: kappa given, --auto-leaf, or `csfa scan --online` (proximity memory).
+Outcome single(const csfa::TriangleMesh& mesh, double step, const std::string& mode, std::optional<double> kappa,
+               bool autoLeaf, bool proximity) {
   csfa::SimulatedScanOptions o;
   o.step = step;
   o.kappa = kappa;
   o.autoLeaf = autoLeaf;
+  o.online = proximity;
   const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
   Outcome out;
   out.mode = mode;
-  out.kappa = *s.kappa;
+  out.kappa = s.kappa ? *s.kappa : std::nan("");
   out.leaf = s.leafWidth;
   out.probes = s.path.probes;
   out.coverage = s.coverage;
   return out;
 }
 
-Outcome online(const csfa::TriangleMesh& mesh, double step) {
+Outcome replay(const csfa::TriangleMesh& mesh, double step) {
   // Pass 1: the wide leaf.
   csfa::SimulatedScanOptions o;
   o.step = step;
@@ -129,7 +134,7 @@ Outcome online(const csfa::TriangleMesh& mesh, double step) {
   const csfa::NormalCurvatures k = csfa::curvaturesFromNormals(first.scan.points, first.scan.normals,
                                                                {std::max(10.0, 3 * step), 5});
   Outcome out;
-  out.mode = "online";
+  out.mode = "replay";
   out.kappa = csfa::normalCurvatureQuantile(k, csfa::kRobustCurvatureQuantile);
   out.leaf = csfa::leafWidthForCurvature(step, out.kappa);
   out.probes = first.path.probes;
@@ -192,11 +197,12 @@ int main(int argc, char** argv) {
       const csfa::TriangleMesh mesh = csfa::meshes::makePiece(name);
       const double kappa = csfa::meshes::pieceInfo(name).kappaMax;
       std::vector<Outcome> rows;
-      rows.push_back(uniform(mesh, step, "kappa", kappa, false));
-      rows.push_back(uniform(mesh, step, "auto-leaf", std::nullopt, true));
-      rows.push_back(online(mesh, step));
+      rows.push_back(single(mesh, step, "kappa", kappa, false, false));
+      rows.push_back(single(mesh, step, "auto-leaf", std::nullopt, true, false));
+      rows.push_back(single(mesh, step, "proximity", std::nullopt, false, true));
+      rows.push_back(replay(mesh, step));
       for (const Outcome& r : rows) {
-        table << name << ',' << r.mode << ',' << fixed(r.kappa, 6) << ',' << fixed(r.leaf, 4) << ','
+        table << name << ',' << r.mode << ',' << (std::isnan(r.kappa) ? std::string() : fixed(r.kappa, 6)) << ',' << fixed(r.leaf, 4) << ','
               << fixed(r.coverage.coverage, 6) << ',' << fixed(r.coverage.largestGap, 3) << ','
               << fixed(r.coverage.largestGap / step, 3) << ',' << r.coverage.points << ','
               << fixed(r.coverage.overSampling, 4) << ',' << r.probes << ',' << r.repairProbes << ','
@@ -205,7 +211,7 @@ int main(int argc, char** argv) {
                      name.c_str(), r.mode.c_str(), 100 * r.coverage.coverage, r.coverage.largestGap / step,
                      r.coverage.overSampling, r.probes);
       }
-      csfa::writePointCloudPly(std::filesystem::path(out) / (name + "_online.ply"), rows.back().points,
+      csfa::writePointCloudPly(std::filesystem::path(out) / (name + "_replay.ply"), rows.back().points,
                                rows.back().normals);
     }
     csfa::writeText(std::filesystem::path(out) / "online_leaf.csv", table.str());
