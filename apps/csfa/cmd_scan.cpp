@@ -21,7 +21,7 @@ struct ScanArgs {
   double beamRadius = 5.0, noise = 0.01;
   std::uint64_t seed = 1, gtSeed = 1;
   std::size_t samples = 0, budget = 0;
-  std::string rule = "consuming", memory = "octree", out;
+  std::string rule = "consuming", memory = "hash", out;
   bool quiet = false;
 };
 
@@ -139,7 +139,7 @@ const CommandRegistration kScan{
       sub.add_option("--alias-rule", a->rule, "consuming (terminates by construction) or literal (Algorithm 2 as printed)")
           ->default_val("consuming");
       sub.add_option("--probe-budget", a->budget, "Stop after this many probes (0: none; literal: 2e7)")->default_val(0);
-      sub.add_option("--memory", a->memory, "Visited-memory backend")->default_val("octree");
+      sub.add_option("--memory", a->memory, "Visited-memory backend: hash (fast) or octree (PCL, the paper's)")->default_val("hash");
       sub.add_option("--out", a->out, "Output folder")->required();
       sub.add_flag("--quiet", a->quiet, "No progress on stderr");
       return [a] { run(*a); };

@@ -53,6 +53,44 @@ TEST(EmbreeScene, Intersect3MatchesSingleRays) {
   EXPECT_FALSE(hits[2]);  // beyond tMax
 }
 
+// intersect3 traces a 4-wide packet; it must report what three single-ray queries report, for
+// tri-laser-like parallel triples and for unrelated rays (hits, misses and tMax cut-offs mixed).
+TEST(EmbreeScene, PacketIntersect3MatchesSingleRays) {
+  const TriangleMesh mesh = octahedron(50.0);
+  const EmbreeScene scene(mesh);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(-80.0, 80.0), t(5.0, 120.0);
+  int hits = 0, misses = 0;
+  for (int i = 0; i < 4000; ++i) {
+    Ray rays[3];
+    const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    for (int k = 0; k < 3; ++k) {
+      const bool parallel = i % 2 == 0;
+      const Eigen::Vector3d dir = parallel ? d : Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      const Eigen::Vector3d o = parallel && k > 0 ? rays[0].origin + Eigen::Vector3d(g(rng), g(rng), g(rng)) * 5.0
+                                                  : Eigen::Vector3d(u(rng), u(rng), u(rng));
+      rays[k] = Ray{o, dir, i % 3 == 0 ? t(rng) : 1e30};
+    }
+    std::optional<RayHit> packet[3];
+    scene.intersect3(rays, packet);
+    for (int k = 0; k < 3; ++k) {
+      const auto single = scene.intersect(rays[k]);
+      ASSERT_EQ(packet[k].has_value(), single.has_value()) << i << " beam " << k;
+      if (!single) {
+        ++misses;
+        continue;
+      }
+      ++hits;
+      EXPECT_EQ(packet[k]->face, single->face);
+      EXPECT_NEAR(packet[k]->distance, single->distance, 1e-4);
+      EXPECT_EQ(packet[k]->normal, single->normal);
+    }
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 1000);
+}
+
 TEST(EmbreeScene, EmptyMeshIsAnInputError) {
   EXPECT_THROW(EmbreeScene(TriangleMesh{}), InputError);
 }

@@ -4,19 +4,23 @@
 #include <string>
 
 #include "csfa/error.h"
+#include "internal/hash_memory.h"
 #include "internal/octree_memory.h"
 
 namespace csfa {
 
 MemoryBackend parseMemoryBackend(const std::string& name) {
   if (name == "octree") return MemoryBackend::Octree;
-  throw ParameterError("--memory: unknown backend '" + name + "' (expected octree)");
+  if (name == "hash") return MemoryBackend::Hash;
+  throw ParameterError("--memory: unknown backend '" + name + "' (expected hash or octree)");
 }
 
 std::string toString(MemoryBackend backend) {
   switch (backend) {
     case MemoryBackend::Octree:
       return "octree";
+    case MemoryBackend::Hash:
+      return "hash";
   }
   return "unknown";
 }
@@ -34,6 +38,8 @@ std::unique_ptr<VisitedMemory> makeVisitedMemory(const MemoryOptions& options) {
   switch (options.backend) {
     case MemoryBackend::Octree:
       return internal::makeOctreeMemory(options);
+    case MemoryBackend::Hash:
+      return internal::makeHashMemory(options);
   }
   throw ParameterError("unknown memory backend");
 }

@@ -1,7 +1,9 @@
 #pragma once
 // The planner's memory of visited space: a uniform grid of cubic leaves of width w over the workspace
-// box (Section 2: "a 3D analogue to 2D pixels"). Leaf (i, j, k) holds the points
-// min + w [i, i+1) x [j, j+1) x [k, k+1). Backends differ in speed and size, never in answers.
+// box (Section 2: "a 3D analogue to 2D pixels"). The leaves are PCL's octree leaves: points are rounded to
+// float, and the grid is the workspace box re-centred to a side of 2^depth leaves, so leaf (i, j, k)
+// holds the float points o + w [i, i+1) x [j, j+1) x [k, k+1) with o slightly below the workspace
+// minimum. Backends differ in speed and size, never in answers (tests/memory/visited_memory_test.cpp).
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -14,15 +16,16 @@ namespace csfa {
 
 enum class MemoryBackend {
   Octree,  // PCL's OctreePointCloudOccupancy: the paper's structure
+  Hash,    // open-addressing hash of PCL's octree keys: the same answers, ~10-16 bytes per leaf
 };
 
-MemoryBackend parseMemoryBackend(const std::string& name);  // "octree"; throws ParameterError
+MemoryBackend parseMemoryBackend(const std::string& name);  // "octree" | "hash"; throws ParameterError
 std::string toString(MemoryBackend backend);
 
 struct MemoryOptions {
   double leafWidth = 1.0;           // leaf width w, mm; default 1; > 0 and box / w < 2^20 per axis
   Aabb workspace;                   // box the memory covers, mm; points outside are never stored
-  MemoryBackend backend = MemoryBackend::Octree;
+  MemoryBackend backend = MemoryBackend::Hash;  // container; default hash; answers never depend on it
 };
 
 class VisitedMemory {

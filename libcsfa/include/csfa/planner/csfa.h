@@ -40,7 +40,7 @@ struct CsfaOptions {
   double leafWidth = 0.0;          // memory leaf width w, mm; required, > 0 (see leaf_width.h)
   Aabb workspace;                  // reach Delta X: hypotheses outside are dropped; required, non-empty
   AliasRule rule = AliasRule::Consuming;
-  MemoryBackend memory = MemoryBackend::Octree;
+  MemoryBackend memory = MemoryBackend::Hash;  // visited-memory container; default hash (same answers as octree)
   std::size_t probeBudget = 0;     // stop after this many probes; 0 = none (Literal: 0 means 2e7)
   bool recordDropped = false;      // keep aliased hypotheses in ScanResult::dropped (diagnostics, tests)
 };

@@ -22,7 +22,7 @@ struct SimulatedScanOptions {
   std::optional<Aabb> reach;                   // workspace; default the mesh box grown by reachMargin
   double reachMargin = 50.0;                   // mm; >= 0
   AliasRule rule = AliasRule::Consuming;
-  MemoryBackend memory = MemoryBackend::Octree;
+  MemoryBackend memory = MemoryBackend::Hash;  // visited-memory container; default hash (same answers as octree)
   std::size_t probeBudget = 0;                 // 0 = none (Literal: 2e7)
   bool recordDropped = false;
   TriLaserOptions sensor;                      // beam radius, range window, noise, seed

@@ -1,0 +1,10 @@
+#pragma once
+#include <memory>
+
+#include "csfa/memory/visited_memory.h"
+
+namespace csfa::internal {
+
+std::unique_ptr<VisitedMemory> makeHashMemory(const MemoryOptions& options);
+
+}  // namespace csfa::internal

@@ -1,0 +1,123 @@
+#pragma once
+// PCL's octree key arithmetic, replicated exactly so that a backend keyed on these integers answers every
+// query as OctreePointCloudOccupancy<PointXYZ> does (pcl/octree/impl/octree_pointcloud.hpp, PCL 1.13:
+// defineBoundingBox -> getKeyBitSize, isPointWithinBoundingBox, genOctreeKeyforPoint,
+// adoptBoundingBoxToPoint). The subtle parts, all reproduced:
+//   * points are converted to float before anything else; the box and the leaf width stay double;
+//   * the box is re-centred so that its side is 2^depth leaves (the grid is NOT aligned to the
+//     workspace minimum);
+//   * a key is (p - min) / w truncated to an unsigned int; the tree reads only its low `depth` bits;
+//   * occupying a point outside the (float-compared) box grows the tree by one level and moves the
+//     minimum down by the old side on every axis whose upper bound was not violated.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Core>
+
+namespace csfa::internal {
+
+struct PclKey {
+  std::uint32_t x = 0, y = 0, z = 0;
+};
+
+class PclKeyGrid {
+ public:
+  PclKeyGrid(double resolution, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) : resolution_(resolution) {
+    for (int a = 0; a < 3; ++a) {
+      min_[a] = std::min(lo[a], hi[a]);
+      max_[a] = std::max(lo[a], hi[a]);
+    }
+    keyBitSize(/*empty=*/true);
+  }
+
+  // Float coordinates as PCL stores them.
+  struct FloatPoint {
+    float v[3];
+  };
+  static FloatPoint toFloat(const Eigen::Vector3d& p) {
+    return {{static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())}};
+  }
+
+  bool inBox(const FloatPoint& p) const {
+    return !(p.v[0] < min_[0] || p.v[1] < min_[1] || p.v[2] < min_[2] || p.v[0] >= max_[0] || p.v[1] >= max_[1] ||
+             p.v[2] >= max_[2]);
+  }
+
+  // genOctreeKeyforPoint, masked to the bits the tree walks (OctreeKey::getChildIdxWithDepthMask).
+  PclKey key(const FloatPoint& p) const {
+    const std::uint32_t mask = depth_ >= 32 ? 0xFFFFFFFFu : ((1u << depth_) - 1u);
+    return {static_cast<std::uint32_t>((p.v[0] - min_[0]) / resolution_) & mask,
+            static_cast<std::uint32_t>((p.v[1] - min_[1]) / resolution_) & mask,
+            static_cast<std::uint32_t>((p.v[2] - min_[2]) / resolution_) & mask};
+  }
+
+  // adoptBoundingBoxToPoint for a non-empty tree. Calls shift(axis, cells) for every level added on
+  // every axis whose minimum moved down by `cells` leaves (existing keys grow by that much).
+  template <class Shift>
+  void adopt(const FloatPoint& p, bool empty, Shift&& shift) {
+    constexpr float kMinValue = std::numeric_limits<float>::epsilon();
+    while (true) {
+      bool lower[3], upper[3];
+      bool violated = !defined_;
+      for (int a = 0; a < 3; ++a) {
+        lower[a] = p.v[a] < min_[a];
+        upper[a] = p.v[a] >= max_[a];
+        violated = violated || lower[a] || upper[a];
+      }
+      if (!violated) return;
+      if (defined_) {
+        const double side = static_cast<double>(1u << depth_) * resolution_;
+        const std::uint32_t cells = 1u << depth_;
+        for (int a = 0; a < 3; ++a)
+          if (!upper[a]) {
+            min_[a] -= side;
+            shift(a, cells);
+          }
+        ++depth_;
+        const double grown = static_cast<double>(1u << depth_) * resolution_ - kMinValue;
+        for (int a = 0; a < 3; ++a) max_[a] = min_[a] + grown;
+      } else {
+        for (int a = 0; a < 3; ++a) {
+          min_[a] = p.v[a] - resolution_ / 2;
+          max_[a] = p.v[a] + resolution_ / 2;
+        }
+        keyBitSize(empty);
+        defined_ = true;
+      }
+    }
+  }
+
+  unsigned depth() const { return depth_; }
+
+ private:
+  void keyBitSize(bool empty) {
+    constexpr float kMinValue = std::numeric_limits<float>::epsilon();
+    std::uint32_t maxKey[3];
+    for (int a = 0; a < 3; ++a)
+      maxKey[a] = static_cast<std::uint32_t>(std::ceil((max_[a] - min_[a] - kMinValue) / resolution_));
+    const std::uint32_t maxVoxels = std::max<std::uint32_t>(std::max(std::max(maxKey[0], maxKey[1]), maxKey[2]), 2);
+    depth_ = std::max<std::uint32_t>(
+        std::min<std::uint32_t>(32, static_cast<std::uint32_t>(std::ceil(std::log2(maxVoxels) - kMinValue))), 0);
+    const double side = static_cast<double>(1u << depth_) * resolution_;
+    if (empty) {
+      for (int a = 0; a < 3; ++a) {
+        const double over = (side - (max_[a] - min_[a])) / 2.0;
+        if (over > kMinValue) {
+          min_[a] -= over;
+          max_[a] += over;
+        }
+      }
+    } else {
+      for (int a = 0; a < 3; ++a) max_[a] = min_[a] + side;
+    }
+  }
+
+  double resolution_;
+  double min_[3], max_[3];
+  unsigned depth_ = 0;
+  bool defined_ = true;
+};
+
+}  // namespace csfa::internal

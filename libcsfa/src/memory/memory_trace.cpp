@@ -1,0 +1,35 @@
+#include "csfa/memory/memory_trace.h"
+
+#include "csfa/planner/tangent_frame.h"
+
+namespace csfa {
+
+std::vector<MemoryCall> memoryTrace(const ScanResult& scan, double step, const Aabb& workspace) {
+  std::vector<MemoryCall> calls;
+  calls.reserve(scan.probes.size() + 5 * scan.points.size());
+  std::size_t point = 0;
+  for (const ProbeRecord& probe : scan.probes) {
+    calls.push_back({MemoryCall::Kind::Occupy, probe.target});
+    if (probe.outcome != ProbeOutcome::Surface) continue;
+    const Eigen::Vector3d& p = scan.points[point];
+    const TangentFrame f = tangentFrame(scan.normals[point]);
+    ++point;
+    calls.push_back({MemoryCall::Kind::Occupy, p});
+    const Eigen::Vector3d directions[4] = {-f.x, f.x, -f.y, f.y};
+    for (const Eigen::Vector3d& dir : directions) {
+      const Eigen::Vector3d q = p + step * dir;
+      if (workspace.contains(q)) calls.push_back({MemoryCall::Kind::Occupied, q});
+    }
+  }
+  return calls;
+}
+
+std::vector<bool> replay(VisitedMemory& memory, const std::vector<MemoryCall>& calls) {
+  std::vector<bool> answers(calls.size());
+  for (std::size_t i = 0; i < calls.size(); ++i)
+    answers[i] = calls[i].kind == MemoryCall::Kind::Occupy ? memory.occupy(calls[i].point)
+                                                           : memory.occupied(calls[i].point);
+  return answers;
+}
+
+}  // namespace csfa
