@@ -1,1 +1,16 @@
-# benchmarks
+include(${PROJECT_SOURCE_DIR}/cmake/csfaWarnings.cmake)
+# Benchmarks. csfa-bench-report prints the JSON that `csfa bench --json` shows; csfa_microbench is the
+# Google Benchmark view of the same workloads (bench/workloads.h).
+add_executable(csfa_bench_report report.cpp)
+set_target_properties(csfa_bench_report PROPERTIES OUTPUT_NAME csfa-bench-report
+                                                   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_include_directories(csfa_bench_report PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(csfa_bench_report PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(csfa_bench_report PRIVATE csfa::csfa csfa::meshes ${PCL_LIBRARIES} TBB::tbb
+                                                nlohmann_json::nlohmann_json)
+csfa_set_warnings(csfa_bench_report)
+
+add_executable(csfa_microbench micro.cpp)
+set_target_properties(csfa_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(csfa_microbench PRIVATE csfa::csfa csfa::meshes benchmark::benchmark)
+csfa_set_warnings(csfa_microbench)

@@ -1,8 +1,8 @@
 #include "csfa/metrics/coverage.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
+#include <nanoflann.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,16 +24,29 @@ void validate(const CoverageOptions& o) {
 
 namespace {
 
-// Discovered clouds live in PCL clouds for the k-d tree. PCL stores float; coordinates are re-centred
-// on `origin` so float keeps ~0.1 um resolution on metre-sized parts.
-pcl::PointCloud<pcl::PointXYZ>::Ptr toCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin) {
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d q = points[i] - origin;
-    (*cloud)[i] = pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z()));
-  }
-  return cloud;
+// nanoflann k-d tree over double points (no float rounding: the nearest point is the exact nearest).
+// Queries are independent, so they run in parallel blocks; each answer depends only on its query.
+struct PointsAdaptor {
+  const std::vector<Eigen::Vector3d>& points;
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][static_cast<int>(dim)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const { return false; }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
+                                                   PointsAdaptor, 3, std::size_t>;
+
+// Built in the constructor (nanoflann 1.4 builds the index there); not movable, so kept in place.
+struct Tree {
+  explicit Tree(const PointsAdaptor& adaptor) : index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(12)) {}
+  KdTree index;
+};
+
+template <class F>
+void forEachQuery(std::size_t n, F&& f) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+  });
 }
 
 double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -49,16 +62,17 @@ std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
                                      const std::vector<Eigen::Vector3d>& queries) {
   std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());
   if (points.empty() || queries.empty()) return out;
-  const Eigen::Vector3d origin = points.front();
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(toCloud(points, origin));
-  pcl::Indices index(1);
-  std::vector<float> sqr(1);
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    const Eigen::Vector3d q = queries[i] - origin;
-    if (tree.nearestKSearch(pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z())), 1, index, sqr) > 0)
-      out[i] = (points[index[0]] - queries[i]).norm();  // exact, in double
-  }
+  const PointsAdaptor adaptor{points};
+  const Tree t(adaptor);
+  const KdTree& tree = t.index;
+  forEachQuery(queries.size(), [&](std::size_t i) {
+    std::size_t index = 0;
+    double sqr = 0.0;
+    nanoflann::KNNResultSet<double, std::size_t> result(1);
+    result.init(&index, &sqr);
+    tree.findNeighbors(result, queries[i].data(), nanoflann::SearchParams());
+    out[i] = (points[index] - queries[i]).norm();
+  });
   return out;
 }
 
@@ -83,22 +97,23 @@ std::vector<double> distancesToBoundary(const TriangleMesh& mesh, const std::vec
       owner.push_back(k);
     }
   }
-  const Eigen::Vector3d origin = samples.front();
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(toCloud(samples, origin));
-  pcl::Indices found;
-  std::vector<float> sqr;
+  const PointsAdaptor adaptor{samples};
+  const Tree t(adaptor);
+  const KdTree& tree = t.index;
   const double radius = maxDistance + h;
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    const Eigen::Vector3d q = queries[i] - origin;
-    if (tree.radiusSearch(pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z())), radius, found, sqr) == 0) continue;
+  forEachQuery(queries.size(), [&](std::size_t i) {
+    static thread_local std::vector<std::pair<std::size_t, double>> found;
+    found.clear();
+    nanoflann::SearchParams params;
+    params.sorted = false;
+    if (tree.radiusSearch(queries[i].data(), radius * radius, found, params) == 0) return;
     double best = std::numeric_limits<double>::infinity();
-    for (auto j : found) {
+    for (const auto& [j, d2] : found) {
       const auto& e = edges[owner[j]];
       best = std::min(best, segmentDistance(queries[i], mesh.vertices[e[0]], mesh.vertices[e[1]]));
     }
     out[i] = best;
-  }
+  });
   return out;
 }
 

@@ -16,7 +16,7 @@ namespace csfa {
 
 enum class MemoryBackend {
   Octree,  // PCL's OctreePointCloudOccupancy: the paper's structure
-  Hash,    // open-addressing hash of PCL's octree keys: the same answers, ~10-16 bytes per leaf
+  Hash,    // hash of 4^3 bricks of PCL's octree leaves: the same answers, ~2-3 bytes per surface leaf
 };
 
 MemoryBackend parseMemoryBackend(const std::string& name);  // "octree" | "hash"; throws ParameterError

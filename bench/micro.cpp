@@ -1,0 +1,85 @@
+// Google Benchmark view of the workloads in workloads.h: visited-memory backends on a recorded bowl
+// trace, packet vs single-ray tri-laser casts, and full CSFA steps. The JSON report (report.cpp) holds
+// the target numbers; this is for profiling one piece at a time:
+//   build/bin/csfa_microbench --benchmark_filter=Memory
+#include <benchmark/benchmark.h>
+
+#include "workloads.h"
+
+namespace csfa::bench {
+namespace {
+
+struct Recorded {
+  Part part;
+  CsfaOptions options;
+  ScanResult scan;
+  std::vector<MemoryCall> calls;
+};
+
+const Recorded& bowl() {
+  static const Recorded r = [] {
+    Recorded out{parts()[1], {}, {}, {}};
+    out.options = plannerOptions(out.part, MemoryBackend::Hash);
+    const EmbreeScene scene(out.part.mesh);
+    TriLaser sensor(scene, {});
+    out.scan = runCsfa(sensor, startOf(out.part), out.options);
+    out.calls = memoryTrace(out.scan, out.options.step, out.options.workspace);
+    return out;
+  }();
+  return r;
+}
+
+void memoryTraceBench(benchmark::State& state, MemoryBackend backend) {
+  const Recorded& r = bowl();
+  for (auto _ : state) {
+    auto memory = makeVisitedMemory({r.options.leafWidth, r.options.workspace, backend});
+    benchmark::DoNotOptimize(replay(*memory, r.calls));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probes.size()));
+  state.SetLabel("items = CSFA steps");
+}
+BENCHMARK_CAPTURE(memoryTraceBench, Memory_Octree, MemoryBackend::Octree)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(memoryTraceBench, Memory_Hash, MemoryBackend::Hash)->Unit(benchmark::kMillisecond);
+
+void castBench(benchmark::State& state, bool packet) {
+  const Recorded& r = bowl();
+  static const EmbreeScene scene(r.part.mesh);
+  const TriLaserOptions o;
+  for (auto _ : state) {
+    std::size_t hits = 0;
+    for (const ProbeRecord& probe : r.scan.probes) {
+      Ray rays[3];
+      beams(probe.pose, o, rays);
+      if (packet) {
+        std::optional<RayHit> h[3];
+        scene.intersect3(rays, h);
+        hits += h[0].has_value() + h[1].has_value() + h[2].has_value();
+      } else {
+        for (const Ray& ray : rays) hits += scene.intersect(ray).has_value();
+      }
+    }
+    benchmark::DoNotOptimize(hits);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probes.size()));
+  state.SetLabel("items = sensor poses");
+}
+BENCHMARK_CAPTURE(castBench, RayCast_Packet4, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(castBench, RayCast_Single1x3, false)->Unit(benchmark::kMillisecond);
+
+void scanBench(benchmark::State& state) {
+  const Recorded& r = bowl();
+  static const EmbreeScene scene(r.part.mesh);
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    TriLaser sensor(scene, {});
+    steps += runCsfa(sensor, startOf(r.part), r.options).probes.size();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(steps));
+  state.SetLabel("items = CSFA steps");
+}
+BENCHMARK(scanBench)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace csfa::bench
+
+BENCHMARK_MAIN();

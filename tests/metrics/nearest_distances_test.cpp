@@ -1,0 +1,47 @@
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <random>
+
+#include "csfa/metrics/coverage.h"
+#include "csfa/meshes/test_pieces.h"
+
+namespace csfa {
+namespace {
+
+// The k-d tree answers the exact nearest distance (brute force in double), whatever the thread count.
+TEST(NearestDistances, EqualsBruteForceExactlyAndIsThreadCountIndependent) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-500.0, 500.0);
+  std::vector<Eigen::Vector3d> points, queries;
+  for (int i = 0; i < 3000; ++i) points.emplace_back(u(rng), u(rng), 0.01 * u(rng));
+  for (int i = 0; i < 20000; ++i) queries.emplace_back(u(rng), u(rng), 0.01 * u(rng));
+  for (int i = 0; i < 200; ++i) queries.push_back(points[i]);  // zero distances
+  const auto parallel = nearestDistances(points, queries);
+  std::vector<double> serial;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    serial = nearestDistances(points, queries);
+  }
+  ASSERT_EQ(parallel.size(), queries.size());
+  EXPECT_TRUE(parallel == serial);
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    double best = 1e300;
+    for (const auto& p : points) best = std::min(best, (p - queries[i]).squaredNorm());
+    ASSERT_EQ(parallel[i], std::sqrt(best)) << i;
+  }
+}
+
+TEST(DistancesToBoundary, ThreadCountIndependent) {
+  const TriangleMesh plate = meshes::flatPlate(100, 80, 5);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-60.0, 60.0);
+  std::vector<Eigen::Vector3d> q;
+  for (int i = 0; i < 20000; ++i) q.emplace_back(u(rng), u(rng), 0.0);
+  const auto parallel = distancesToBoundary(plate, q, 6.0);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  EXPECT_TRUE(parallel == distancesToBoundary(plate, q, 6.0));
+}
+
+}  // namespace
+}  // namespace csfa
