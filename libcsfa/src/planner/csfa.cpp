@@ -1,10 +1,12 @@
 #include "csfa/planner/csfa.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "csfa/error.h"
 #include "csfa/planner/tangent_frame.h"
+#include "memory/internal/address_space.h"
 
 namespace csfa {
 
@@ -30,6 +32,9 @@ void validate(const CsfaOptions& o) {
 
 namespace {
 constexpr std::size_t kLiteralDefaultBudget = 20'000'000;
+// Probes the result vectors reserve address space for up front (see memory/internal/address_space.h):
+// 2^24 probes, about 2.5 GB of address space and no physical memory until written.
+constexpr std::size_t kReservedProbes = std::size_t{1} << 24;
 }
 
 struct CsfaPlanner::State {
@@ -56,6 +61,12 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options, const Hypothesis& start) : 
     throw ParameterError("the start point lies outside the workspace box (--reach)");
   s.open.push_back(start);
   s.result.hypotheses = 1;
+  const double leaves = (options.workspace.extent() / options.leafWidth).array().ceil().prod();
+  std::size_t reserve = leaves < double(kReservedProbes) ? static_cast<std::size_t>(leaves) + 1 : kReservedProbes;
+  if (s.budget != 0) reserve = std::min(reserve, s.budget + 1);
+  internal::reserveAddressSpace(s.result.probes, reserve);
+  internal::reserveAddressSpace(s.result.points, reserve);
+  internal::reserveAddressSpace(s.result.normals, reserve);
 }
 
 CsfaPlanner::~CsfaPlanner() = default;

@@ -27,11 +27,21 @@ void validate(const TriLaserOptions& o) {
 
 std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis, double r) {
   const TangentFrame f = tangentFrame(axis);
+  // cos / sin of t = 0, 120, 240 degrees, evaluated once (the same expressions, so the same bits).
+  struct Angles {
+    double c[3], s[3];
+  };
+  static const Angles a = [] {
+    Angles out{};
+    for (int k = 0; k < 3; ++k) {
+      const double t = 2.0 * std::numbers::pi * k / 3.0;
+      out.c[k] = std::cos(t);
+      out.s[k] = std::sin(t);
+    }
+    return out;
+  }();
   std::array<Eigen::Vector3d, 3> out;
-  for (int k = 0; k < 3; ++k) {
-    const double t = 2.0 * std::numbers::pi * k / 3.0;
-    out[k] = r * (std::cos(t) * f.x + std::sin(t) * f.y);
-  }
+  for (int k = 0; k < 3; ++k) out[k] = r * (a.c[k] * f.x + a.s[k] * f.y);
   return out;
 }
 
