@@ -6,7 +6,9 @@
 //                cells, hash vs PCL octree;
 //   ground_truth nearest-distance queries per GT point at 1e5..1e7 samples, nanoflann (the library)
 //                vs PCL KdTreeFLANN (the previous implementation), one thread and all threads.
+//   sweep        a meshes x steps x leaf widths sweep, serial vs all cores (results must be identical).
 // Usage: csfa-bench-report [--quick]   (--quick: smaller sizes, for a smoke run)
+//        csfa-bench-report --scale-run FOLDER [SIDE_MM STEP_MM]   (the 10^7-point plate, see scaleRun)
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -20,8 +22,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "csfa/io/scan_files.h"
 #include "csfa/mesh/sample.h"
 #include "csfa/metrics/coverage.h"
+#include "csfa/scan/sweep.h"
 #include "workloads.h"
 
 namespace csfa::bench {
@@ -238,12 +242,82 @@ nlohmann::json groundTruthSection(const Part& part, const ScanRun& run, bool qui
   return out;
 }
 
+// Meshes x steps x leaf widths, serial then on all cores; identical results are required.
+nlohmann::json sweepSection(bool quick) {
+  std::vector<TriangleMesh> meshes = {meshes::saddle(), meshes::bowl(), meshes::torus(), meshes::pipeWithHole()};
+  if (quick) meshes.resize(2);
+  std::vector<SweepCase> cases;
+  for (const TriangleMesh& m : meshes)
+    for (double step : {2.0, 3.0})
+      for (double leafScale : {1.0, 0.8}) {
+        SweepCase c{&m, {}};
+        c.options.step = step;
+        c.options.leafWidth = leafScale * leafWidthForCurvature(step, 1.0 / 60.0);
+        c.options.coverage.samples = 100000;
+        cases.push_back(c);
+      }
+  std::vector<SimulatedScan> serial, parallel;
+  const double serialSeconds = best(1, [&] { serial = sweep(cases, {false}); });
+  const double parallelSeconds = best(1, [&] { parallel = sweep(cases, {true}); });
+  bool identical = true;
+  std::size_t probes = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    identical = identical && serial[i].scan.points == parallel[i].scan.points &&
+                serial[i].coverage.coverage == parallel[i].coverage.coverage;
+    probes += serial[i].scan.probes.size();
+  }
+  return {{"runs", cases.size()},       {"probes", probes},
+          {"serial_s", serialSeconds},  {"parallel_s", parallelSeconds},
+          {"speedup", serialSeconds / parallelSeconds}, {"identical", identical}};
+}
+
+// The scale target: a 3.2 m x 3.2 m plate scanned at a 1 mm step (about 10^7 points), evaluated and
+// written (points.ply, path.csv, path.ply) to `folder`. Run under /usr/bin/time -v for the peak memory.
+nlohmann::json scaleRun(const std::string& folder, double side, double step) {
+  nlohmann::json out;
+  double t = now();
+  const TriangleMesh plate = meshes::flatPlate(side, side, 50);
+  SimulatedScanOptions o;
+  o.step = step;
+  o.leafWidth = leafWidthFlat(step);
+  o.start = Eigen::Vector3d(0, 0, 0);
+  const SimulatedScan s = simulateScan(plate, o);
+    out["scan_s"] = s.scanSeconds;
+  out["evaluate_s"] = s.evalSeconds;
+  out["simulate_total_s"] = now() - t;
+  t = now();
+  std::filesystem::create_directories(folder);
+  writePointCloudPly(std::filesystem::path(folder) / "points.ply", s.scan.points, s.scan.normals);
+  out["write_points_s"] = now() - t;
+  t = now();
+  writePathCsv(std::filesystem::path(folder) / "path.csv", s.scan);
+  writePathPly(std::filesystem::path(folder) / "path.ply", s.scan);
+  out["write_path_s"] = now() - t;
+  out["points"] = s.scan.points.size();
+  out["probes"] = s.scan.probes.size();
+  out["coverage"] = s.coverage.coverage;
+  out["ground_truth_samples"] = s.coverage.samples;
+  out["memory_bytes"] = s.scan.memoryBytes;
+  out["result_bytes"] = s.scan.probes.capacity() * sizeof(ProbeRecord) +
+                        (s.scan.points.capacity() + s.scan.normals.capacity()) * sizeof(Eigen::Vector3d);
+  out["bytes_per_probe_record"] = sizeof(ProbeRecord);
+  return out;
+}
+
 }  // namespace
 }  // namespace csfa::bench
 
 int main(int argc, char** argv) {
   using namespace csfa::bench;
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  if (argc > 2 && std::strcmp(argv[1], "--scale-run") == 0) {
+    const double t = now();
+    nlohmann::json r = scaleRun(argv[2], argc > 3 ? std::atof(argv[3]) : 3200.0, argc > 4 ? std::atof(argv[4]) : 1.0);
+    r["total_s"] = now() - t;
+    r["cores"] = std::thread::hardware_concurrency();
+    std::cout << r.dump() << "\n";
+    return 0;
+  }
   const double t0 = now();
   nlohmann::json report;
   report["cores"] = std::thread::hardware_concurrency();
@@ -254,6 +328,13 @@ int main(int argc, char** argv) {
   report["scan"] = scanSection(all, runs);
   report["memory"] = memorySection(runs, quick);
   report["ground_truth"] = groundTruthSection(all[1], runs[1], quick);
+  report["sweep"] = sweepSection(quick);
+  {
+    std::ifstream load("/proc/loadavg");
+    double one = 0.0;
+    load >> one;
+    report["load_average_1min"] = one;  // other work on the machine while measuring
+  }
   report["total_s"] = now() - t0;
   std::cout << report.dump() << "\n";
   return 0;

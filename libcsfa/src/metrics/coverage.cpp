@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -42,10 +43,52 @@ struct Tree {
   KdTree index;
 };
 
+// Spreads the low 21 bits of x to every third bit (Morton interleave).
+std::uint64_t spread(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+// Query indices in Morton order of their position: consecutive queries then walk the same k-d tree
+// branches, which keeps the tree in cache (ground-truth samples arrive in random order). Only the
+// order of evaluation changes; every answer is computed exactly as before.
+std::vector<std::uint32_t> spatialOrder(const std::vector<Eigen::Vector3d>& queries) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& q : queries)
+    if (q.allFinite()) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  const Eigen::Vector3d scale = (double((1 << 21) - 1) / (hi - lo).array().max(1e-300)).matrix();
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(queries.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size(), 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      std::uint64_t key = 0;
+      if (queries[i].allFinite()) {
+        const Eigen::Vector3d c = (queries[i] - lo).cwiseProduct(scale);
+        key = spread(std::uint64_t(c.x())) << 2 | spread(std::uint64_t(c.y())) << 1 | spread(std::uint64_t(c.z()));
+      }
+      keyed[i] = {key, static_cast<std::uint32_t>(i)};
+    }
+  });
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::uint32_t> order(queries.size());
+  for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  return order;
+}
+
+// f(i) for every query index i, in spatial order, in parallel blocks.
 template <class F>
-void forEachQuery(std::size_t n, F&& f) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+void forEachQuery(const std::vector<Eigen::Vector3d>& queries, F&& f) {
+  if (queries.size() >= (std::size_t{1} << 32)) throw InputError("more than 2^32 queries");
+  const std::vector<std::uint32_t> order = spatialOrder(queries);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t j = r.begin(); j != r.end(); ++j) f(std::size_t{order[j]});
   });
 }
 
@@ -65,7 +108,7 @@ std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
   const PointsAdaptor adaptor{points};
   const Tree t(adaptor);
   const KdTree& tree = t.index;
-  forEachQuery(queries.size(), [&](std::size_t i) {
+  forEachQuery(queries, [&](std::size_t i) {
     std::size_t index = 0;
     double sqr = 0.0;
     nanoflann::KNNResultSet<double, std::size_t> result(1);
@@ -101,7 +144,7 @@ std::vector<double> distancesToBoundary(const TriangleMesh& mesh, const std::vec
   const Tree t(adaptor);
   const KdTree& tree = t.index;
   const double radius = maxDistance + h;
-  forEachQuery(queries.size(), [&](std::size_t i) {
+  forEachQuery(queries, [&](std::size_t i) {
     static thread_local std::vector<std::pair<std::size_t, double>> found;
     found.clear();
     nanoflann::SearchParams params;
