@@ -1,5 +1,5 @@
 // Google Benchmark view of the workloads in workloads.h: visited-memory backends on a recorded bowl
-// trace, packet vs single-ray tri-laser casts, and full CSFA steps. The JSON report (report.cpp) holds
+// trace, EmbreeScene::intersect3 vs three intersect() calls, and full CSFA steps. The JSON report (report.cpp) holds
 // the target numbers; this is for profiling one piece at a time:
 //   build/bin/csfa_microbench --benchmark_filter=Memory
 #include <benchmark/benchmark.h>
@@ -41,7 +41,7 @@ void memoryTraceBench(benchmark::State& state, MemoryBackend backend) {
 BENCHMARK_CAPTURE(memoryTraceBench, Memory_Octree, MemoryBackend::Octree)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(memoryTraceBench, Memory_Hash, MemoryBackend::Hash)->Unit(benchmark::kMillisecond);
 
-void castBench(benchmark::State& state, bool packet) {
+void castBench(benchmark::State& state, bool three) {
   const Recorded& r = bowl();
   static const EmbreeScene scene(r.part.mesh);
   const TriLaserOptions o;
@@ -50,7 +50,7 @@ void castBench(benchmark::State& state, bool packet) {
     for (const ProbeRecord& probe : r.scan.probes) {
       Ray rays[3];
       beams(probe.pose, o, rays);
-      if (packet) {
+      if (three) {
         std::optional<RayHit> h[3];
         scene.intersect3(rays, h);
         hits += h[0].has_value() + h[1].has_value() + h[2].has_value();
@@ -63,8 +63,8 @@ void castBench(benchmark::State& state, bool packet) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probes.size()));
   state.SetLabel("items = sensor poses");
 }
-BENCHMARK_CAPTURE(castBench, RayCast_Packet4, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(castBench, RayCast_Single1x3, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(castBench, RayCast_Intersect3, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(castBench, RayCast_Intersect1x3, false)->Unit(benchmark::kMillisecond);
 
 void scanBench(benchmark::State& state) {
   const Recorded& r = bowl();

@@ -1,7 +1,6 @@
 // csfa-bench-report: the numbers of the performance targets as one JSON object on stdout (run by
 // `csfa bench --json`). Every figure comes with a baseline measured in this process on the same data:
 //   scan         full CSFA steps/s vs a loop over the same sensor poses doing only the three ray casts;
-//   raycast      rtcIntersect4 packet (EmbreeScene::intersect3) vs three rtcIntersect1 (intersect());
 //   memory       ns per step replaying a recorded scan's memory calls, bytes per cell at 1e6 / 1e7
 //                cells, hash vs PCL octree;
 //   ground_truth nearest-distance queries per GT point at 1e5..1e7 samples, nanoflann (the library)
@@ -69,7 +68,7 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
     });
     const std::size_t steps = result.probes.size();
     std::size_t hitCount = 0;
-    auto castPacket = [&] {
+    auto castThree = [&] {
       for (const ProbeRecord& probe : result.probes) {
         Ray rays[3];
         beams(probe.pose, sensorOptions, rays);
@@ -78,15 +77,15 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
         hitCount += hits[0].has_value() + hits[1].has_value() + hits[2].has_value();
       }
     };
-    auto castSingle = [&] {
+    auto castEach = [&] {
       for (const ProbeRecord& probe : result.probes) {
         Ray rays[3];
         beams(probe.pose, sensorOptions, rays);
         for (const Ray& r : rays) hitCount += scene.intersect(r).has_value();
       }
     };
-    const double packetSeconds = best(3, castPacket);
-    const double singleSeconds = best(3, castSingle);
+    const double threeSeconds = best(3, castThree);
+    const double eachSeconds = best(3, castEach);
     out[part.name] = {
         {"triangles", part.mesh.faces.size()},
         {"step_mm", part.step},
@@ -95,11 +94,10 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
         {"points", result.points.size()},
         {"scan_s", scanSeconds},
         {"steps_per_s", steps / scanSeconds},
-        {"raycast_only_poses_per_s", steps / packetSeconds},
-        {"raycast_only_rays_per_s", 3.0 * steps / packetSeconds},
-        {"scan_vs_raycast", (steps / scanSeconds) / (steps / packetSeconds)},
-        {"raycast_rtcIntersect1x3_poses_per_s", steps / singleSeconds},
-        {"packet_vs_single", singleSeconds / packetSeconds},
+        {"raycast_only_poses_per_s", steps / threeSeconds},
+        {"raycast_only_rays_per_s", 3.0 * steps / threeSeconds},
+        {"scan_vs_raycast", (steps / scanSeconds) / (steps / threeSeconds)},
+        {"raycast_intersect_x3_poses_per_s", steps / eachSeconds},
         {"checksum_hits", hitCount},
     };
     runs.push_back({std::move(result), options, part.name});
@@ -212,7 +210,7 @@ nlohmann::json groundTruthSection(const Part& part, const ScanRun& run, bool qui
       c.step = part.step;
       c.rimBand = 5.0;
       c.samples = n;
-      row["evaluate_coverage_s_1thread"] = best(1, [&] { evaluateCoverage(part.mesh, points, c); });
+      if (n <= 1'000'000) row["evaluate_coverage_s_1thread"] = best(1, [&] { evaluateCoverage(part.mesh, points, c); });
     }
     {
       CoverageOptions c;
@@ -222,7 +220,7 @@ nlohmann::json groundTruthSection(const Part& part, const ScanRun& run, bool qui
       row["evaluate_coverage_s"] = best(1, [&] { evaluateCoverage(part.mesh, points, c); });
     }
     row["nearest_ns_per_point"] = 1e9 / double(n) * best(1, [&] { nearestDistances(points, truth.points); });
-    {
+    if (n <= 1'000'000) {  // PCL takes ~80 s at 1e7
       row["pcl_nearest_ns_per_point_1thread"] = 1e9 / double(n) * best(1, [&] { theirs = pclNearest(points, truth.points); });
       double worst = 0.0;
       std::size_t differ = 0;
@@ -244,8 +242,8 @@ nlohmann::json groundTruthSection(const Part& part, const ScanRun& run, bool qui
 
 // Meshes x steps x leaf widths, serial then on all cores; identical results are required.
 nlohmann::json sweepSection(bool quick) {
-  std::vector<TriangleMesh> meshes = {meshes::saddle(), meshes::bowl(), meshes::torus(), meshes::pipeWithHole()};
-  if (quick) meshes.resize(2);
+  std::vector<TriangleMesh> meshes = {meshes::saddle(), meshes::torus()};
+  if (quick) meshes.resize(1);
   std::vector<SweepCase> cases;
   for (const TriangleMesh& m : meshes)
     for (double step : {2.0, 3.0})

@@ -98,37 +98,22 @@ std::optional<RayHit> EmbreeScene::intersect(const Ray& ray) const {
   return RayHit{static_cast<double>(rh.ray.tfar), impl_->faceNormals[rh.hit.primID], rh.hit.primID};
 }
 
-// The tri-laser's three beams are parallel and 5 mm apart: one 4-wide packet with the fourth lane
-// masked off traverses the BVH once for all three (faster than three rtcIntersect1 calls; bench/).
+// Three single-ray queries. A 4-wide rtcIntersect4 packet with the fourth lane masked off was measured
+// against this on the same tri-laser poses (bench/, 2 cores, Embree 3.13): 1.2x faster on a flat plate
+// but 1.3-1.5x slower on the bowl and on a 1.4e6-triangle mesh, so single rays are kept. Embree's
+// single-ray traversal already tests the BVH node's children with SIMD.
 void EmbreeScene::intersect3(const Ray (&rays)[3], std::optional<RayHit> (&hits)[3]) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(16) int valid[4] = {-1, -1, -1, 0};
-  alignas(16) RTCRayHit4 rh;
-  for (int i = 0; i < 4; ++i) {
-    const Ray& ray = rays[i < 3 ? i : 2];
-    rh.ray.org_x[i] = static_cast<float>(ray.origin.x());
-    rh.ray.org_y[i] = static_cast<float>(ray.origin.y());
-    rh.ray.org_z[i] = static_cast<float>(ray.origin.z());
-    rh.ray.dir_x[i] = static_cast<float>(ray.direction.x());
-    rh.ray.dir_y[i] = static_cast<float>(ray.direction.y());
-    rh.ray.dir_z[i] = static_cast<float>(ray.direction.z());
-    rh.ray.tnear[i] = 0.0f;
-    rh.ray.tfar[i] = ray.tMax < 3e38 ? static_cast<float>(ray.tMax) : std::numeric_limits<float>::infinity();
-    rh.ray.mask[i] = 0xFFFFFFFFu;
-    rh.ray.flags[i] = 0;
-    rh.ray.time[i] = 0.0f;
-    rh.ray.id[i] = static_cast<unsigned>(i);
-    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-  }
-  rtcIntersect4(valid, impl_->scene, &context, &rh);
   for (int i = 0; i < 3; ++i) {
-    if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID)
+    RTCRayHit rh;
+    setRay(rh, rays[i]);
+    rtcIntersect1(impl_->scene, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
       hits[i].reset();
     else
-      hits[i] = RayHit{static_cast<double>(rh.ray.tfar[i]), impl_->faceNormals[rh.hit.primID[i]], rh.hit.primID[i]};
+      hits[i] = RayHit{static_cast<double>(rh.ray.tfar), impl_->faceNormals[rh.hit.primID], rh.hit.primID};
   }
 }
 
