@@ -21,6 +21,12 @@ foreach(area IN LISTS CSFA_TEST_AREAS)
     endif()
   endif()
 endforeach()
+# The robot tests check the UR10e kinematics against orocos-KDL (Debian liborocos-kdl-dev).
+if(TARGET test_robot)
+  find_package(orocos_kdl REQUIRED)
+  target_link_libraries(test_robot PRIVATE ${orocos_kdl_LIBRARIES})
+  target_include_directories(test_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+endif()
 
 # find_package(csfa) from an installed tree (STYLE.md 10): install into the build folder, then build
 # and run tests/consumer against it.

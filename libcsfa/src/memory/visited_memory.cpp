@@ -6,13 +6,15 @@
 #include "csfa/error.h"
 #include "internal/hash_memory.h"
 #include "internal/octree_memory.h"
+#include "internal/proximity_memory.h"
 
 namespace csfa {
 
 MemoryBackend parseMemoryBackend(const std::string& name) {
   if (name == "octree") return MemoryBackend::Octree;
   if (name == "hash") return MemoryBackend::Hash;
-  throw ParameterError("--memory: unknown backend '" + name + "' (expected hash or octree)");
+  if (name == "proximity") return MemoryBackend::Proximity;
+  throw ParameterError("--memory: unknown backend '" + name + "' (expected hash, octree or proximity)");
 }
 
 std::string toString(MemoryBackend backend) {
@@ -21,6 +23,8 @@ std::string toString(MemoryBackend backend) {
       return "octree";
     case MemoryBackend::Hash:
       return "hash";
+    case MemoryBackend::Proximity:
+      return "proximity";
   }
   return "unknown";
 }
@@ -40,6 +44,8 @@ std::unique_ptr<VisitedMemory> makeVisitedMemory(const MemoryOptions& options) {
       return internal::makeOctreeMemory(options);
     case MemoryBackend::Hash:
       return internal::makeHashMemory(options);
+    case MemoryBackend::Proximity:
+      return internal::makeProximityMemory(options);
   }
   throw ParameterError("unknown memory backend");
 }

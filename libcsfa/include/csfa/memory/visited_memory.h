@@ -3,7 +3,8 @@
 // box (Section 2: "a 3D analogue to 2D pixels"). The leaves are PCL's octree leaves: points are rounded to
 // float, and the grid is the workspace box re-centred to a side of 2^depth leaves, so leaf (i, j, k)
 // holds the float points o + w [i, i+1) x [j, j+1) x [k, k+1) with o slightly below the workspace
-// minimum. Backends differ in speed and size, never in answers (tests/memory/visited_memory_test.cpp).
+// minimum. Octree and Hash differ in speed and size, never in answers (tests/memory/visited_memory_test.cpp);
+// Proximity is a different memory (balls about stored points, for the online mode).
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -15,11 +16,14 @@
 namespace csfa {
 
 enum class MemoryBackend {
-  Octree,  // PCL's OctreePointCloudOccupancy: the paper's structure
-  Hash,    // hash of 4^3 bricks of PCL's octree leaves: the same answers, ~2-3 bytes per surface leaf
+  Octree,     // PCL's OctreePointCloudOccupancy: the paper's structure
+  Hash,       // hash of 4^3 bricks of PCL's octree leaves: the same answers, ~2-3 bytes per surface leaf
+  Proximity,  // balls instead of leaves: a point is taken when within `leafWidth` (the exclusion
+              // radius) of a stored point; orientation-free, used by the online mode
 };
 
-MemoryBackend parseMemoryBackend(const std::string& name);  // "octree" | "hash"; throws ParameterError
+// "hash" | "octree" | "proximity"; throws ParameterError
+MemoryBackend parseMemoryBackend(const std::string& name);
 std::string toString(MemoryBackend backend);
 
 struct MemoryOptions {
