@@ -24,7 +24,8 @@ struct PclKey {
 
 class PclKeyGrid {
  public:
-  PclKeyGrid(double resolution, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) : resolution_(resolution) {
+  PclKeyGrid(double resolution, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
+      : resolution_(resolution), inverse_(1.0 / resolution) {
     for (int a = 0; a < 3; ++a) {
       min_[a] = std::min(lo[a], hi[a]);
       max_[a] = std::max(lo[a], hi[a]);
@@ -46,11 +47,20 @@ class PclKeyGrid {
   }
 
   // genOctreeKeyforPoint, masked to the bits the tree walks (OctreeKey::getChildIdxWithDepthMask).
+  // The quotient is formed by a multiplication with 1/w. It and PCL's correctly rounded division are
+  // both within ~1e-9 of the exact quotient for keys < 2^21, so their integer parts agree unless the
+  // quotient lies within 1e-7 of an integer; only then is the division itself done. The key is PCL's
+  // bit for bit.
   PclKey key(const FloatPoint& p) const {
     const std::uint32_t mask = depth_ >= 32 ? 0xFFFFFFFFu : ((1u << depth_) - 1u);
-    return {static_cast<std::uint32_t>((p.v[0] - min_[0]) / resolution_) & mask,
-            static_cast<std::uint32_t>((p.v[1] - min_[1]) / resolution_) & mask,
-            static_cast<std::uint32_t>((p.v[2] - min_[2]) / resolution_) & mask};
+    return {axisKey(p.v[0], 0) & mask, axisKey(p.v[1], 1) & mask, axisKey(p.v[2], 2) & mask};
+  }
+  std::uint32_t axisKey(float v, int a) const {
+    const double d = v - min_[a];
+    const double q = d * inverse_;
+    const double f = q - std::floor(q);
+    if (f > 1e-7 && f < 1.0 - 1e-7) return static_cast<std::uint32_t>(q);
+    return static_cast<std::uint32_t>(d / resolution_);
   }
 
   // adoptBoundingBoxToPoint for a non-empty tree. Calls shift(axis, cells) for every level added on
@@ -114,7 +124,7 @@ class PclKeyGrid {
     }
   }
 
-  double resolution_;
+  double resolution_, inverse_;
   double min_[3], max_[3];
   unsigned depth_ = 0;
   bool defined_ = true;
