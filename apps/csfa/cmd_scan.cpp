@@ -106,13 +106,13 @@ struct ScanArgs {
   std::size_t samples = 0, budget = 0;
   std::string rule = "consuming", memory = "hash", out;
   bool quiet = false;
+  bool autoLeaf = false;
   bool online = false;
 };
 
 Aabb parseBox(const std::string& text) {
-  const auto comma = text.find(',', text.find(',', text.find(',') + 1) + 1);
-  if (comma == std::string::npos) throw ParameterError("--reach: expected MINX,MINY,MINZ,MAXX,MAXY,MAXZ");
-  Aabb box{parseVec3(text.substr(0, comma), "--reach"), parseVec3(text.substr(comma + 1), "--reach")};
+  const std::vector<double> v = parseNumbers(text, "--reach (MINX,MINY,MINZ,MAXX,MAXY,MAXZ)", 6);
+  Aabb box{Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};
   if (box.empty()) throw ParameterError("--reach: the box is empty (a MIN exceeds its MAX)");
   return box;
 }
@@ -123,6 +123,7 @@ void run(const ScanArgs& a) {
   o.step = a.step;
   o.kappa = a.kappa;
   o.leafWidth = a.leaf;
+  o.autoLeaf = a.autoLeaf;
   o.online = a.online;
   if (!a.start.empty()) o.start = parseVec3(a.start, "--start");
   if (!a.startNormal.empty()) o.startNormal = parseVec3(a.startNormal, "--start-normal");
@@ -179,7 +180,7 @@ void run(const ScanArgs& a) {
   run["mesh_faces"] = mesh.faces.size();
   run["configuration"] = {
       {"step_mm", a.step},
-      {"kappa_per_mm", a.kappa ? nlohmann::json(*a.kappa) : nlohmann::json()},
+      {"kappa_per_mm", s.kappa ? nlohmann::json(*s.kappa) : nlohmann::json()},
       {"leaf_width_mm", s.leafWidth},
       {"leaf_width_source", s.leafSource},
       {"online", a.online},
@@ -188,7 +189,7 @@ void run(const ScanArgs& a) {
       {"workspace_min", toJson(s.workspace.min)},
       {"workspace_max", toJson(s.workspace.max)},
       {"alias_rule", a.rule},
-      {"memory", a.memory},
+      {"memory", toString(s.memory)},
       {"probe_budget", a.budget},
       {"beam_radius_mm", a.beamRadius},
       {"standoff_mm", o.sensor.standoff},
@@ -221,6 +222,8 @@ const CommandRegistration kScan{
       sub.add_option("--step", a->step, "Step d between neighbouring positions, mm")->default_val(3.0);
       sub.add_option("--kappa", a->kappa, "Maximum principal curvature of the part, 1/mm (sets the leaf by Eq. 3)");
       sub.add_option("--leaf", a->leaf, "Octree leaf width w, mm (overrides --kappa)");
+      sub.add_flag("--auto-leaf", a->autoLeaf,
+                   "Leaf by Eq. 3 from the mesh's curvature (99.5% area quantile of max |k|, CGAL jet fitting)");
       sub.add_flag("--online", a->online,
                    "No curvature input: proximity memory with exclusion radius d/sqrt(2) instead of octree leaves");
       sub.add_option("--start", a->start, "X,Y,Z: where the operator puts the sensor (nearest surface point is used)");
@@ -229,12 +232,12 @@ const CommandRegistration kScan{
       sub.add_option("--reach-margin", a->reachMargin, "Default workspace: mesh box grown by this, mm")->default_val(50.0);
       sub.add_option("--beam-radius", a->beamRadius, "Tri-laser beam circle radius, mm")->default_val(5.0);
       sub.add_option("--noise", a->noise, "Range noise sigma, mm")->default_val(0.01);
-      sub.add_option("--seed", a->seed, "Sensor noise seed")->default_val(1);
-      sub.add_option("--gt-seed", a->gtSeed, "Ground-truth sampling seed")->default_val(1);
-      sub.add_option("--samples", a->samples, "Ground-truth samples (0: 4 per d^2)")->default_val(0);
+      sub.add_option("--seed", a->seed, "Sensor noise seed")->default_val(1)->check(CLI::NonNegativeNumber);
+      sub.add_option("--gt-seed", a->gtSeed, "Ground-truth sampling seed")->default_val(1)->check(CLI::NonNegativeNumber);
+      sub.add_option("--samples", a->samples, "Ground-truth samples (0: 4 per d^2)")->default_val(0)->check(CLI::NonNegativeNumber);
       sub.add_option("--alias-rule", a->rule, "consuming (terminates by construction) or literal (Algorithm 2 as printed)")
           ->default_val("consuming");
-      sub.add_option("--probe-budget", a->budget, "Stop after this many probes (0: none; literal: 2e7)")->default_val(0);
+      sub.add_option("--probe-budget", a->budget, "Stop after this many probes (0: none; literal: 2e7)")->default_val(0)->check(CLI::NonNegativeNumber);
       sub.add_option("--memory", a->memory, "Visited-memory backend: hash (fast), octree (PCL, the paper's; same answers) or proximity")->default_val("hash");
       sub.add_option("--out", a->out, "Output folder")->required();
       sub.add_flag("--quiet", a->quiet, "No progress on stderr");

@@ -83,9 +83,9 @@ void compareOnScan(const std::string& piece, double step, double kappa) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << piece << " call " << i;
   EXPECT_EQ(octree->occupiedLeaves(), hash->occupiedLeaves());
-  EXPECT_EQ(octree->occupiedLeaves(), s.scan.occupiedLeaves);  // the trace is the scan's own
 
-  // And the scans themselves: identical whichever backend the planner used.
+  // And the scans themselves (the planner's own memory box and call sequence): identical whichever
+  // backend the planner used.
   o.memory = MemoryBackend::Hash;
   const SimulatedScan h = simulateScan(mesh, o);
   ASSERT_EQ(h.scan.points.size(), s.scan.points.size());

@@ -1,9 +1,12 @@
 #include "csfa/scan/simulated_scan.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
+#include "csfa/curvature/principal_curvatures.h"
 #include "csfa/error.h"
 #include "csfa/planner/leaf_width.h"
 #include "csfa/raycast/embree_scene.h"
@@ -43,9 +46,11 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   validate(o.sensor);
   SimulatedScan out;
 
+  if (o.autoLeaf && o.kappa) throw ParameterError("--auto-leaf and --kappa exclude each other: give one");
   MemoryBackend memory = o.memory;
   if (o.online) {
-    if (o.leafWidth || o.kappa) throw ParameterError("--online needs neither --kappa nor --leaf: give none of them");
+    if (o.leafWidth || o.kappa || o.autoLeaf)
+      throw ParameterError("--online needs neither --kappa, --auto-leaf nor --leaf: give none of them");
     out.leafWidth = kOnlineRadiusPerStep * o.step;
     out.leafSource = "online: proximity memory, exclusion radius d/sqrt(2)";
     memory = MemoryBackend::Proximity;
@@ -55,8 +60,17 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   } else if (o.kappa) {
     out.leafWidth = leafWidthForCurvature(o.step, *o.kappa);
     out.leafSource = "Eq. (3) with --kappa";
+    out.kappa = o.kappa;
+  } else if (o.autoLeaf) {
+    const CurvatureSummary c = summarizeCurvature(principalCurvatures(mesh));
+    out.kappa = c.robustMax;
+    out.leafWidth = leafWidthForCurvature(o.step, c.robustMax);
+    char text[160];
+    std::snprintf(text, sizeof text, "auto: Eq. (3) with the %.1f%% area quantile of max(|k1|,|k2|) = %.6g 1/mm",
+                  100.0 * c.robustQuantile, c.robustMax);
+    out.leafSource = text;
   } else {
-    throw ParameterError("give --kappa (max principal curvature, 1/mm) or --leaf (leaf width, mm)");
+    throw ParameterError("give --kappa (max principal curvature, 1/mm), --auto-leaf or --leaf (leaf width, mm)");
   }
   out.workspace = o.reach ? *o.reach : boundingBox(mesh).grown(o.reachMargin);
 
@@ -77,9 +91,23 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   planner.workspace = out.workspace;
   planner.rule = o.rule;
   planner.memory = memory;
+  out.memory = memory;
   planner.probeBudget = o.probeBudget;
   planner.recordDropped = o.recordDropped;
   validate(planner);
+
+  // Size guard: the consuming rule takes at least one leaf (or ball) per probe, and the surface crosses
+  // about area / w^2 of them; refuse runs that would need more than 5e7 probes before spending the
+  // memory. --probe-budget lifts the guard.
+  {
+    const double area = surfaceArea(mesh);
+    const double expected = area / (std::min(o.step, out.leafWidth) * std::min(o.step, out.leafWidth));
+    if (o.probeBudget == 0 && expected > 5e7)
+      throw ParameterError("--step " + std::to_string(o.step) + " mm / leaf " + std::to_string(out.leafWidth) +
+                           " mm would need about " + std::to_string(static_cast<long long>(expected)) +
+                           " probes on this " + std::to_string(static_cast<long long>(area)) +
+                           " mm^2 part; use a larger step or give --probe-budget");
+  }
 
   const EmbreeScene scene(mesh);
   TriLaser sensor(scene, o.sensor);

@@ -1,10 +1,10 @@
 #pragma once
 // The planner's memory of visited space: a uniform grid of cubic leaves of width w over the workspace
 // box (Section 2: "a 3D analogue to 2D pixels"). The leaves are PCL's octree leaves: points are rounded to
-// float, and the grid is the workspace box re-centred to a side of 2^depth leaves, so leaf (i, j, k)
-// holds the float points o + w [i, i+1) x [j, j+1) x [k, k+1) with o slightly below the workspace
-// minimum. Octree and Hash differ in speed and size, never in answers (tests/memory/visited_memory_test.cpp);
-// Proximity is a different memory (balls about stored points, for the online mode).
+// float, and the grid is the box re-centred to a side of 2^depth leaves, so leaf (i, j, k) holds the
+// float points c + w [i, i+1) x [j, j+1) x [k, k+1) with c slightly below the box minimum. Octree and
+// Hash differ in speed and size, never in answers (tests/memory/visited_memory_test.cpp); the proximity
+// backend is a different memory (balls, not leaves) and answers differently by design.
 #include <cstddef>
 #include <memory>
 #include <string>

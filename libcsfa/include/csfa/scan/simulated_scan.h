@@ -20,6 +20,9 @@ struct SimulatedScanOptions {
   double step = 3.0;                           // d, mm; (0, 1000]
   std::optional<double> kappa;                 // max principal curvature for Eq. (3), 1/mm; >= 0
   std::optional<double> leafWidth;             // overrides Eq. (3), mm; > 0
+  bool autoLeaf = false;                       // Eq. (3) with the mesh's robust curvature maximum
+                                               // (csfa/curvature: area-weighted 99.5% quantile of
+                                               // max |k|) instead of kappa; default off; excludes kappa
   bool online = false;                         // no curvature input at all: proximity memory with
                                                // exclusion radius d / sqrt(2) (see below); the leaf
                                                // options must then be unset
@@ -53,8 +56,10 @@ struct SimulatedScan {
   ScanResult scan;
   CoverageReport coverage;          // when evaluate
   PathMetrics path;
-  double leafWidth = 0.0;           // w used, mm
-  std::string leafSource;           // "--leaf", "Eq. (3) with --kappa"
+  double leafWidth = 0.0;           // w used (the exclusion radius for the proximity memory), mm
+  MemoryBackend memory = MemoryBackend::Octree;  // backend used
+  std::string leafSource;           // "--leaf", "Eq. (3) with --kappa", "auto: ...", "online: ..."
+  std::optional<double> kappa;      // curvature Eq. (3) was given (--kappa or --auto-leaf), 1/mm
   Hypothesis start;                 // resolved start
   Aabb workspace;
   double scanSeconds = 0.0;         // planner + sensor wall time
