@@ -4,6 +4,7 @@
 #include <string>
 
 #include "csfa/error.h"
+#include "internal/hash_memory.h"
 #include "internal/octree_memory.h"
 #include "internal/proximity_memory.h"
 
@@ -11,14 +12,17 @@ namespace csfa {
 
 MemoryBackend parseMemoryBackend(const std::string& name) {
   if (name == "octree") return MemoryBackend::Octree;
+  if (name == "hash") return MemoryBackend::Hash;
   if (name == "proximity") return MemoryBackend::Proximity;
-  throw ParameterError("--memory: unknown backend '" + name + "' (expected octree or proximity)");
+  throw ParameterError("--memory: unknown backend '" + name + "' (expected hash, octree or proximity)");
 }
 
 std::string toString(MemoryBackend backend) {
   switch (backend) {
     case MemoryBackend::Octree:
       return "octree";
+    case MemoryBackend::Hash:
+      return "hash";
     case MemoryBackend::Proximity:
       return "proximity";
   }
@@ -38,6 +42,8 @@ std::unique_ptr<VisitedMemory> makeVisitedMemory(const MemoryOptions& options) {
   switch (options.backend) {
     case MemoryBackend::Octree:
       return internal::makeOctreeMemory(options);
+    case MemoryBackend::Hash:
+      return internal::makeHashMemory(options);
     case MemoryBackend::Proximity:
       return internal::makeProximityMemory(options);
   }

@@ -1,5 +1,6 @@
 #include "csfa/planner/csfa.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -7,6 +8,7 @@
 #include "csfa/error.h"
 #include "csfa/planner/online_curvature.h"
 #include "csfa/planner/tangent_frame.h"
+#include "memory/internal/address_space.h"
 
 namespace csfa {
 
@@ -35,6 +37,9 @@ void validate(const CsfaOptions& o) {
 
 namespace {
 constexpr std::size_t kLiteralDefaultBudget = 20'000'000;
+// Probes the result vectors reserve address space for up front (see memory/internal/address_space.h):
+// 2^24 probes, about 2.5 GB of address space and no physical memory until written.
+constexpr std::size_t kReservedProbes = std::size_t{1} << 24;
 
 // Leaf grid phase. PCL centres its leaf grid on the box it is given, so with a workspace symmetric
 // about a part's plane (the default box is the mesh box grown evenly) a leaf boundary falls exactly on
@@ -75,6 +80,12 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options, const Hypothesis& start) : 
     throw ParameterError("the start point lies outside the workspace box (--reach)");
   s.open.push_back(start);
   s.result.hypotheses = 1;
+  const double leaves = (options.workspace.extent() / options.leafWidth).array().ceil().prod();
+  std::size_t reserve = leaves < double(kReservedProbes) ? static_cast<std::size_t>(leaves) + 1 : kReservedProbes;
+  if (s.budget != 0) reserve = std::min(reserve, s.budget + 1);
+  internal::reserveAddressSpace(s.result.probes, reserve);
+  internal::reserveAddressSpace(s.result.points, reserve);
+  internal::reserveAddressSpace(s.result.normals, reserve);
 }
 
 CsfaPlanner::~CsfaPlanner() = default;

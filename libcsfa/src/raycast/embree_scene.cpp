@@ -98,6 +98,10 @@ std::optional<RayHit> EmbreeScene::intersect(const Ray& ray) const {
   return RayHit{static_cast<double>(rh.ray.tfar), impl_->faceNormals[rh.hit.primID], rh.hit.primID};
 }
 
+// Three single-ray queries. A 4-wide rtcIntersect4 packet with the fourth lane masked off was measured
+// against this on the same tri-laser poses (bench/, 2 cores, Embree 3.13): 1.2x faster on a flat plate
+// but 1.3-1.5x slower on the bowl and on a 1.4e6-triangle mesh, so single rays are kept. Embree's
+// single-ray traversal already tests the BVH node's children with SIMD.
 void EmbreeScene::intersect3(const Ray (&rays)[3], std::optional<RayHit> (&hits)[3]) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);

@@ -1,9 +1,10 @@
 #pragma once
 // The planner's memory of visited space: a uniform grid of cubic leaves of width w over the workspace
-// box (Section 2: "a 3D analogue to 2D pixels"). Leaf (i, j, k) holds the points
-// c + w [i, i+1) x [j, j+1) x [k, k+1), with the grid centred on the box as PCL's octree does. Grid
-// backends differ in speed and size, never in answers; the proximity backend is a different memory
-// (balls, not leaves) and answers differently by design.
+// box (Section 2: "a 3D analogue to 2D pixels"). The leaves are PCL's octree leaves: points are rounded to
+// float, and the grid is the box re-centred to a side of 2^depth leaves, so leaf (i, j, k) holds the
+// float points c + w [i, i+1) x [j, j+1) x [k, k+1) with c slightly below the box minimum. Octree and
+// Hash differ in speed and size, never in answers (tests/memory/visited_memory_test.cpp); the proximity
+// backend is a different memory (balls, not leaves) and answers differently by design.
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -16,17 +17,19 @@ namespace csfa {
 
 enum class MemoryBackend {
   Octree,     // PCL's OctreePointCloudOccupancy: the paper's structure
+  Hash,       // hash of 4^3 bricks of PCL's octree leaves: the same answers, ~2-3 bytes per surface leaf
   Proximity,  // balls instead of leaves: a point is taken when within `leafWidth` (the exclusion
               // radius) of a stored point; orientation-free, used by the online mode
 };
 
-MemoryBackend parseMemoryBackend(const std::string& name);  // "octree" | "proximity"; throws ParameterError
+// "hash" | "octree" | "proximity"; throws ParameterError
+MemoryBackend parseMemoryBackend(const std::string& name);
 std::string toString(MemoryBackend backend);
 
 struct MemoryOptions {
   double leafWidth = 1.0;           // leaf width w, mm; default 1; > 0 and box / w < 2^20 per axis
   Aabb workspace;                   // box the memory covers, mm; points outside are never stored
-  MemoryBackend backend = MemoryBackend::Octree;
+  MemoryBackend backend = MemoryBackend::Hash;  // container; default hash; answers never depend on it
 };
 
 class VisitedMemory {

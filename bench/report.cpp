@@ -1,0 +1,339 @@
+// csfa-bench-report: the numbers of the performance targets as one JSON object on stdout (run by
+// `csfa bench --json`). Every figure comes with a baseline measured in this process on the same data:
+//   scan         full CSFA steps/s vs a loop over the same sensor poses doing only the three ray casts;
+//   memory       ns per step replaying a recorded scan's memory calls, bytes per cell at 1e6 / 1e7
+//                cells, hash vs PCL octree;
+//   ground_truth nearest-distance queries per GT point at 1e5..1e7 samples, nanoflann (the library)
+//                vs PCL KdTreeFLANN (the previous implementation), one thread and all threads.
+//   sweep        a meshes x steps x leaf widths sweep, serial vs all cores (results must be identical).
+// Usage: csfa-bench-report [--quick]   (--quick: smaller sizes, for a smoke run)
+//        csfa-bench-report --scale-run FOLDER [SIDE_MM STEP_MM]   (the 10^7-point plate, see scaleRun)
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <tbb/global_control.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "csfa/io/scan_files.h"
+#include "csfa/mesh/sample.h"
+#include "csfa/metrics/coverage.h"
+#include "csfa/scan/sweep.h"
+#include "workloads.h"
+
+namespace csfa::bench {
+namespace {
+
+std::size_t residentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * 4096;
+}
+
+// Best of `reps` wall times of f().
+template <class F>
+double best(int reps, F&& f) {
+  double t = 1e300;
+  for (int r = 0; r < reps; ++r) {
+    const double t0 = now();
+    f();
+    t = std::min(t, now() - t0);
+  }
+  return t;
+}
+
+struct ScanRun {
+  ScanResult result;
+  CsfaOptions options;
+  std::string name;
+};
+
+nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>& runs) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const Part& part : parts) {
+    const EmbreeScene scene(part.mesh);
+    const TriLaserOptions sensorOptions;
+    const CsfaOptions options = plannerOptions(part, MemoryBackend::Hash);
+    ScanResult result;
+    const double scanSeconds = best(2, [&] {
+      TriLaser sensor(scene, sensorOptions);
+      result = runCsfa(sensor, startOf(part), options);
+    });
+    const std::size_t steps = result.probes.size();
+    std::size_t hitCount = 0;
+    auto castThree = [&] {
+      for (const ProbeRecord& probe : result.probes) {
+        Ray rays[3];
+        beams(probe.pose, sensorOptions, rays);
+        std::optional<RayHit> hits[3];
+        scene.intersect3(rays, hits);
+        hitCount += hits[0].has_value() + hits[1].has_value() + hits[2].has_value();
+      }
+    };
+    auto castEach = [&] {
+      for (const ProbeRecord& probe : result.probes) {
+        Ray rays[3];
+        beams(probe.pose, sensorOptions, rays);
+        for (const Ray& r : rays) hitCount += scene.intersect(r).has_value();
+      }
+    };
+    const double threeSeconds = best(3, castThree);
+    const double eachSeconds = best(3, castEach);
+    out[part.name] = {
+        {"triangles", part.mesh.faces.size()},
+        {"step_mm", part.step},
+        {"leaf_mm", options.leafWidth},
+        {"steps", steps},
+        {"points", result.points.size()},
+        {"scan_s", scanSeconds},
+        {"steps_per_s", steps / scanSeconds},
+        {"raycast_only_poses_per_s", steps / threeSeconds},
+        {"raycast_only_rays_per_s", 3.0 * steps / threeSeconds},
+        {"scan_vs_raycast", (steps / scanSeconds) / (steps / threeSeconds)},
+        {"raycast_intersect_x3_poses_per_s", steps / eachSeconds},
+        {"checksum_hits", hitCount},
+    };
+    runs.push_back({std::move(result), options, part.name});
+  }
+  return out;
+}
+
+// Planar sheet of `cells` leaves (a scanned surface): inserts, then a look-up of every cell.
+nlohmann::json fill(MemoryBackend backend, std::size_t cells) {
+  const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(double(cells))));
+  const double w = 1.0;
+  MemoryOptions o{w, Aabb{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(side * w, side * w, 10 * w)}, backend};
+  const std::size_t rss0 = residentBytes();
+  auto memory = makeVisitedMemory(o);
+  std::size_t n = 0;
+  const double t0 = now();
+  for (std::size_t j = 0; j < side && n < cells; ++j)
+    for (std::size_t i = 0; i < side && n < cells; ++i, ++n) memory->occupy({(i + 0.5) * w, (j + 0.5) * w, 5.5 * w});
+  const double insertSeconds = now() - t0;
+  const std::size_t rss1 = residentBytes();
+  std::size_t found = 0;
+  const double t1 = now();
+  for (std::size_t j = 0; j < side; ++j)
+    for (std::size_t i = 0; i < side; ++i) found += memory->occupied({(i + 0.5) * w, (j + 0.5) * w, 5.5 * w});
+  const double lookupSeconds = now() - t1;
+  return {{"cells", memory->occupiedLeaves()},
+          {"bytes_per_cell", double(memory->bytes()) / double(memory->occupiedLeaves())},
+          {"rss_bytes_per_cell", double(rss1 > rss0 ? rss1 - rss0 : 0) / double(memory->occupiedLeaves())},
+          {"insert_ns", 1e9 * insertSeconds / double(n)},
+          {"lookup_ns", 1e9 * lookupSeconds / double(side * side)},
+          {"found", found}};
+}
+
+nlohmann::json memorySection(const std::vector<ScanRun>& runs, bool quick) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const ScanRun& run : runs) {
+    const auto calls = memoryTrace(run.result, run.options.step, run.options.workspace);
+    const std::size_t steps = run.result.probes.size();
+    double ns[2] = {0, 0};
+    std::size_t bytes[2] = {0, 0};
+    const MemoryBackend backends[2] = {MemoryBackend::Octree, MemoryBackend::Hash};
+    for (int b = 0; b < 2; ++b) {
+      ns[b] = 1e9 / double(steps) * best(2, [&] {
+        auto memory = makeVisitedMemory({run.options.leafWidth, run.options.workspace, backends[b]});
+        replay(*memory, calls);
+        bytes[b] = memory->bytes() / std::max<std::size_t>(1, memory->occupiedLeaves());
+      });
+    }
+    out["trace"][run.name] = {{"steps", steps},
+                                {"calls", calls.size()},
+                                {"octree_ns_per_step", ns[0]},
+                                {"hash_ns_per_step", ns[1]},
+                                {"speedup_vs_octree", ns[0] / ns[1]},
+                                {"octree_bytes_per_cell", bytes[0]},
+                                {"hash_bytes_per_cell", bytes[1]}};
+  }
+  for (std::size_t cells : quick ? std::vector<std::size_t>{100'000} : std::vector<std::size_t>{1'000'000, 10'000'000}) {
+    const std::string key = std::to_string(cells);
+    nlohmann::json octree = fill(MemoryBackend::Octree, cells);
+    nlohmann::json hash = fill(MemoryBackend::Hash, cells);
+    out["fill"][key] = {{"octree", octree},
+                        {"hash", hash},
+                        {"bytes_ratio_octree_over_hash",
+                         octree["bytes_per_cell"].get<double>() / hash["bytes_per_cell"].get<double>()},
+                        {"insert_speedup", octree["insert_ns"].get<double>() / hash["insert_ns"].get<double>()},
+                        {"lookup_speedup", octree["lookup_ns"].get<double>() / hash["lookup_ns"].get<double>()}};
+  }
+  return out;
+}
+
+// The previous nearestDistances (PCL KdTreeFLANN on float, re-centred), kept here as the baseline.
+std::vector<double> pclNearest(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& queries) {
+  std::vector<double> out(queries.size());
+  const Eigen::Vector3d origin = points.front();
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q = points[i] - origin;
+    (*cloud)[i] = pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z()));
+  }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  pcl::Indices index(1);
+  std::vector<float> sqr(1);
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Eigen::Vector3d q = queries[i] - origin;
+    tree.nearestKSearch(pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z())), 1, index, sqr);
+    out[i] = (points[index[0]] - queries[i]).norm();
+  }
+  return out;
+}
+
+nlohmann::json groundTruthSection(const Part& part, const ScanRun& run, bool quick) {
+  nlohmann::json out = nlohmann::json::object();
+  const auto& points = run.result.points;
+  const std::vector<std::size_t> sizes =
+      quick ? std::vector<std::size_t>{100'000} : std::vector<std::size_t>{100'000, 1'000'000, 10'000'000};
+  for (std::size_t n : sizes) {
+    nlohmann::json row;
+    const double t0 = now();
+    const SurfaceSamples truth = sampleSurface(part.mesh, {n, 1});
+    row["sample_s"] = now() - t0;
+    std::vector<double> mine, theirs;
+    {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      row["nearest_ns_per_point_1thread"] = 1e9 / double(n) * best(1, [&] { mine = nearestDistances(points, truth.points); });
+      row["rim_ns_per_point_1thread"] =
+          1e9 / double(n) * best(1, [&] { distancesToBoundary(part.mesh, truth.points, 1.0); });
+      CoverageOptions c;
+      c.step = part.step;
+      c.rimBand = 5.0;
+      c.samples = n;
+      if (n <= 1'000'000) row["evaluate_coverage_s_1thread"] = best(1, [&] { evaluateCoverage(part.mesh, points, c); });
+    }
+    {
+      CoverageOptions c;
+      c.step = part.step;
+      c.rimBand = 5.0;
+      c.samples = n;
+      row["evaluate_coverage_s"] = best(1, [&] { evaluateCoverage(part.mesh, points, c); });
+    }
+    row["nearest_ns_per_point"] = 1e9 / double(n) * best(1, [&] { nearestDistances(points, truth.points); });
+    if (n <= 1'000'000) {  // PCL takes ~80 s at 1e7
+      row["pcl_nearest_ns_per_point_1thread"] = 1e9 / double(n) * best(1, [&] { theirs = pclNearest(points, truth.points); });
+      double worst = 0.0;
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        worst = std::max(worst, std::abs(mine[i] - theirs[i]));
+        differ += mine[i] != theirs[i];
+      }
+      row["speedup_vs_pcl_1thread"] =
+          row["pcl_nearest_ns_per_point_1thread"].get<double>() / row["nearest_ns_per_point_1thread"].get<double>();
+      row["max_abs_difference_vs_pcl_mm"] = worst;
+      row["points_differing_from_pcl"] = differ;
+    }
+    out[std::to_string(n)] = row;
+  }
+  out["scan_points"] = points.size();
+  out["mesh"] = part.name;
+  return out;
+}
+
+// Meshes x steps x leaf widths, serial then on all cores; identical results are required.
+nlohmann::json sweepSection(bool quick) {
+  std::vector<TriangleMesh> meshes = {meshes::saddle(), meshes::torus()};
+  if (quick) meshes.resize(1);
+  std::vector<SweepCase> cases;
+  for (const TriangleMesh& m : meshes)
+    for (double step : {2.0, 3.0})
+      for (double leafScale : {1.0, 0.8}) {
+        SweepCase c{&m, {}};
+        c.options.step = step;
+        c.options.leafWidth = leafScale * leafWidthForCurvature(step, 1.0 / 60.0);
+        c.options.coverage.samples = 100000;
+        cases.push_back(c);
+      }
+  std::vector<SimulatedScan> serial, parallel;
+  const double serialSeconds = best(1, [&] { serial = sweep(cases, {false}); });
+  const double parallelSeconds = best(1, [&] { parallel = sweep(cases, {true}); });
+  bool identical = true;
+  std::size_t probes = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    identical = identical && serial[i].scan.points == parallel[i].scan.points &&
+                serial[i].coverage.coverage == parallel[i].coverage.coverage;
+    probes += serial[i].scan.probes.size();
+  }
+  return {{"runs", cases.size()},       {"probes", probes},
+          {"serial_s", serialSeconds},  {"parallel_s", parallelSeconds},
+          {"speedup", serialSeconds / parallelSeconds}, {"identical", identical}};
+}
+
+// The scale target: a 3.2 m x 3.2 m plate scanned at a 1 mm step (about 10^7 points), evaluated and
+// written (points.ply, path.csv, path.ply) to `folder`. Run under /usr/bin/time -v for the peak memory.
+nlohmann::json scaleRun(const std::string& folder, double side, double step) {
+  nlohmann::json out;
+  double t = now();
+  const TriangleMesh plate = meshes::flatPlate(side, side, 50);
+  SimulatedScanOptions o;
+  o.step = step;
+  o.leafWidth = leafWidthFlat(step);
+  o.start = Eigen::Vector3d(0, 0, 0);
+  const SimulatedScan s = simulateScan(plate, o);
+    out["scan_s"] = s.scanSeconds;
+  out["evaluate_s"] = s.evalSeconds;
+  out["simulate_total_s"] = now() - t;
+  t = now();
+  std::filesystem::create_directories(folder);
+  writePointCloudPly(std::filesystem::path(folder) / "points.ply", s.scan.points, s.scan.normals);
+  out["write_points_s"] = now() - t;
+  t = now();
+  writePathCsv(std::filesystem::path(folder) / "path.csv", s.scan);
+  writePathPly(std::filesystem::path(folder) / "path.ply", s.scan);
+  out["write_path_s"] = now() - t;
+  out["points"] = s.scan.points.size();
+  out["probes"] = s.scan.probes.size();
+  out["coverage"] = s.coverage.coverage;
+  out["ground_truth_samples"] = s.coverage.samples;
+  out["memory_bytes"] = s.scan.memoryBytes;
+  out["result_bytes"] = s.scan.probes.capacity() * sizeof(ProbeRecord) +
+                        (s.scan.points.capacity() + s.scan.normals.capacity()) * sizeof(Eigen::Vector3d);
+  out["bytes_per_probe_record"] = sizeof(ProbeRecord);
+  return out;
+}
+
+}  // namespace
+}  // namespace csfa::bench
+
+int main(int argc, char** argv) {
+  using namespace csfa::bench;
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  if (argc > 2 && std::strcmp(argv[1], "--scale-run") == 0) {
+    const double t = now();
+    nlohmann::json r = scaleRun(argv[2], argc > 3 ? std::atof(argv[3]) : 3200.0, argc > 4 ? std::atof(argv[4]) : 1.0);
+    r["total_s"] = now() - t;
+    r["cores"] = std::thread::hardware_concurrency();
+    std::cout << r.dump() << "\n";
+    return 0;
+  }
+  const double t0 = now();
+  nlohmann::json report;
+  report["cores"] = std::thread::hardware_concurrency();
+  report["quick"] = quick;
+  std::vector<Part> all = parts();
+  if (quick) all.resize(2);
+  std::vector<ScanRun> runs;
+  report["scan"] = scanSection(all, runs);
+  report["memory"] = memorySection(runs, quick);
+  report["ground_truth"] = groundTruthSection(all[1], runs[1], quick);
+  report["sweep"] = sweepSection(quick);
+  {
+    std::ifstream load("/proc/loadavg");
+    double one = 0.0;
+    load >> one;
+    report["load_average_1min"] = one;  // other work on the machine while measuring
+  }
+  report["total_s"] = now() - t0;
+  std::cout << report.dump() << "\n";
+  return 0;
+}
