@@ -66,6 +66,28 @@ TEST(SimulatedScan, NoisyFlatPlateIsNotSplitAcrossALeafBoundary) {
   EXPECT_LT(noisy.coverage.overSampling, 1.05 * exact.coverage.overSampling);
 }
 
+TEST(SimulatedScan, NoFalseBoundariesInsideAPlate) {
+  // Regression: beams landing on an edge shared by two triangles slipped between them (Embree without
+  // its robust flag) and gave boundary probes in the middle of the plate. Every boundary probe of a flat
+  // plate must lie within a beam radius plus a step of its rim.
+  SimulatedScanOptions o;
+  o.step = 3.0;
+  o.kappa = 0.0;
+  o.evaluate = false;
+  for (const char* piece : {"flat_plate", "plate_with_cutout"}) {
+    const TriangleMesh mesh = meshes::makePiece(piece);
+    const SimulatedScan s = simulateScan(mesh, o);
+    std::vector<Eigen::Vector3d> boundary;
+    for (const auto& p : s.scan.probes)
+      if (p.outcome == ProbeOutcome::Boundary) boundary.push_back(p.target);
+    ASSERT_FALSE(boundary.empty());
+    const double reach = o.sensor.beamRadius + o.step + 0.1;
+    const std::vector<double> rim = distancesToBoundary(mesh, boundary, reach);
+    for (std::size_t i = 0; i < boundary.size(); ++i)
+      EXPECT_LE(rim[i], reach) << piece << ": boundary probe at " << boundary[i].transpose();
+  }
+}
+
 TEST(SimulatedScan, SameSeedSameScanOtherSeedOtherNoise) {
   auto run = [](std::uint64_t seed) {
     SimulatedScanOptions o;
