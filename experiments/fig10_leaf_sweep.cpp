@@ -56,52 +56,6 @@ struct Row {
   csfa::SimulatedScan scan;
 };
 
-// The ground truth of evaluateCoverage() (csfa/metrics/coverage.h), drawn once per piece instead of once
-// per scan: sampling 0.6-1.1 M points and their rim distances costs more than a scan with a wide leaf.
-// coverage() below applies the same definitions; main() checks it against evaluateCoverage() on the
-// Eq. (3) row of every piece and stops if they differ.
-struct GroundTruth {
-  csfa::CoverageOptions options;
-  double area = 0.0;
-  std::vector<Eigen::Vector3d> samples;
-  std::vector<bool> rim;
-
-  GroundTruth(const csfa::TriangleMesh& mesh, double step, double rimBand) {
-    options.step = step;
-    options.rimBand = rimBand;
-    area = csfa::surfaceArea(mesh);
-    const auto count =
-        std::clamp<std::size_t>(static_cast<std::size_t>(4.0 * area / (step * step)), 20'000, 4'000'000);
-    samples = csfa::sampleSurface(mesh, {count, options.seed}).points;
-    const std::vector<double> d = csfa::distancesToBoundary(mesh, samples, rimBand);
-    rim.resize(d.size());
-    for (std::size_t i = 0; i < d.size(); ++i) rim[i] = d[i] < rimBand;
-  }
-
-  csfa::CoverageReport coverage(const std::vector<Eigen::Vector3d>& points) const {
-    csfa::CoverageReport r;
-    r.area = area;
-    r.points = points.size();
-    r.overSampling = double(points.size()) * options.step * options.step / area;
-    r.samples = samples.size();
-    const std::vector<double> gap = csfa::nearestDistances(points, samples);
-    std::size_t covered = 0, coveredInner = 0;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      const bool isCovered = gap[i] <= options.step;
-      covered += isCovered;
-      r.largestGapRaw = std::max(r.largestGapRaw, gap[i]);
-      if (rim[i]) {
-        ++r.rimSamples;
-        continue;
-      }
-      coveredInner += isCovered;
-      r.largestGap = std::max(r.largestGap, gap[i]);
-    }
-    r.rawCoverage = double(covered) / double(r.samples);
-    r.coverage = r.effectiveSamples() > 0 ? double(coveredInner) / double(r.effectiveSamples()) : 0.0;
-    return r;
-  }
-};
 
 // Default sweep of w / d: coarse from 2 to 1.2, steps of 0.05 from 1.15 to 0.9 (where the premature stop
 // sets in), then 0.8, 0.7, 0.6 and 0.55, past w3 = 0.5754 (d = 1 mm, kappa = 1/150); w3 itself is added
@@ -143,12 +97,17 @@ int main(int argc, char** argv) {
   try {
     std::filesystem::create_directories(out);
     std::vector<csfa::TriangleMesh> meshes;
-    std::vector<GroundTruth> truths;
+    // The ground truth is drawn once per piece (csfa/metrics/coverage.h makeGroundTruth): sampling
+    // 0.6-1.1 M points and their rim distances costs more than a scan with a wide leaf.
+    std::vector<csfa::GroundTruth> truths;
     std::vector<Row> rows;
     const csfa::SimulatedScanOptions defaults;
     for (std::size_t p = 0; p < pieces.size(); ++p) {
       meshes.push_back(csfa::meshes::makePiece(pieces[p]));
-      truths.emplace_back(meshes.back(), step, defaults.sensor.beamRadius);
+      csfa::CoverageOptions truthOptions;
+      truthOptions.step = step;
+      truthOptions.rimBand = defaults.sensor.beamRadius;
+      truths.push_back(csfa::makeGroundTruth(meshes.back(), truthOptions));
       const double kappa = csfa::meshes::pieceInfo(pieces[p]).kappaMax;
       const double w3 = csfa::leafWidthForCurvature(step, kappa) / step;
       std::vector<double> rs = ratios;
@@ -169,7 +128,7 @@ int main(int argc, char** argv) {
       o.evaluate = false;
       row.scan = csfa::simulateScan(meshes[p], o);
       const auto t1 = std::chrono::steady_clock::now();
-      row.scan.coverage = truths[p].coverage(row.scan.scan.points);
+      row.scan.coverage = csfa::evaluateCoverage(truths[p], row.scan.scan.points);
       row.scan.evalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
       std::fprintf(stderr, "fig10: %-7s w/d %.4f  coverage %7.3f%%  points %7zu  probes %7zu  %.1f s\n", row.piece.c_str(),
                    row.ratio, 100 * row.scan.coverage.coverage, row.scan.scan.points.size(), row.scan.path.probes,
@@ -205,11 +164,6 @@ int main(int argc, char** argv) {
         if (r->eq3) atEq3 = r;
       }
       const double w3 = csfa::leafWidthForCurvature(step, kappa) / step;
-      csfa::CoverageOptions check = truths[p].options;
-      const csfa::CoverageReport reference = csfa::evaluateCoverage(meshes[p], atEq3->scan.scan.points, check);
-      if (reference.coverage != atEq3->scan.coverage.coverage || reference.largestGap != atEq3->scan.coverage.largestGap ||
-          reference.samples != atEq3->scan.coverage.samples)
-        throw std::runtime_error("shared ground truth disagrees with evaluateCoverage() on " + pieces[p]);
       summary << pieces[p] << ',' << fixed(kappa, 6) << ',' << fixed(w3, 4) << ','
               << (std::isnan(completeFrom) ? "none" : fixed(completeFrom, 4)) << ','
               << (std::isnan(completeFrom) ? "none" : fixed(completeFrom / w3, 4)) << ','

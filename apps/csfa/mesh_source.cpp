@@ -35,6 +35,7 @@ nlohmann::json toJson(const CoverageReport& r) {
   return {
       {"coverage", r.coverage},
       {"coverage_raw", r.rawCoverage},
+      {"coverage_raster", r.rasterCoverage},
       {"largest_gap_mm", r.largestGap},
       {"largest_gap_raw_mm", r.largestGapRaw},
       {"ground_truth_samples", r.samples},

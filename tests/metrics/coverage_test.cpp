@@ -32,7 +32,7 @@ TEST(Coverage, AgreesWithABruteForceComputation) {
 
   const SurfaceSamples truth = sampleSurface(mesh, {5000, 4});
   const auto edges = boundaryEdges(mesh);
-  std::size_t inner = 0, coveredInner = 0, covered = 0;
+  std::size_t inner = 0, coveredInner = 0, covered = 0, rasterInner = 0;
   double gap = 0.0;
   for (const auto& s : truth.points) {
     double nearest = 1e30, rim = 1e30;
@@ -42,16 +42,36 @@ TEST(Coverage, AgreesWithABruteForceComputation) {
     if (rim < 5.0) continue;
     ++inner;
     coveredInner += nearest <= 3.0;
+    rasterInner += nearest <= 3.0 / std::sqrt(2.0);
     gap = std::max(gap, nearest);
   }
   EXPECT_EQ(r.samples, 5000u);
   EXPECT_EQ(r.effectiveSamples(), inner);
   EXPECT_DOUBLE_EQ(r.coverage, double(coveredInner) / double(inner));
   EXPECT_DOUBLE_EQ(r.rawCoverage, double(covered) / 5000.0);
+  EXPECT_DOUBLE_EQ(r.rasterCoverage, double(rasterInner) / double(inner));
+  EXPECT_LT(r.rasterCoverage, r.coverage);
   EXPECT_NEAR(r.largestGap, gap, 1e-9);
   EXPECT_LT(r.coverage, 0.97);  // the missing band shows
   EXPECT_GT(r.largestGap, 8.0);
   EXPECT_NEAR(r.overSampling, cloud.size() * 9.0 / surfaceArea(mesh), 1e-12);
+}
+
+TEST(Coverage, SharedGroundTruthGivesTheSameReport) {
+  const TriangleMesh mesh = meshes::plateWithCutout();
+  const CoverageOptions o{4.0, 5.0, 0, 2};
+  const GroundTruth truth = makeGroundTruth(mesh, o);
+  std::vector<Eigen::Vector3d> cloud;
+  for (double x = -150; x <= 150; x += 4)
+    for (double y = -150; y <= 150; y += 4) cloud.emplace_back(x, y, 0.0);
+  const CoverageReport a = evaluateCoverage(truth, cloud), b = evaluateCoverage(mesh, cloud, o);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.rimSamples, b.rimSamples);
+  EXPECT_EQ(a.coverage, b.coverage);
+  EXPECT_EQ(a.rasterCoverage, b.rasterCoverage);
+  EXPECT_EQ(a.largestGap, b.largestGap);
+  // A square lattice of pitch d covers every point within d / sqrt(2): raster coverage is complete.
+  EXPECT_EQ(a.rasterCoverage, 1.0);
 }
 
 TEST(Coverage, ClosedMeshHasNoRim) {

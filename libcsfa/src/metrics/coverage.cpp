@@ -20,7 +20,7 @@ void validate(const CoverageOptions& o) {
     throw ParameterError("--step must be a positive number of mm, got " + std::to_string(o.step));
   if (!(o.rimBand >= 0.0) || !std::isfinite(o.rimBand))
     throw ParameterError("rim band must be >= 0 mm, got " + std::to_string(o.rimBand));
-  if (o.samples > 50'000'000) throw ParameterError("--samples must be at most 5e7");
+  if (o.samples > 20'000'000) throw ParameterError("--samples must be at most 2e7");
 }
 
 namespace {
@@ -200,40 +200,55 @@ std::vector<double> distancesToBoundary(const TriangleMesh& mesh, const std::vec
   return out;
 }
 
-CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points,
-                                const CoverageOptions& options) {
+GroundTruth makeGroundTruth(const TriangleMesh& mesh, const CoverageOptions& options) {
   validate(options);
   if (mesh.faces.empty()) throw InputError("coverage: the mesh has no faces");
-  CoverageReport r;
-  r.area = surfaceArea(mesh);
-  r.points = points.size();
-  r.overSampling = double(points.size()) * options.step * options.step / r.area;
-
+  GroundTruth t;
+  t.options = options;
+  t.area = surfaceArea(mesh);
   std::size_t count = options.samples;
   if (count == 0)
-    count = std::clamp<std::size_t>(static_cast<std::size_t>(4.0 * r.area / (options.step * options.step)), 20'000,
+    count = std::clamp<std::size_t>(static_cast<std::size_t>(4.0 * t.area / (options.step * options.step)), 20'000,
                                     4'000'000);
-  const SurfaceSamples truth = sampleSurface(mesh, {count, options.seed});
-  r.samples = truth.points.size();
+  t.samples = sampleSurface(mesh, {count, options.seed}).points;
+  const std::vector<double> rim = distancesToBoundary(mesh, t.samples, options.rimBand);
+  t.rim.resize(rim.size());
+  for (std::size_t i = 0; i < rim.size(); ++i) t.rim[i] = rim[i] < options.rimBand;
+  return t;
+}
 
-  const std::vector<double> gap = nearestDistances(points, truth.points);
-  const std::vector<double> rim = distancesToBoundary(mesh, truth.points, options.rimBand);
-  std::size_t covered = 0, coveredInner = 0;
-  for (std::size_t i = 0; i < truth.points.size(); ++i) {
-    const bool isRim = rim[i] < options.rimBand;
-    const bool isCovered = gap[i] <= options.step;
+CoverageReport evaluateCoverage(const GroundTruth& truth, const std::vector<Eigen::Vector3d>& points) {
+  const double d = truth.options.step;
+  const double raster = d / std::sqrt(2.0);
+  CoverageReport r;
+  r.area = truth.area;
+  r.points = points.size();
+  r.overSampling = double(points.size()) * d * d / truth.area;
+  r.samples = truth.samples.size();
+  const std::vector<double> gap = nearestDistances(points, truth.samples);
+  std::size_t covered = 0, coveredInner = 0, rasterInner = 0;
+  for (std::size_t i = 0; i < truth.samples.size(); ++i) {
+    const bool isCovered = gap[i] <= d;
     covered += isCovered;
     r.largestGapRaw = std::max(r.largestGapRaw, gap[i]);
-    if (isRim) {
+    if (truth.rim[i]) {
       ++r.rimSamples;
       continue;
     }
     coveredInner += isCovered;
+    rasterInner += gap[i] <= raster;
     r.largestGap = std::max(r.largestGap, gap[i]);
   }
-  r.rawCoverage = double(covered) / double(r.samples);
-  r.coverage = r.effectiveSamples() > 0 ? double(coveredInner) / double(r.effectiveSamples()) : 0.0;
+  r.rawCoverage = r.samples > 0 ? double(covered) / double(r.samples) : 0.0;
+  const std::size_t inner = r.effectiveSamples();
+  r.coverage = inner > 0 ? double(coveredInner) / double(inner) : 0.0;
+  r.rasterCoverage = inner > 0 ? double(rasterInner) / double(inner) : 0.0;
   return r;
+}
+
+CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points,
+                                const CoverageOptions& options) {
+  return evaluateCoverage(makeGroundTruth(mesh, options), points);
 }
 
 }  // namespace csfa

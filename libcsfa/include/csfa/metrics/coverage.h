@@ -16,7 +16,8 @@ struct CoverageOptions {
   double rimBand = 5.0;         // samples closer than this to a boundary edge are excluded from
                                 // `coverage` (a sensor of beam radius r cannot centre on a rim), mm;
                                 // default 5 (the beam radius); >= 0
-  std::size_t samples = 0;      // ground-truth sample count; 0 = 4 per d^2 of area, within [2e4, 4e6]
+  std::size_t samples = 0;      // ground-truth sample count; 0 = 4 per d^2 of area, within [2e4, 4e6];
+                                // at most 2e7
   std::uint64_t seed = 1;       // ground-truth sampling seed
 };
 void validate(const CoverageOptions& options);
@@ -25,6 +26,8 @@ struct CoverageReport {
   std::size_t samples = 0;          // ground-truth samples drawn
   std::size_t rimSamples = 0;       // of which within rimBand of a boundary edge
   double coverage = 0.0;            // fraction of non-rim samples within d of a discovered point
+  double rasterCoverage = 0.0;      // fraction of non-rim samples within d / sqrt(2) of a point: what
+                                    // an ideal square raster of pitch d covers completely (stricter)
   double rawCoverage = 0.0;         // fraction of all samples within d
   double largestGap = 0.0;          // max over non-rim samples of the distance to the nearest point, mm
   double largestGapRaw = 0.0;       // the same over all samples, mm
@@ -34,7 +37,21 @@ struct CoverageReport {
   std::size_t effectiveSamples() const { return samples - rimSamples; }
 };
 
-// Coverage of `points` over `mesh` (PCL k-d tree). Throws InputError on an empty mesh.
+// The ground truth of a mesh for given options: the seeded samples and which of them lie in the rim
+// band. Drawing it is most of the cost of an evaluation; sweeps over one mesh draw it once.
+struct GroundTruth {
+  CoverageOptions options;
+  double area = 0.0;                    // mesh area, mm^2
+  std::vector<Eigen::Vector3d> samples;  // mm
+  std::vector<bool> rim;                // per sample: within options.rimBand of a boundary edge
+};
+// Throws InputError on an empty mesh, ParameterError on bad options.
+GroundTruth makeGroundTruth(const TriangleMesh& mesh, const CoverageOptions& options);
+
+// Coverage of `points` against a ground truth (exact nearest neighbours, nanoflann).
+CoverageReport evaluateCoverage(const GroundTruth& truth, const std::vector<Eigen::Vector3d>& points);
+
+// makeGroundTruth + evaluateCoverage.
 CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points,
                                 const CoverageOptions& options);
 
