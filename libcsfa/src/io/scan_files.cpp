@@ -1,7 +1,9 @@
 #include "csfa/io/scan_files.h"
 
 #include <cstdint>
+#include <charconv>
 #include <cstdio>
+#include <string_view>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -14,17 +16,60 @@ namespace csfa {
 
 namespace {
 
-void appendf(std::string& out, const char* fmt, double a, double b, double c) {
-  char buf[128];
-  const int n = std::snprintf(buf, sizeof buf, fmt, a, b, c);
-  out.append(buf, static_cast<std::size_t>(n));
-}
+// Buffered text output with "%.6f" numbers via std::to_chars (correctly rounded like printf, an order
+// of magnitude faster, and locale-free). Flushes every 1 MiB so large scans never hold a whole file.
+class TextSink {
+ public:
+  explicit TextSink(const std::filesystem::path& path) : path_(path), out_(path, std::ios::binary) {
+    if (!out_) throw InputError(path.string() + ": cannot open for writing");
+    buf_.reserve(kChunk + 4096);
+  }
+  TextSink& operator<<(std::string_view s) {
+    buf_.append(s);
+    return maybeFlush();
+  }
+  TextSink& operator<<(char c) {
+    buf_.push_back(c);
+    return maybeFlush();
+  }
+  TextSink& number(double v) {
+    char tmp[64];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v, std::chars_format::fixed, 6);
+    buf_.append(tmp, r.ptr);
+    return maybeFlush();
+  }
+  TextSink& integer(std::size_t v) {
+    char tmp[32];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+    buf_.append(tmp, r.ptr);
+    return maybeFlush();
+  }
+  TextSink& vec3(const Eigen::Vector3d& v, char sep) {
+    number(v.x()) << sep;
+    number(v.y()) << sep;
+    return number(v.z());
+  }
+  void close() {
+    flush();
+    out_.close();
+    if (!out_) throw InputError(path_.string() + ": write failed");
+  }
 
-std::string fmt3(const Eigen::Vector3d& v) {
-  std::string s;
-  appendf(s, "%.6f %.6f %.6f", v.x(), v.y(), v.z());
-  return s;
-}
+ private:
+  static constexpr std::size_t kChunk = 1 << 20;
+  TextSink& maybeFlush() {
+    if (buf_.size() >= kChunk) flush();
+    return *this;
+  }
+  void flush() {
+    out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    if (!out_) throw InputError(path_.string() + ": write failed");
+    buf_.clear();
+  }
+  std::filesystem::path path_;
+  std::ofstream out_;
+  std::string buf_;
+};
 
 }  // namespace
 
@@ -37,19 +82,16 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
 
 void writePointCloudPly(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points,
                         const std::vector<Eigen::Vector3d>& normals) {
-  std::string s = "ply\nformat ascii 1.0\ncomment csfa discovered surface points, mm\nelement vertex " +
-                  std::to_string(points.size()) +
-                  "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float "
-                  "ny\nproperty float nz\nend_header\n";
-  s.reserve(s.size() + points.size() * 64);
+  TextSink out(path);
+  out << "ply\nformat ascii 1.0\ncomment csfa discovered surface points, mm\nelement vertex ";
+  out.integer(points.size());
+  out << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float "
+         "ny\nproperty float nz\nend_header\n";
   for (std::size_t i = 0; i < points.size(); ++i) {
-    s += fmt3(points[i]);
-    s += ' ';
-    const Eigen::Vector3d n = i < normals.size() ? normals[i] : Eigen::Vector3d::Zero();
-    s += fmt3(n);
-    s += '\n';
+    out.vec3(points[i], ' ') << ' ';
+    out.vec3(i < normals.size() ? normals[i] : Eigen::Vector3d::Zero(), ' ') << '\n';
   }
-  writeText(path, s);
+  out.close();
 }
 
 std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
@@ -152,35 +194,41 @@ std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
 }
 
 void writePathCsv(const std::filesystem::path& path, const ScanResult& scan) {
-  std::string s = "index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z\n";
-  char buf[256];
+  TextSink out(path);
+  out << "index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z\n";
   for (std::size_t i = 0; i < scan.probes.size(); ++i) {
     const ProbeRecord& p = scan.probes[i];
-    int n = std::snprintf(buf, sizeof buf, "%zu,%.6f,%.6f,%.6f,", i, p.target.x(), p.target.y(), p.target.z());
-    s.append(buf, std::size_t(n));
+    out.integer(i) << ',';
+    out.vec3(p.target, ',') << ',';
     if (p.outcome == ProbeOutcome::Surface) {
-      n = std::snprintf(buf, sizeof buf, "surface,%.6f,%.6f,%.6f\n", p.measured.x(), p.measured.y(), p.measured.z());
-      s.append(buf, std::size_t(n));
+      out << "surface,";
+      out.vec3(p.measured, ',') << '\n';
     } else {
-      s += "boundary,,,\n";
+      out << "boundary,,,\n";
     }
   }
-  writeText(path, s);
+  out.close();
 }
 
 void writePathPly(const std::filesystem::path& path, const ScanResult& scan) {
   const std::size_t n = scan.probes.size();
-  std::string s = "ply\nformat ascii 1.0\ncomment csfa probe sequence: sensor targets joined in probe order, mm\n"
-                  "element vertex " + std::to_string(n) +
-                  "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar "
-                  "green\nproperty uchar blue\nelement edge " + std::to_string(n > 0 ? n - 1 : 0) +
-                  "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  TextSink out(path);
+  out << "ply\nformat ascii 1.0\ncomment csfa probe sequence: sensor targets joined in probe order, mm\n"
+         "element vertex ";
+  out.integer(n);
+  out << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar "
+         "green\nproperty uchar blue\nelement edge ";
+  out.integer(n > 0 ? n - 1 : 0);
+  out << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
   for (const ProbeRecord& p : scan.probes) {
-    s += fmt3(p.target);
-    s += p.outcome == ProbeOutcome::Surface ? " 255 220 0\n" : " 255 0 0\n";  // yellow path, red boundary
+    out.vec3(p.target, ' ');
+    out << (p.outcome == ProbeOutcome::Surface ? " 255 220 0\n" : " 255 0 0\n");  // yellow path, red boundary
   }
-  for (std::size_t i = 1; i < n; ++i) s += std::to_string(i - 1) + ' ' + std::to_string(i) + '\n';
-  writeText(path, s);
+  for (std::size_t i = 1; i < n; ++i) {
+    out.integer(i - 1) << ' ';
+    out.integer(i) << '\n';
+  }
+  out.close();
 }
 
 namespace {
