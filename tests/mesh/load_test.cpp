@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "csfa/error.h"
+#include "support/fixtures.h"
 
 namespace csfa {
 namespace {
@@ -27,16 +28,7 @@ namespace fs = std::filesystem;
 
 // A flat (nx by ny)-cell grid of spacing h in z = 0, normals +z: (nx+1)(ny+1) vertices, 2 nx ny faces.
 TriangleMesh grid(int nx, int ny, double h) {
-  TriangleMesh mesh;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) mesh.vertices.emplace_back(h * i, h * j, 0.0);
-  const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (nx + 1) + i); };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      mesh.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      mesh.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  return mesh;
+  return testing::heightField(nx, ny, h, {0, 0}, [](double, double) { return 0.0; });
 }
 
 // True when every vertex is reachable from vertex 0 through shared faces.

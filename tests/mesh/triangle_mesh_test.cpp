@@ -11,6 +11,7 @@
 #include <random>
 
 #include "csfa/error.h"
+#include "support/fixtures.h"
 
 namespace csfa {
 namespace {
@@ -27,17 +28,8 @@ TriangleMesh tetrahedron() {
 
 // A wavy (nx by ny)-cell height field, so that faces are not coplanar.
 TriangleMesh wavyGrid(int nx, int ny) {
-  TriangleMesh mesh;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i)
-      mesh.vertices.emplace_back(i, j, 0.3 * std::sin(1.3 * i) * std::cos(0.7 * j));
-  const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (nx + 1) + i); };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      mesh.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      mesh.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  return mesh;
+  return testing::heightField(nx, ny, 1.0, {0, 0},
+                              [](double x, double y) { return 0.3 * std::sin(1.3 * x) * std::cos(0.7 * y); });
 }
 
 // Closest point on segment ab to p.

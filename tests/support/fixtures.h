@@ -1,24 +1,36 @@
 #pragma once
 // Small meshes built once and shared by tests.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "csfa/mesh/triangle_mesh.h"
 
 namespace csfa::testing {
 
-// Square [-h, h]^2 at height z, two triangles per cell of `n` x `n`, normals +z.
-inline TriangleMesh gridPlane(double h, int n, double z = 0.0) {
+// Height field over a grid of nx by ny cells of spacing h starting at `origin` (x, y): vertices
+// (x0 + h i, y0 + h j, z(x, y)), (nx+1)(ny+1) of them, two counter-clockwise triangles per cell (normals
+// towards +z).
+inline TriangleMesh heightField(int nx, int ny, double h, Eigen::Vector2d origin,
+                                const std::function<double(double, double)>& z) {
   TriangleMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.vertices.emplace_back(-h + 2 * h * i / n, -h + 2 * h * j / n, z);
-  auto id = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double x = origin.x() + h * i, y = origin.y() + h * j;
+      m.vertices.emplace_back(x, y, z(x, y));
+    }
+  auto id = [nx](int i, int j) { return static_cast<std::uint32_t>(j * (nx + 1) + i); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
       m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
       m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     }
   return m;
+}
+
+// Square [-h, h]^2 at height z, two triangles per cell of `n` x `n`, normals +z.
+inline TriangleMesh gridPlane(double h, int n, double z = 0.0) {
+  return heightField(n, n, 2 * h / n, {-h, -h}, [z](double, double) { return z; });
 }
 
 // A fresh empty folder under the system temp folder.
