@@ -108,6 +108,7 @@ struct ScanArgs {
   bool quiet = false;
   bool autoLeaf = false;
   bool online = false;
+  bool memoryGiven = false;  // --memory was on the command line
 };
 
 Aabb parseBox(const std::string& text) {
@@ -125,6 +126,8 @@ void run(const ScanArgs& a) {
   o.leafWidth = a.leaf;
   o.autoLeaf = a.autoLeaf;
   o.online = a.online;
+  if (a.online && a.memoryGiven)
+    throw ParameterError("--memory does not apply to --online, which always uses the proximity memory");
   if (!a.start.empty()) o.start = parseVec3(a.start, "--start");
   if (!a.startNormal.empty()) o.startNormal = parseVec3(a.startNormal, "--start-normal");
   if (!a.reach.empty()) o.reach = parseBox(a.reach);
@@ -241,7 +244,10 @@ const CommandRegistration kScan{
       sub.add_option("--memory", a->memory, "Visited-memory backend: hash (fast), octree (PCL, the paper's; same answers) or proximity")->default_val("hash");
       sub.add_option("--out", a->out, "Output folder")->required();
       sub.add_flag("--quiet", a->quiet, "No progress on stderr");
-      return [a] { run(*a); };
+      return [a, &sub] {
+        a->memoryGiven = sub.count("--memory") > 0;
+        run(*a);
+      };
     }};
 
 }  // namespace

@@ -148,6 +148,7 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
       {"empty --reach box", "scan --mesh " + plate.string() + " --kappa 0 --reach 0,0,0,-1,1,1", "--reach"},
       {"leaf below the noise", "scan --mesh " + plate.string() + " --kappa 0 --leaf 0.001", "--leaf"},
       {"step far too small", "scan --piece bowl --kappa 0 --step 0.02", "--step"},
+      {"--memory with --online", "scan --mesh " + plate.string() + " --online --memory octree", "--memory"},
       {"absurd beam radius", "scan --mesh " + plate.string() + " --kappa 0 --beam-radius 0", "--beam-radius"},
   };
   for (const auto& c : cases) {
