@@ -22,7 +22,7 @@ const Recorded& bowl() {
     out.options = plannerOptions(out.part, MemoryBackend::Hash);
     const EmbreeScene scene(out.part.mesh);
     TriLaser sensor(scene, {});
-    out.scan = runCsfa(sensor, startOf(out.part), out.options);
+    out.scan = scanOnce(sensor, startOf(out.part), out.options);
     out.calls = memoryTrace(out.scan, out.options.step, out.options.workspace);
     return out;
   }();
@@ -72,7 +72,7 @@ void scanBench(benchmark::State& state) {
   std::size_t steps = 0;
   for (auto _ : state) {
     TriLaser sensor(scene, {});
-    steps += runCsfa(sensor, startOf(r.part), r.options).probes.size();
+    steps += scanOnce(sensor, startOf(r.part), r.options).probes.size();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(steps));
   state.SetLabel("items = CSFA steps");

@@ -64,7 +64,7 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
     ScanResult result;
     const double scanSeconds = best(2, [&] {
       TriLaser sensor(scene, sensorOptions);
-      result = runCsfa(sensor, startOf(part), options);
+      result = scanOnce(sensor, startOf(part), options);
     });
     const std::size_t steps = result.probes.size();
     std::size_t hitCount = 0;

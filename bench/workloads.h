@@ -11,9 +11,16 @@
 #include "csfa/planner/csfa.h"
 #include "csfa/planner/leaf_width.h"
 #include "csfa/raycast/embree_scene.h"
+#include "csfa/scan/drive.h"
 #include "csfa/sensor/tri_laser.h"
 
 namespace csfa::bench {
+
+// One CSFA scan through the drive loop, no robot.
+inline csfa::ScanResult scanOnce(csfa::Sensor& sensor, const csfa::Hypothesis& start, const csfa::CsfaOptions& o) {
+  csfa::CsfaPlanner planner(o);
+  return csfa::drive(planner, sensor, start).scan;
+}
 
 inline double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -39,6 +39,7 @@
 #include "csfa/metrics/coverage.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/planner/leaf_width.h"
+#include "csfa/scan/drive.h"
 #include "csfa/raycast/embree_scene.h"
 #include "csfa/scan/simulated_scan.h"
 #include "csfa/sensor/tri_laser.h"
@@ -98,6 +99,36 @@ struct Outcome {
   std::vector<Eigen::Vector3d> points, normals;
 };
 
+// Pass 2's sensor: a target with a known point within `radius` is answered from memory without moving
+// the sensor; only the others are measured (and become known). The target is where the pose looks:
+// stand-off along the beam from the sensor.
+class KnownOrMeasured : public csfa::Sensor {
+ public:
+  KnownOrMeasured(csfa::Sensor& inner, double radius, Outcome& out) : inner_(inner), known_(radius), out_(out) {
+    for (std::size_t i = 0; i < out.points.size(); ++i) known_.add(out.points[i], out.normals[i]);
+  }
+  std::optional<csfa::Measurement> measure(const csfa::SensorPose& pose) override {
+    const Eigen::Vector3d target = pose.origin + inner_.standoff() * pose.axis;
+    const long near = known_.nearest(target);
+    if (near >= 0) return csfa::Measurement{known_.point(near), known_.normal(near)};
+    const std::optional<csfa::Measurement> m = inner_.measure(pose);
+    ++out_.probes;
+    ++out_.repairProbes;
+    if (m) {
+      known_.add(m->point, m->normal);
+      out_.points.push_back(m->point);
+      out_.normals.push_back(m->normal);
+    }
+    return m;
+  }
+  double standoff() const override { return inner_.standoff(); }
+
+ private:
+  csfa::Sensor& inner_;
+  KnownPoints known_;
+  Outcome& out_;
+};
+
 std::string fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -142,8 +173,6 @@ Outcome replay(const csfa::TriangleMesh& mesh, double step) {
   out.normals = first.scan.normals;
 
   // Pass 2: the safe leaf, replayed over the known points; the same sensor model, its own noise seed.
-  KnownPoints known(0.75 * step);
-  for (std::size_t i = 0; i < out.points.size(); ++i) known.add(out.points[i], out.normals[i]);
   csfa::CsfaOptions planner;
   planner.step = step;
   planner.leafWidth = out.leaf;
@@ -151,25 +180,10 @@ Outcome replay(const csfa::TriangleMesh& mesh, double step) {
   const csfa::EmbreeScene scene(mesh);
   csfa::TriLaserOptions sensorOptions = o.sensor;
   sensorOptions.seed = o.sensor.seed + 1;
-  csfa::TriLaser sensor(scene, sensorOptions);
-  csfa::CsfaPlanner p(planner, first.start);
-  while (const auto h = p.next()) {
-    const csfa::SensorPose pose = csfa::CsfaPlanner::poseFor(*h, sensor.standoff());
-    const long near = known.nearest(h->point);
-    if (near >= 0) {
-      p.report(*h, pose, csfa::Measurement{known.point(near), known.normal(near)});
-      continue;
-    }
-    const std::optional<csfa::Measurement> m = sensor.measure(pose);
-    ++out.probes;
-    ++out.repairProbes;
-    if (m) {
-      known.add(m->point, m->normal);
-      out.points.push_back(m->point);
-      out.normals.push_back(m->normal);
-    }
-    p.report(*h, pose, m);
-  }
+  csfa::TriLaser laser(scene, sensorOptions);
+  KnownOrMeasured sensor(laser, 0.75 * step, out);
+  csfa::CsfaPlanner p(planner);
+  csfa::drive(p, sensor, first.start);
   csfa::CoverageOptions c;
   c.step = step;
   c.rimBand = o.sensor.beamRadius;

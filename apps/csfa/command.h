@@ -8,6 +8,8 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 
+#include "csfa/error.h"
+
 namespace csfa::cli {
 
 // Adds the subcommand's options to `sub` and returns the action to run once parsing succeeded.
@@ -24,10 +26,8 @@ struct RegisteredCommand {
 };
 std::vector<RegisteredCommand>& commandRegistry();
 
-// "X,Y,Z" -> vector; throws ParameterError naming `option` on anything else (including NaN/inf).
-Eigen::Vector3d parseVec3(const std::string& text, const std::string& option);
-// Exactly `count` comma-separated finite numbers; throws ParameterError naming `option` otherwise.
-std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t count);
+// One line for an input error: a ParameterError about a bound option is shown with its flag.
+std::string errorLine(const InputError& e);
 
 // The command line as typed, for run.json.
 const std::vector<std::string>& commandLine();

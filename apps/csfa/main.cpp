@@ -7,6 +7,7 @@
 
 #include "command.h"
 #include "csfa/error.h"
+#include "option_binding.h"
 
 namespace csfa::cli {
 
@@ -19,32 +20,11 @@ CommandRegistration::CommandRegistration(std::string name, std::string descripti
   commandRegistry().push_back({std::move(name), std::move(description), std::move(setup)});
 }
 
-Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
-  const std::vector<double> v = parseNumbers(text, option, 3);
-  return {v[0], v[1], v[2]};
-}
-
-std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t count) {
-  const std::string expected = option + ": '" + text + "' is not " + std::to_string(count) + " comma-separated numbers";
-  std::vector<double> v;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', begin);
-    const std::string part = text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw ParameterError(expected);
-    }
-    if (comma == std::string::npos) break;
-    begin = comma + 1;
-  }
-  if (v.size() != count) throw ParameterError(expected);
-  for (double x : v)
-    if (!std::isfinite(x)) throw ParameterError(option + ": '" + text + "' has a non-finite number");
-  return v;
+std::string errorLine(const InputError& e) {
+  // A library error names the options-struct key at fault; on the command line that is a flag.
+  const auto* p = dynamic_cast<const ParameterError*>(&e);
+  if (p && !p->option().empty() && isBoundKey(p->option())) return flagFor(p->option()) + ": " + p->detail();
+  return e.what();
 }
 
 namespace {
@@ -86,7 +66,7 @@ int main(int argc, char** argv) {
   try {
     if (action) action();
   } catch (const csfa::InputError& e) {
-    std::cerr << "csfa: error: " << e.what() << "\n";
+    std::cerr << "csfa: error: " << errorLine(e) << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "csfa: internal error: " << e.what() << "\n";

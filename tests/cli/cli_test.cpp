@@ -96,7 +96,8 @@ TEST_F(Cli, UnseenPartWithHolesIsCoveredAndEvalAgrees) {
   EXPECT_NEAR(eval["coverage"].get<double>(), metrics["coverage"].get<double>(), 1e-4);
   EXPECT_EQ(eval["points"], metrics["points"]);
   const auto run = nlohmann::json::parse(slurp(out / "run.json"));
-  EXPECT_EQ(run["configuration"]["seed"], 1);
+  EXPECT_EQ(run["options"]["seed"], 1);
+  EXPECT_EQ(run["options"]["step"], 3.0);  // every option, by its flag name
   EXPECT_TRUE(run["versions"].contains("CGAL"));
 }
 

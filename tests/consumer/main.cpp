@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "csfa/planner/leaf_width.h"
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 
 int main() {
   const double w = csfa::leafWidthForCurvature(1.0, 1.0 / 150.0);

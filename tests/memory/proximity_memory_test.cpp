@@ -9,7 +9,7 @@ namespace {
 
 TEST(ProximityMemory, AgreesWithABruteForceBallTest) {
   MemoryOptions o;
-  o.leafWidth = 2.0;  // exclusion radius
+  o.radius = 2.0;  // exclusion radius
   o.workspace = Aabb{Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50)};
   o.backend = MemoryBackend::Proximity;
   auto memory = makeVisitedMemory(o);

@@ -44,7 +44,7 @@ TEST(Csfa, FlatSquareIsAnExactLattice) {
   // On a plane the frame never changes, so CSFA visits the lattice of pitch d once per node: a square
   // of side 2h = 60 mm at d = 3 has 21 x 21 nodes.
   PlaneSensor sensor(30.0);
-  const ScanResult r = runCsfa(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
+  const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
   EXPECT_EQ(r.points.size(), 21u * 21u);
   for (const auto& p : r.points) {
     EXPECT_NEAR(std::remainder(p.x(), 3.0), 0.0, 1e-9);
@@ -59,7 +59,7 @@ TEST(Csfa, FlatSquareIsAnExactLattice) {
 TEST(Csfa, FirstStepsFollowTheStackOrder) {
   // Pushed UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y; the stack pops RIGHT (+y) first.
   PlaneSensor sensor(30.0);
-  const ScanResult r = runCsfa(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
+  const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
   ASSERT_GE(r.probes.size(), 3u);
   EXPECT_NEAR((r.probes[1].target - Eigen::Vector3d(0, 3, 0)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((r.probes[2].target - Eigen::Vector3d(0, 6, 0)).norm(), 0.0, 1e-12);
@@ -91,7 +91,7 @@ TEST(Csfa, ProbesNeverExceedLeavesAndDroppedHypothesesAreNearKnownPoints) {
   o.leafWidth = leafWidthForCurvature(3.0, 1.0 / 60.0);
   o.workspace = boundingBox(sphere).grown(50.0);
   o.recordDropped = true;
-  const ScanResult r = runCsfa(sensor, {Eigen::Vector3d(0, 0, 60), Eigen::Vector3d::UnitZ()}, o);
+  const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d(0, 0, 60), Eigen::Vector3d::UnitZ()}, o);
 
   // Termination by construction: every probe took a leaf that was free.
   EXPECT_LE(r.probes.size(), r.occupiedLeaves);
@@ -118,7 +118,7 @@ TEST(Csfa, LiteralRuleIsBoundedByItsBudget) {
   CsfaOptions o = planeOptions(3.0, 30.0);
   o.rule = AliasRule::Literal;
   o.probeBudget = 300;
-  const ScanResult r = runCsfa(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, o);
+  const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, o);
   EXPECT_EQ(r.probes.size(), 300u);
   EXPECT_TRUE(r.budgetExhausted);
 }
@@ -130,8 +130,8 @@ TEST(Csfa, LiteralRuleReprobesWhatTheConsumingRuleSkips) {
   CsfaOptions literal = planeOptions(3.0, 30.0);
   literal.rule = AliasRule::Literal;
   literal.probeBudget = 100000;
-  const ScanResult l = runCsfa(a, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, literal);
-  const ScanResult c = runCsfa(b, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
+  const ScanResult l = testing::scanOnce(a, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, literal);
+  const ScanResult c = testing::scanOnce(b, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
   EXPECT_FALSE(l.budgetExhausted);
   EXPECT_GT(l.probes.size(), c.probes.size());
   EXPECT_GE(l.points.size(), c.points.size());
@@ -153,7 +153,7 @@ TEST(Csfa, RejectsAbsurdOptions) {
 
 TEST(Csfa, StartThatSeesNothingIsAnInputError) {
   PlaneSensor sensor(30.0);
-  EXPECT_THROW(runCsfa(sensor, {Eigen::Vector3d(0, 0, 20), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0)),
+  EXPECT_THROW(testing::scanOnce(sensor, {Eigen::Vector3d(0, 0, 20), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0)),
                InputError);
 }
 

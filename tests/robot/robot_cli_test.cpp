@@ -72,7 +72,9 @@ TEST_F(RobotCli, WritesJointsRoboDkAndRobotMetrics) {
             2 + robot.at("reachable").get<std::size_t>() + robot.at("transits").get<std::size_t>());
   EXPECT_EQ(lineCount(out / "path_robodk.csv"), robot.at("reachable").get<std::size_t>());
   const nlohmann::json run = nlohmann::json::parse(slurp(out / "run.json"));
-  EXPECT_EQ(run.at("robot").at("base").get<std::string>(), "0,-700,-300");
+  EXPECT_EQ(run.at("options").at("robot").get<std::string>(), "ur10e");
+  EXPECT_EQ(run.at("options").at("base"), nlohmann::json::parse("[0.0, -700.0, -300.0, 0.0, 0.0, 0.0]"));
+  EXPECT_EQ(run.at("options").at("motion_limit").get<double>(), 0.05);
 }
 
 TEST_F(RobotCli, BaseOutOfReachReportsUnreachableArea) {

@@ -5,8 +5,16 @@
 #include <string>
 
 #include "csfa/mesh/triangle_mesh.h"
+#include "csfa/planner/csfa.h"
+#include "csfa/scan/drive.h"
 
 namespace csfa::testing {
+
+// One CSFA scan through the drive loop (scan/drive.h), no robot.
+inline ScanResult scanOnce(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options) {
+  CsfaPlanner planner(options);
+  return drive(planner, sensor, start).scan;
+}
 
 // Height field over a grid of nx by ny cells of spacing h starting at `origin` (x, y): vertices
 // (x0 + h i, y0 + h j, z(x, y)), (nx+1)(ny+1) of them, two counter-clockwise triangles per cell (normals

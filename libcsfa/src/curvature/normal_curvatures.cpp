@@ -11,7 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "csfa/error.h"
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 
 namespace csfa {
 

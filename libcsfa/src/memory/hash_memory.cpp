@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "csfa/error.h"
-#include "internal/hash_memory.h"
-#include "internal/pcl_key_grid.h"
+#include "memory/internal/hash_memory.h"
+#include "memory/internal/pcl_key_grid.h"
 
 namespace csfa::internal {
 

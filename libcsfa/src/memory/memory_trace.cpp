@@ -1,6 +1,6 @@
 #include "csfa/memory/memory_trace.h"
 
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 
 namespace csfa {
 

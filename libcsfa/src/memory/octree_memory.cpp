@@ -2,7 +2,7 @@
 #include <pcl/octree/octree_pointcloud_occupancy.h>
 #include <pcl/point_types.h>
 
-#include "internal/octree_memory.h"
+#include "memory/internal/octree_memory.h"
 
 namespace csfa::internal {
 

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "internal/proximity_memory.h"
+#include "memory/internal/proximity_memory.h"
 
 namespace csfa::internal {
 
@@ -19,7 +19,7 @@ namespace {
 class ProximityMemory final : public VisitedMemory {
  public:
   explicit ProximityMemory(const MemoryOptions& options)
-      : VisitedMemory(options), radius2_(options.leafWidth * options.leafWidth), inv_(0.5 / options.leafWidth) {
+      : VisitedMemory(options), radius2_(options.radius * options.radius), inv_(0.5 / options.radius) {
     table_.assign(1 << 12, Slot{});
     mask_ = table_.size() - 1;
   }

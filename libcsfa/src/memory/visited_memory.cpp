@@ -4,9 +4,9 @@
 #include <string>
 
 #include "csfa/error.h"
-#include "internal/hash_memory.h"
-#include "internal/octree_memory.h"
-#include "internal/proximity_memory.h"
+#include "memory/internal/hash_memory.h"
+#include "memory/internal/octree_memory.h"
+#include "memory/internal/proximity_memory.h"
 
 namespace csfa {
 
@@ -14,7 +14,7 @@ MemoryBackend parseMemoryBackend(const std::string& name) {
   if (name == "octree") return MemoryBackend::Octree;
   if (name == "hash") return MemoryBackend::Hash;
   if (name == "proximity") return MemoryBackend::Proximity;
-  throw ParameterError("--memory: unknown backend '" + name + "' (expected hash, octree or proximity)");
+  throw ParameterError("memory", "unknown backend '" + name + "' (expected hash, octree or proximity)");
 }
 
 std::string toString(MemoryBackend backend) {
@@ -30,15 +30,18 @@ std::string toString(MemoryBackend backend) {
 }
 
 std::unique_ptr<VisitedMemory> makeVisitedMemory(const MemoryOptions& options) {
-  if (!(options.leafWidth > 0.0) || !std::isfinite(options.leafWidth))
-    throw ParameterError("leaf width must be a positive number of mm, got " + std::to_string(options.leafWidth));
+  const bool balls = options.backend == MemoryBackend::Proximity;
+  const double cell = balls ? options.radius : options.leafWidth;
+  const std::string what = balls ? "exclusion radius" : "leaf width";
+  if (!(cell > 0.0) || !std::isfinite(cell))
+    throw ParameterError(what + " must be a positive number of mm, got " + std::to_string(cell));
   if (options.workspace.empty() || !options.workspace.min.allFinite() || !options.workspace.max.allFinite())
     throw ParameterError("workspace box is empty or not finite");
-  const double cells = (options.workspace.extent() / options.leafWidth).maxCoeff();
+  const double cells = (options.workspace.extent() / cell).maxCoeff();
   if (cells >= double(1 << 20))
-    throw ParameterError("leaf width " + std::to_string(options.leafWidth) + " mm is too small for a workspace " +
+    throw ParameterError(what + " " + std::to_string(cell) + " mm is too small for a workspace " +
                          std::to_string(options.workspace.extent().maxCoeff()) +
-                         " mm wide (more than 2^20 leaves per axis)");
+                         " mm wide (more than 2^20 cells per axis)");
   switch (options.backend) {
     case MemoryBackend::Octree:
       return internal::makeOctreeMemory(options);

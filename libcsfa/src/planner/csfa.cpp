@@ -7,7 +7,7 @@
 
 #include "csfa/error.h"
 #include "csfa/planner/online_curvature.h"
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 #include "memory/internal/address_space.h"
 
 namespace csfa {
@@ -15,24 +15,35 @@ namespace csfa {
 AliasRule parseAliasRule(const std::string& name) {
   if (name == "consuming") return AliasRule::Consuming;
   if (name == "literal") return AliasRule::Literal;
-  throw ParameterError("--alias-rule: unknown rule '" + name + "' (expected consuming or literal)");
+  throw ParameterError("alias_rule", "unknown rule '" + name + "' (expected consuming or literal)");
 }
 
 std::string toString(AliasRule rule) { return rule == AliasRule::Literal ? "literal" : "consuming"; }
 
+namespace {
+// A cell size (leaf width or exclusion radius) named `key`: positive, finite, and within a factor 100
+// of the step either way.
+void checkCell(const std::string& key, const std::string& what, double cell, double step) {
+  if (!(cell > 0.0) || !std::isfinite(cell))
+    throw ParameterError(key, what + " must be a positive number of mm, got " + formatNumber(cell));
+  if (cell < 0.01 * step)
+    throw ParameterError(key, what + " " + formatNumber(cell) + " mm is absurd for step " + formatNumber(step) +
+                                  " mm (less than a hundredth of a step)");
+  if (cell > 100.0 * step)
+    throw ParameterError(key, what + " " + formatNumber(cell) + " mm is absurd for step " + formatNumber(step) +
+                                  " mm (more than 100 steps)");
+}
+}  // namespace
+
 void validate(const CsfaOptions& o) {
   if (!(o.step > 0.0 && o.step <= 1000.0))
-    throw ParameterError("--step must be in (0, 1000] mm, got " + std::to_string(o.step));
-  if (!(o.leafWidth > 0.0) || !std::isfinite(o.leafWidth))
-    throw ParameterError("--leaf must be a positive number of mm, got " + std::to_string(o.leafWidth));
-  if (o.leafWidth < 0.01 * o.step)
-    throw ParameterError("--leaf " + std::to_string(o.leafWidth) + " mm is absurd for --step " + std::to_string(o.step) +
-                         " mm (less than a hundredth of a step)");
-  if (o.leafWidth > 100.0 * o.step)
-    throw ParameterError("--leaf " + std::to_string(o.leafWidth) + " mm is absurd for --step " +
-                         std::to_string(o.step) + " mm (more than 100 steps)");
+    throw ParameterError("step", "must be in (0, 1000] mm, got " + formatNumber(o.step));
+  if (o.memory == MemoryBackend::Proximity)
+    checkCell("exclusion_radius", "the exclusion radius", o.exclusionRadius, o.step);
+  else
+    checkCell("leaf", "the leaf width", o.leafWidth, o.step);
   if (o.workspace.empty() || !o.workspace.min.allFinite() || !o.workspace.max.allFinite())
-    throw ParameterError("--reach: the workspace box is empty or not finite");
+    throw ParameterError("reach", "the workspace box is empty or not finite");
 }
 
 namespace {
@@ -69,23 +80,35 @@ struct CsfaPlanner::State {
   }
 };
 
-CsfaPlanner::CsfaPlanner(const CsfaOptions& options, const Hypothesis& start) : state_(std::make_unique<State>()) {
+CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<State>()) {
   validate(options);
   State& s = *state_;
   s.options = options;
-  s.memory = makeVisitedMemory({options.leafWidth, memoryBox(options.workspace, options.leafWidth), options.memory});
+  const bool balls = options.memory == MemoryBackend::Proximity;
+  const double cell = balls ? options.exclusionRadius : options.leafWidth;
+  MemoryOptions memory{options.leafWidth, memoryBox(options.workspace, cell), options.memory};
+  memory.radius = options.exclusionRadius;
+  s.memory = makeVisitedMemory(memory);
   s.budget = options.probeBudget;
   if (options.rule == AliasRule::Literal && s.budget == 0) s.budget = kLiteralDefaultBudget;
-  if (!options.workspace.contains(start.point))
-    throw ParameterError("the start point lies outside the workspace box (--reach)");
-  s.open.push_back(start);
-  s.result.hypotheses = 1;
-  const double leaves = (options.workspace.extent() / options.leafWidth).array().ceil().prod();
+  const double leaves = (options.workspace.extent() / cell).array().ceil().prod();
   std::size_t reserve = leaves < double(kReservedProbes) ? static_cast<std::size_t>(leaves) + 1 : kReservedProbes;
   if (s.budget != 0) reserve = std::min(reserve, s.budget + 1);
   internal::reserveAddressSpace(s.result.probes, reserve);
   internal::reserveAddressSpace(s.result.points, reserve);
   internal::reserveAddressSpace(s.result.normals, reserve);
+}
+
+CsfaPlanner::CsfaPlanner(const CsfaOptions& options, const Hypothesis& start) : CsfaPlanner(options) {
+  begin(start);
+}
+
+void CsfaPlanner::begin(const Hypothesis& first) {
+  State& s = *state_;
+  if (!s.options.workspace.contains(first.point))
+    throw ParameterError("start", "the start point lies outside the workspace box (reach)");
+  s.open.push_back(first);
+  s.result.hypotheses = 1;
 }
 
 CsfaPlanner::~CsfaPlanner() = default;
@@ -110,9 +133,9 @@ std::optional<Hypothesis> CsfaPlanner::next() {
   return std::nullopt;
 }
 
-SensorPose CsfaPlanner::poseFor(const Hypothesis& h, double standoff) {
-  const Eigen::Vector3d n = h.normal.normalized();
-  return {h.point + standoff * n, -n};
+void CsfaPlanner::putBack(const std::vector<Hypothesis>& aside) {
+  std::vector<Hypothesis>& open = state_->open;
+  for (auto it = aside.rbegin(); it != aside.rend(); ++it) open.push_back(*it);
 }
 
 void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) {
@@ -159,7 +182,7 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose, const std:
   }
 }
 
-std::vector<Hypothesis>& CsfaPlanner::openList() { return state_->open; }
+std::size_t CsfaPlanner::openTargets() const { return state_->open.size(); }
 const ScanResult& CsfaPlanner::result() const { return state_->result; }
 
 ScanResult CsfaPlanner::takeResult() {
@@ -168,25 +191,6 @@ ScanResult CsfaPlanner::takeResult() {
   s.result.memoryBytes = s.memory->bytes();
   if (!s.open.empty() && s.budget != 0 && s.result.probes.size() >= s.budget) s.result.budgetExhausted = true;
   return std::move(s.result);
-}
-
-ScanResult runCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options,
-                   const ProgressCallback& progress, std::size_t progressEvery) {
-  // Algorithm 2, lines 3-5: the operator puts the sensor on the surface at `start`; what it measures
-  // there, P1 and N1, is the first entry of the open list.
-  const auto first = sensor.measure(CsfaPlanner::poseFor(start, sensor.standoff()));
-  if (!first)
-    throw InputError("the sensor sees no surface at the start point (is --start on the part and "
-                     "--start-normal on the scanned side?)");
-  CsfaPlanner planner(options, {first->point, first->normal, -1});
-  std::size_t count = 0;
-  while (auto h = planner.next()) {
-    const SensorPose pose = CsfaPlanner::poseFor(*h, sensor.standoff());
-    planner.report(*h, pose, sensor.measure(pose));
-    if (progress && ++count % progressEvery == 0)
-      progress({planner.result().probes.size(), planner.result().points.size(), planner.openList().size()});
-  }
-  return planner.takeResult();
 }
 
 }  // namespace csfa

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "csfa/error.h"
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 
 namespace csfa {
 

@@ -1,15 +1,15 @@
 #include "csfa/scan/simulated_scan.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
+#include <memory>
 
-#include "csfa/curvature/principal_curvatures.h"
 #include "csfa/error.h"
-#include "csfa/planner/leaf_width.h"
+#include "csfa/mesh/sample.h"
 #include "csfa/raycast/embree_scene.h"
+#include "csfa/scan/drive.h"
 
 namespace csfa {
 
@@ -33,97 +33,115 @@ Eigen::Vector3d defaultStartPoint(const TriangleMesh& mesh, double clearance) {
     }
   }
   if (pick == mesh.vertices.size())
-    throw InputError("no vertex lies " + std::to_string(clearance) + " mm away from the mesh's rims: give --start");
+    throw ParameterError("start", "no vertex lies " + formatNumber(clearance) +
+                                      " mm (two beam radii) away from the mesh's rims: give a start point");
   return mesh.vertices[pick];
+}
+
+// Size guard: the consuming rule takes at least one leaf (or ball) per probe, and the surface crosses
+// about area / w^2 of them; refuse runs that would need more than 5e7 probes before spending the
+// memory. The probe budget lifts the guard.
+void checkSize(const TriangleMesh& mesh, const SimulatedScanOptions& o, double cell) {
+  const double area = surfaceArea(mesh);
+  const double side = std::min(o.step, cell);
+  const double expected = area / (side * side);
+  if (o.probeBudget == 0 && expected > 5e7)
+    throw ParameterError("step", "step " + formatNumber(o.step) + " mm with a memory cell of " + formatNumber(cell) +
+                                     " mm would need about " + formatNumber(expected) + " probes on this " +
+                                     formatNumber(area) + " mm^2 part; use a larger step or give a probe budget");
+}
+
+// Ground-truth samples lost to the robot's reach (SimulatedScan::unreachableSamples).
+std::size_t unreachableSamples(const TriangleMesh& mesh, const SimulatedScanOptions& o, const SimulatedScan& s) {
+  const SurfaceSamples truth = sampleSurface(mesh, {s.coverage.samples, o.coverage.seed});
+  std::vector<Eigen::Vector3d> reached;
+  for (const RobotMove& m : s.robot->moves)
+    if (m.probe >= 0) reached.push_back(s.scan.probes[static_cast<std::size_t>(m.probe)].target);
+  const std::vector<double> found = nearestDistances(s.scan.points, truth.points);
+  const std::vector<double> toUnreachable = nearestDistances(s.robot->unreachable, truth.points);
+  const std::vector<double> toReached = nearestDistances(reached, truth.points);
+  std::size_t lost = 0;
+  for (std::size_t i = 0; i < truth.points.size(); ++i)
+    if (found[i] > o.step && toUnreachable[i] < toReached[i]) ++lost;
+  return lost;
 }
 
 }  // namespace
 
-SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o) {
-  if (mesh.faces.empty()) throw InputError("the mesh has no faces");
-  if (!(o.reachMargin >= 0.0) || !std::isfinite(o.reachMargin))
-    throw ParameterError("--reach-margin must be >= 0 mm");
-  validate(o.sensor);
-  SimulatedScan out;
-
-  if (o.autoLeaf && o.kappa) throw ParameterError("--auto-leaf and --kappa exclude each other: give one");
-  MemoryBackend memory = o.memory;
-  if (o.online) {
-    if (o.leafWidth || o.kappa || o.autoLeaf)
-      throw ParameterError("--online needs neither --kappa, --auto-leaf nor --leaf: give none of them");
-    out.leafWidth = kOnlineRadiusPerStep * o.step;
-    out.leafSource = "online: proximity memory, exclusion radius d/sqrt(2)";
-    memory = MemoryBackend::Proximity;
-  } else if (o.leafWidth) {
-    out.leafWidth = *o.leafWidth;
-    out.leafSource = "--leaf";
-  } else if (o.kappa) {
-    out.leafWidth = leafWidthForCurvature(o.step, *o.kappa);
-    out.leafSource = "Eq. (3) with --kappa";
-    out.kappa = o.kappa;
-  } else if (o.autoLeaf) {
-    const CurvatureSummary c = summarizeCurvature(principalCurvatures(mesh));
-    out.kappa = c.robustMax;
-    out.leafWidth = leafWidthForCurvature(o.step, c.robustMax);
-    char text[160];
-    std::snprintf(text, sizeof text, "auto: Eq. (3) with the %.1f%% area quantile of max(|k1|,|k2|) = %.6g 1/mm",
-                  100.0 * c.robustQuantile, c.robustMax);
-    out.leafSource = text;
-  } else {
-    throw ParameterError("give --kappa (max principal curvature, 1/mm), --auto-leaf or --leaf (leaf width, mm)");
+void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o, SimulatedScan& out) {
+  const auto t1 = std::chrono::steady_clock::now();
+  CoverageOptions c = o.coverage;
+  c.step = o.step;
+  c.rimBand = o.sensor.beamRadius;
+  out.coverage = evaluateCoverage(mesh, out.scan.points, c);
+  if (out.robot && !out.robot->unreachable.empty()) {
+    out.unreachableSamples = unreachableSamples(mesh, o, out);
+    out.unreachableArea = out.coverage.area * static_cast<double>(out.unreachableSamples) /
+                          static_cast<double>(out.coverage.samples);
   }
-  out.workspace = o.reach ? *o.reach : boundingBox(mesh).grown(o.reachMargin);
+  out.evalSeconds = seconds(t1);
+}
 
+Hypothesis resolveStart(const TriangleMesh& mesh, const SimulatedScanOptions& o) {
   const Eigen::Vector3d query = o.start ? *o.start : defaultStartPoint(mesh, 2.0 * o.sensor.beamRadius);
   const ClosestPoint cp = closestPoint(mesh, query);
-  if (o.start && cp.distance > 10.0)
-    throw ParameterError("--start " + std::to_string(cp.distance) + " mm from the surface: put it on the part");
+  // The operator puts the sensor on the part or holds it within the sensor's range of it.
+  const double within = std::max(10.0, o.sensor.maxRange);
+  if (o.start && cp.distance > within)
+    throw ParameterError("start", formatNumber(cp.distance) + " mm from the surface: put it on the part, or within " +
+                                      formatNumber(within) + " mm of it (the sensor's range)");
   Eigen::Vector3d n = cp.normal;
   if (o.startNormal) {
-    if (!(o.startNormal->norm() > 0.0)) throw ParameterError("--start-normal must be a non-zero vector");
+    if (!(o.startNormal->norm() > 0.0)) throw ParameterError("start_normal", "must be a non-zero vector");
     n = o.startNormal->normalized();
   }
-  out.start = {cp.point, n, -1};
+  return {cp.point, n, -1};
+}
 
-  CsfaOptions planner;
-  planner.step = o.step;
-  planner.leafWidth = out.leafWidth;
-  planner.workspace = out.workspace;
-  planner.rule = o.rule;
-  planner.memory = memory;
-  out.memory = memory;
-  planner.probeBudget = o.probeBudget;
-  planner.recordDropped = o.recordDropped;
-  validate(planner);
-
-  // Size guard: the consuming rule takes at least one leaf (or ball) per probe, and the surface crosses
-  // about area / w^2 of them; refuse runs that would need more than 5e7 probes before spending the
-  // memory. --probe-budget lifts the guard.
-  {
-    const double area = surfaceArea(mesh);
-    const double expected = area / (std::min(o.step, out.leafWidth) * std::min(o.step, out.leafWidth));
-    if (o.probeBudget == 0 && expected > 5e7)
-      throw ParameterError("--step " + std::to_string(o.step) + " mm / leaf " + std::to_string(out.leafWidth) +
-                           " mm would need about " + std::to_string(static_cast<long long>(expected)) +
-                           " probes on this " + std::to_string(static_cast<long long>(area)) +
-                           " mm^2 part; use a larger step or give --probe-budget");
+SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedScanOptions& o,
+                       const ResolvedPlanner& resolved, Robot* robot) {
+  SimulatedScan out;
+  out.leafWidth = resolved.cell;
+  out.leafSource = resolved.cellSource;
+  out.kappa = resolved.kappa;
+  out.memory = resolved.options.memory;
+  out.workspace = resolved.options.workspace;
+  out.start = start;
+  RecordingSensor recorder(sensor);
+  Sensor& probe = o.record ? static_cast<Sensor&>(recorder) : sensor;
+  std::unique_ptr<SimulatedUr10e> arm;
+  std::optional<RobotInLoop> loop;
+  if (o.robot.enabled()) {
+    validate(o.robot);
+    if (!robot) {
+      arm = std::make_unique<SimulatedUr10e>(ur10eOptions(o.robot), o.robot.motion.home);
+      robot = arm.get();
+    }
+    loop.emplace(RobotInLoop{*robot, o.robot.motion, out.workspace});
   }
-
-  const EmbreeScene scene(mesh);
-  TriLaser sensor(scene, o.sensor);
+  CsfaPlanner planner(resolved.options);
   const auto t0 = std::chrono::steady_clock::now();
-  out.scan = o.driver ? o.driver(sensor, out.start, planner, o.progress) : runCsfa(sensor, out.start, planner, o.progress);
+  DriveResult r = drive(planner, probe, start, {o.progress, 100000, o.cancel}, loop ? &*loop : nullptr);
   out.scanSeconds = seconds(t0);
-  out.path = pathMetrics(out.scan, o.step);
+  out.scan = std::move(r.scan);
+  out.robot = std::move(r.robot);
+  out.cancelled = r.cancelled;
+  if (o.record) out.readings = recorder.log();
+  out.path = pathMetrics(out.scan, resolved.options.step);
+  return out;
+}
 
-  if (o.evaluate) {
-    const auto t1 = std::chrono::steady_clock::now();
-    CoverageOptions c = o.coverage;
-    c.step = o.step;
-    c.rimBand = o.sensor.beamRadius;
-    out.coverage = evaluateCoverage(mesh, out.scan.points, c);
-    out.evalSeconds = seconds(t1);
-  }
+SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o) {
+  if (mesh.faces.empty()) throw InputError("the mesh has no faces");
+  validate(o.sensor);
+  validate(o.robot);
+  const ResolvedPlanner resolved = resolvePlanner(o, &mesh);
+  const Hypothesis start = resolveStart(mesh, o);
+  checkSize(mesh, o, resolved.cell);
+  const EmbreeScene scene(mesh);
+  TriLaser laser(scene, o.sensor);
+  SimulatedScan out = scanWith(laser, start, o, resolved);
+  if (o.evaluate) evaluateScan(mesh, o, out);
   return out;
 }
 

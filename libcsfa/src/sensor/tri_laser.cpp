@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "csfa/error.h"
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 
 namespace csfa {
 

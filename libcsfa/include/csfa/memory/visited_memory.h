@@ -18,7 +18,7 @@ namespace csfa {
 enum class MemoryBackend {
   Octree,     // PCL's OctreePointCloudOccupancy: the paper's structure
   Hash,       // hash of 4^3 bricks of PCL's octree leaves: the same answers, ~2-3 bytes per surface leaf
-  Proximity,  // balls instead of leaves: a point is taken when within `leafWidth` (the exclusion
+  Proximity,  // balls instead of leaves: a point is taken when within `radius` (the exclusion
               // radius) of a stored point; orientation-free, used by the online mode
 };
 
@@ -27,9 +27,11 @@ MemoryBackend parseMemoryBackend(const std::string& name);
 std::string toString(MemoryBackend backend);
 
 struct MemoryOptions {
-  double leafWidth = 1.0;           // leaf width w, mm; default 1; > 0 and box / w < 2^20 per axis
+  double leafWidth = 1.0;           // leaf width w (octree, hash), mm; default 1; > 0 and box / w < 2^20
+                                    // per axis
   Aabb workspace;                   // box the memory covers, mm; points outside are never stored
   MemoryBackend backend = MemoryBackend::Hash;  // container; default hash; answers never depend on it
+  double radius = 0.0;              // exclusion radius (proximity only), mm; > 0 and box / r < 2^20
 };
 
 class VisitedMemory {
@@ -50,7 +52,7 @@ class VisitedMemory {
   MemoryOptions options_;
 };
 
-// Throws ParameterError for a non-positive leaf, an empty box or too many leaves per axis.
+// Throws ParameterError for a non-positive leaf or radius, an empty box or too many leaves per axis.
 std::unique_ptr<VisitedMemory> makeVisitedMemory(const MemoryOptions& options);
 
 }  // namespace csfa

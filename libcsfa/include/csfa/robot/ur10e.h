@@ -100,7 +100,7 @@ class Ur10e {
 };
 
 // A tool frame whose z axis is `axis` (unit) at `origin`, with the paper's Gram-Schmidt x axis
-// (planner/tangent_frame.h) rotated by `roll` about z.
+// (geometry/tangent_frame.h) rotated by `roll` about z.
 Eigen::Isometry3d toolFrame(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, double roll = 0.0);
 
 // Wraps an angle into (-pi, pi].

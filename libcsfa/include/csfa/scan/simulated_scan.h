@@ -1,56 +1,51 @@
 #pragma once
-// One simulated scan end to end (DESIGN.md, "Data flow"): mesh -> Embree scene -> tri-laser -> CSFA,
-// then the metrics against the mesh. What `csfa scan` runs, usable from experiments and tests.
-#include <functional>
+// One simulated scan end to end (DESIGN.md, "Data flow"): mesh -> Embree scene -> tri-laser -> the drive
+// loop (scan/drive.h) with CSFA and, optionally, the UR10e, then the metrics against the mesh. What
+// `csfa scan` runs, usable from experiments and tests.
+#include <atomic>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "csfa/metrics/coverage.h"
 #include "csfa/metrics/path_metrics.h"
 #include "csfa/planner/csfa.h"
+#include "csfa/robot/robot_setup.h"
+#include "csfa/scan/planner_setup.h"
+#include "csfa/scan/record_replay.h"
 #include "csfa/sensor/tri_laser.h"
 
 namespace csfa {
 
-// Runs the planner against the sensor (runCsfa's signature); a robot-aware driver replaces it
-// (csfa/robot/robot_scan.h).
-using ScanDriver = std::function<ScanResult(Sensor&, const Hypothesis&, const CsfaOptions&, const ProgressCallback&)>;
-
-struct SimulatedScanOptions {
-  double step = 3.0;                           // d, mm; (0, 1000]
-  std::optional<double> kappa;                 // max principal curvature for Eq. (3), 1/mm; >= 0
-  std::optional<double> leafWidth;             // overrides Eq. (3), mm; > 0
-  bool autoLeaf = false;                       // Eq. (3) with the mesh's robust curvature maximum
-                                               // (csfa/curvature: area-weighted 99.5% quantile of
-                                               // max |k|) instead of kappa; default off; excludes kappa
-  bool online = false;                         // no curvature input at all: proximity memory with
-                                               // exclusion radius d / sqrt(2) (see below); the leaf
-                                               // options must then be unset
+// The planner's options (PlannerSetup: step, kappa, leaf, auto-leaf, online, reach, ...) and the
+// simulation's.
+struct SimulatedScanOptions : PlannerSetup {
   std::optional<Eigen::Vector3d> start;        // operator's start point (nearest surface point is used);
                                                // default: the vertex nearest the box centre that is at
                                                // least 2 beam radii from any rim
   std::optional<Eigen::Vector3d> startNormal;  // sensor side at the start; default the face normal
-  std::optional<Aabb> reach;                   // workspace; default the mesh box grown by reachMargin
-  double reachMargin = 50.0;                   // mm; >= 0
-  AliasRule rule = AliasRule::Consuming;
-  MemoryBackend memory = MemoryBackend::Hash;  // visited-memory container; default hash (same answers as octree)
-  std::size_t probeBudget = 0;                 // 0 = none (Literal: 2e7)
-  bool recordDropped = false;
   TriLaserOptions sensor;                      // beam radius, range window, noise, seed
+  RobotSetup robot;                            // default: no robot
   bool evaluate = true;                        // compute coverage against the mesh
   CoverageOptions coverage;                    // step and rimBand are taken from the scan
+  bool record = false;                         // keep every sensor reading (SimulatedScan::readings)
   ProgressCallback progress;                   // called every 10^5 probes
-  ScanDriver driver;                           // default (empty): runCsfa
+  const std::atomic<bool>* cancel = nullptr;   // stops the scan when set (SimulatedScan::cancelled)
 };
 
-// The online mode. A hypothesis is dropped when a point already taken lies within r = d / sqrt(2) of
-// it: the radius within which an ideal square raster of pitch d covers every surface point, so a
-// hypothesis that close adds nothing such a raster would add. A ball, unlike a leaf, does not depend on
-// the surface's orientation against the world axes, and a step of length d leaves the ball of its
-// start whatever the curvature (the measured chord is ~d(1 + (kappa d)^2 / 8) >= d > r), so no
-// curvature bound is needed. The curvature the sensor measures between neighbouring readings is
-// reported (planner/online_curvature.h) so the operator can see whether the step suits the part.
-constexpr double kOnlineRadiusPerStep = 0.70710678118654752;  // 1 / sqrt(2)
+// Fields by key (as describeFields(PlannerSetup&)): the planner's, then the start, the sensor's and
+// the ground truth's. The robot's are describeFields(o.robot, f).
+template <class Fields>
+void describeFields(SimulatedScanOptions& o, Fields&& f) {
+  describeFields(static_cast<PlannerSetup&>(o), f);
+  f("start", o.start, "X,Y,Z: where the operator puts the sensor (nearest surface point is used)");
+  f("start_normal", o.startNormal, "NX,NY,NZ: sensor side at the start (default: face normal)");
+  f("beam_radius", o.sensor.beamRadius, "Tri-laser beam circle radius, mm; (0, 100]");
+  f("noise", o.sensor.noiseSigma, "Range noise sigma, mm; [0, 1]");
+  f("seed", o.sensor.seed, "Sensor noise seed");
+  f("gt_seed", o.coverage.seed, "Ground-truth sampling seed");
+  f("samples", o.coverage.samples, "Ground-truth samples (0: 4 per d^2)");
+}
 
 struct SimulatedScan {
   ScanResult scan;
@@ -62,11 +57,34 @@ struct SimulatedScan {
   std::optional<double> kappa;      // curvature Eq. (3) was given (--kappa or --auto-leaf), 1/mm
   Hypothesis start;                 // resolved start
   Aabb workspace;
+  std::optional<RobotScanReport> robot;  // with a robot
+  // The surface the robot's reach leaves uncovered: ground-truth samples (the coverage sampling) not
+  // within d of a discovered point whose nearest probe target is an unreachable one. Zero when every
+  // target was reachable; the whole part when the start is out of reach. Needs evaluate.
+  std::size_t unreachableSamples = 0;
+  double unreachableArea = 0.0;     // mm^2: their share of the ground truth x mesh area
+  std::vector<ReadingRecord> readings;  // every sensor reading, when record
+  bool cancelled = false;           // stopped by options.cancel
   double scanSeconds = 0.0;         // planner + sensor wall time
   double evalSeconds = 0.0;         // metrics wall time
 };
 
 // Throws ParameterError / InputError for bad options or a start point that sees no surface.
 SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions& options);
+
+// The part of simulateScan() after the sensor exists, shared with `csfa replay` (a ReplaySensor) and
+// `csfa serve` (a remote sensor): CSFA with `planner`, the robot from options.robot (or `robot` when
+// given, e.g. one that forwards moves to a controller), recording when options.record; no metrics
+// against a mesh (evaluateScan). The mesh-free fields of options are used (start, sensor and mesh
+// fields are ignored).
+SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedScanOptions& options,
+                       const ResolvedPlanner& planner, Robot* robot = nullptr);
+
+// Coverage (and the robot's unreachable area) of `scan` against the mesh; fills scan.coverage.
+void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& options, SimulatedScan& scan);
+
+// The start hypothesis for a mesh: the nearest surface point to options.start (or the default start)
+// with the face normal or options.startNormal. Throws ParameterError("start", ...).
+Hypothesis resolveStart(const TriangleMesh& mesh, const SimulatedScanOptions& options);
 
 }  // namespace csfa

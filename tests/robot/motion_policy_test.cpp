@@ -1,6 +1,7 @@
-// The robot-aware scan driver: agreement with runCsfa when nothing constrains the robot, push-back and
-// transits under a motion limit, unreachable targets recorded (not dropped), the timing model.
-#include "csfa/robot/robot_scan.h"
+// The motion policy in the drive loop: agreement with the plain scan when nothing constrains the robot,
+// push-back and transits under a motion limit, unreachable targets recorded (not dropped), the timing
+// model.
+#include "csfa/robot/motion_policy.h"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,8 @@
 #include <numbers>
 
 #include "csfa/error.h"
+#include "csfa/io/parse.h"
+#include "csfa/io/robot_files.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/scan/simulated_scan.h"
 
@@ -42,14 +45,18 @@ TEST(MotionCost, WeightedL1) {
 struct PlateSetup {
   TriangleMesh mesh = meshes::flatPlate(120, 120, 5);
   SimulatedScanOptions scan;
-  Ur10eOptions robot;
-  MotionOptions motion;
+  RobotSetup& robot = scan.robot;
+  MotionOptions& motion = scan.robot.motion;
   PlateSetup() {
     scan.step = 6.0;
     scan.kappa = 0.0;
     scan.sensor.noiseSigma = 0.0;
-    robot.base.translation() = Eigen::Vector3d(-650.0, 0.0, -300.0);
+    robot.model = "ur10e";
+    robot.base = Eigen::Isometry3d::Identity();
+    robot.base->translation() = Eigen::Vector3d(-650.0, 0.0, -300.0);
   }
+  PlateSetup(const PlateSetup&) = delete;
+  Ur10e arm() const { return Ur10e(ur10eOptions(robot)); }
 };
 
 void expectMovesReachTargets(const Ur10e& robot, const RobotScanReport& report, const ScanResult& scan) {
@@ -64,63 +71,65 @@ void expectMovesReachTargets(const Ur10e& robot, const RobotScanReport& report, 
 
 TEST(RobotScan, UnconstrainedRobotReproducesThePlainScan) {
   PlateSetup s;
-  SimulatedScan plain = simulateScan(s.mesh, s.scan);
-  SimulatedScan withRobot;
-  const RobotSimulatedScan r = simulateRobotScan(s.mesh, s.scan, s.robot, s.motion, withRobot);
-  ASSERT_TRUE(r.robot.startReachable);
-  EXPECT_TRUE(r.robot.unreachable.empty());
-  EXPECT_EQ(r.robot.transits, 0u);
-  EXPECT_EQ(r.robot.pushBacks, 0u);
+  SimulatedScanOptions noRobot = s.scan;
+  noRobot.robot = {};
+  SimulatedScan plain = simulateScan(s.mesh, noRobot);
+  const SimulatedScan withRobot = simulateScan(s.mesh, s.scan);
+  const SimulatedScan& r = withRobot;
+  ASSERT_TRUE(r.robot->startReachable);
+  EXPECT_TRUE(r.robot->unreachable.empty());
+  EXPECT_EQ(r.robot->transits, 0u);
+  EXPECT_EQ(r.robot->pushBacks, 0u);
   ASSERT_EQ(withRobot.scan.probes.size(), plain.scan.probes.size());
   for (std::size_t i = 0; i < plain.scan.probes.size(); ++i)
     EXPECT_EQ(withRobot.scan.probes[i].target, plain.scan.probes[i].target) << i;
   EXPECT_EQ(withRobot.scan.points.size(), plain.scan.points.size());
   EXPECT_DOUBLE_EQ(r.unreachableArea, 0.0);
-  EXPECT_EQ(r.robot.reachable, plain.scan.probes.size());
-  EXPECT_EQ(r.robot.moves.size(), plain.scan.probes.size() + 1);  // + the start configuration
-  expectMovesReachTargets(Ur10e(s.robot), r.robot, withRobot.scan);
+  EXPECT_EQ(r.robot->reachable, plain.scan.probes.size());
+  EXPECT_EQ(r.robot->moves.size(), plain.scan.probes.size() + 1);  // + the start configuration
+  expectMovesReachTargets(s.arm(), *r.robot, withRobot.scan);
   // Bookkeeping: travel, time and dwell add up from the moves.
   double seconds = 0, cost = 0;
   JointVector travel = JointVector::Zero();
-  for (std::size_t i = 1; i < r.robot.moves.size(); ++i) {
-    seconds += r.robot.moves[i].seconds;
-    cost += r.robot.moves[i].cost;
-    travel += (r.robot.moves[i].q - r.robot.moves[i - 1].q).cwiseAbs();
+  for (std::size_t i = 1; i < r.robot->moves.size(); ++i) {
+    seconds += r.robot->moves[i].seconds;
+    cost += r.robot->moves[i].cost;
+    travel += (r.robot->moves[i].q - r.robot->moves[i - 1].q).cwiseAbs();
   }
-  EXPECT_NEAR(seconds, r.robot.motionSeconds, 1e-9);
-  EXPECT_NEAR(cost, r.robot.weightedTravel, 1e-9);
-  EXPECT_LT((travel - r.robot.travel).norm(), 1e-9);
-  EXPECT_NEAR(r.robot.dwellSeconds, s.motion.dwell * static_cast<double>(r.robot.reachable), 1e-12);
+  EXPECT_NEAR(seconds, r.robot->motionSeconds, 1e-9);
+  EXPECT_NEAR(cost, r.robot->weightedTravel, 1e-9);
+  EXPECT_LT((travel - r.robot->travel).norm(), 1e-9);
+  EXPECT_NEAR(r.robot->dwellSeconds, s.motion.dwell * static_cast<double>(r.robot->reachable), 1e-12);
 }
 
 TEST(RobotScan, MotionLimitPushesBackAndTransitsThroughTheSafePoint) {
   PlateSetup s;
   s.motion.motionLimit = 0.02;  // rad: about a 6 mm step at ~700 mm reach; backtracking exceeds it
   s.motion.candidates = 4;
-  SimulatedScan out;
-  const RobotSimulatedScan r = simulateRobotScan(s.mesh, s.scan, s.robot, s.motion, out);
-  const Ur10e robot(s.robot);
-  EXPECT_GT(r.robot.pushBacks, 0u);
-  EXPECT_GT(r.robot.pushBackPicks, 0u);
-  EXPECT_GT(r.robot.transits, 0u);
-  EXPECT_EQ(r.robot.transitsWithoutSafePoint, 0u);
+  const SimulatedScan out = simulateScan(s.mesh, s.scan);
+  const SimulatedScan& r = out;
+  const Ur10e robot = s.arm();
+  EXPECT_GT(r.robot->pushBacks, 0u);
+  EXPECT_GT(r.robot->pushBackPicks, 0u);
+  EXPECT_GT(r.robot->transits, 0u);
+  EXPECT_EQ(r.robot->transitsWithoutSafePoint, 0u);
   std::size_t transits = 0;
-  for (std::size_t i = 1; i < r.robot.moves.size(); ++i) {
-    const RobotMove& m = r.robot.moves[i];
+  for (std::size_t i = 1; i < r.robot->moves.size(); ++i) {
+    const RobotMove& m = r.robot->moves[i];
     if (m.kind == MoveKind::Step || m.kind == MoveKind::PushBackPick) {
       EXPECT_LE(m.cost, s.motion.motionLimit + 1e-12);
     }
     if (m.kind == MoveKind::Transit) {
       ++transits;
-      ASSERT_EQ(r.robot.moves[i - 1].kind, MoveKind::SafePoint);
+      ASSERT_EQ(r.robot->moves[i - 1].kind, MoveKind::SafePoint);
       // The safe point: tool pointing down above the workspace top.
-      const Eigen::Isometry3d t = robot.toolPose(r.robot.moves[i - 1].q);
+      const Eigen::Isometry3d t = robot.toolPose(r.robot->moves[i - 1].q);
       EXPECT_NEAR(t.translation().z(), out.workspace.max.z() + s.motion.retractHeight, 1e-6);
       EXPECT_LT((t.linear().col(2) + Eigen::Vector3d::UnitZ()).norm(), 1e-9);
     }
   }
-  EXPECT_EQ(transits, r.robot.transits);
-  expectMovesReachTargets(robot, r.robot, out.scan);
+  EXPECT_EQ(transits, r.robot->transits);
+  expectMovesReachTargets(robot, *r.robot, out.scan);
   // Reordering does not lose surface: coverage matches the unconstrained scan within a few samples.
   EXPECT_GT(out.coverage.coverage, 0.97);
   EXPECT_DOUBLE_EQ(r.unreachableArea, 0.0);  // everything was reachable
@@ -128,36 +137,36 @@ TEST(RobotScan, MotionLimitPushesBackAndTransitsThroughTheSafePoint) {
 
 TEST(RobotScan, JointLimitsLeaveUnreachableSurfaceRecorded) {
   PlateSetup s;
-  SimulatedScan out;
   SimulatedScanOptions o = s.scan;
   o.evaluate = false;
-  const double q1 = simulateRobotScan(s.mesh, o, s.robot, s.motion, out).robot.moves.at(0).q[0];
+  const double q1 = simulateScan(s.mesh, o).robot->moves.at(0).q[0];
   // Base joint restricted to a narrow sector about the start: the plate outside it cannot be reached.
   s.robot.lower[0] = q1 - 0.05;
   s.robot.upper[0] = q1 + 0.05;
-  const RobotSimulatedScan r = simulateRobotScan(s.mesh, s.scan, s.robot, s.motion, out);
-  ASSERT_TRUE(r.robot.startReachable);
-  EXPECT_FALSE(r.robot.unreachable.empty());
+  const SimulatedScan out = simulateScan(s.mesh, s.scan);
+  const SimulatedScan& r = out;
+  ASSERT_TRUE(r.robot->startReachable);
+  EXPECT_FALSE(r.robot->unreachable.empty());
   EXPECT_GT(r.unreachableArea, 0.1 * out.coverage.area);
   // A subset of the uncovered surface, and most of it (the rest is the rim band of the plate).
   const double uncovered = (1.0 - out.coverage.rawCoverage) * out.coverage.area;
   EXPECT_LE(r.unreachableArea, uncovered + 1e-6);
   EXPECT_GT(r.unreachableArea, 0.5 * uncovered);
-  EXPECT_EQ(out.scan.probes.size(), r.robot.reachable + r.robot.unreachable.size());
-  const Ur10e robot(s.robot);
-  for (const RobotMove& m : r.robot.moves) EXPECT_TRUE(m.q[0] >= q1 - 0.05 && m.q[0] <= q1 + 0.05);
-  expectMovesReachTargets(robot, r.robot, out.scan);
+  EXPECT_EQ(out.scan.probes.size(), r.robot->reachable + r.robot->unreachable.size());
+  const Ur10e robot = s.arm();
+  for (const RobotMove& m : r.robot->moves) EXPECT_TRUE(m.q[0] >= q1 - 0.05 && m.q[0] <= q1 + 0.05);
+  expectMovesReachTargets(robot, *r.robot, out.scan);
 }
 
 TEST(RobotScan, BaseFarAwayReportsInsteadOfFailing) {
   PlateSetup s;
-  s.robot.base.translation() = Eigen::Vector3d(-3000.0, 0.0, -300.0);
+  s.robot.base->translation() = Eigen::Vector3d(-3000.0, 0.0, -300.0);
   SimulatedScan out;
-  RobotSimulatedScan r;
-  ASSERT_NO_THROW(r = simulateRobotScan(s.mesh, s.scan, s.robot, s.motion, out));
-  EXPECT_FALSE(r.robot.startReachable);
-  EXPECT_EQ(r.robot.reachable, 0u);
-  EXPECT_EQ(r.robot.unreachable.size(), 1u);
+  ASSERT_NO_THROW(out = simulateScan(s.mesh, s.scan));
+  const SimulatedScan& r = out;
+  EXPECT_FALSE(r.robot->startReachable);
+  EXPECT_EQ(r.robot->reachable, 0u);
+  EXPECT_EQ(r.robot->unreachable.size(), 1u);
   EXPECT_TRUE(out.scan.points.empty());
   EXPECT_EQ(r.unreachableSamples, out.coverage.samples);  // nothing found: all of it is lost to reach
   EXPECT_NEAR(r.unreachableArea, out.coverage.area, 1e-6);
@@ -166,22 +175,21 @@ TEST(RobotScan, BaseFarAwayReportsInsteadOfFailing) {
 TEST(RobotScan, FilesHaveOneRowPerMoveAndTarget) {
   PlateSetup s;
   s.motion.motionLimit = 0.02;
-  SimulatedScan out;
   SimulatedScanOptions o = s.scan;
   o.evaluate = false;
-  const RobotSimulatedScan r = simulateRobotScan(s.mesh, o, s.robot, s.motion, out);
+  const SimulatedScan r = simulateScan(s.mesh, o);
   const auto dir = std::filesystem::temp_directory_path() / "csfa_robot_scan_test";
   std::filesystem::create_directories(dir);
-  writeJointsCsv(dir / "joints.csv", r.robot);
-  writeRoboDkCsv(dir / "path_robodk.csv", r.robot);
+  writeJointsCsv(dir / "joints.csv", *r.robot);
+  writeRoboDkCsv(dir / "path_robodk.csv", *r.robot);
   auto lines = [](const std::filesystem::path& p) {
     std::ifstream in(p);
     std::size_t n = 0;
     for (std::string line; std::getline(in, line);) ++n;
     return n;
   };
-  EXPECT_EQ(lines(dir / "joints.csv"), r.robot.moves.size() + 1);
-  EXPECT_EQ(lines(dir / "path_robodk.csv"), r.robot.reachable);
+  EXPECT_EQ(lines(dir / "joints.csv"), r.robot->moves.size() + 1);
+  EXPECT_EQ(lines(dir / "path_robodk.csv"), r.robot->reachable);
   std::filesystem::remove_all(dir);
 }
 
@@ -199,6 +207,11 @@ TEST(RobotScan, BadOptionsThrowTypedErrors) {
   u.lower[2] = 1.0;
   u.upper[2] = 0.0;
   EXPECT_THROW(Ur10e{u}, ParameterError);
+  RobotSetup setup;
+  setup.model = "ur10e";
+  EXPECT_THROW(validate(setup), ParameterError);  // no base
+  setup.model = "kuka";
+  EXPECT_THROW(validate(setup), ParameterError);
   EXPECT_THROW(parseJointVector("1,2,3,4,5", "--joint-weights"), ParameterError);
   EXPECT_EQ(parseJointVector("1,2,3,4,5,6", "--joint-weights")[5], 6.0);
   EXPECT_THROW(parsePose("1,2", "--base"), ParameterError);

@@ -25,20 +25,15 @@
 // with its own speed and acceleration limit, and the move takes the longest joint time. Each probe adds
 // MotionOptions::dwell (measurement settle time).
 #include <cstddef>
-#include <cstdint>
-#include <filesystem>
 #include <limits>
-#include <string>
+#include <optional>
 #include <vector>
 
-#include "csfa/planner/csfa.h"
-#include "csfa/robot/ur10e.h"
+#include "csfa/geometry/aabb.h"
+#include "csfa/planner/planner.h"
+#include "csfa/robot/robot.h"
 
 namespace csfa {
-
-struct TriangleMesh;
-struct SimulatedScanOptions;
-struct SimulatedScan;
 
 JointVector ur10eSpeedLimits();  // rad/s: 120 deg/s for base and shoulder, 180 deg/s for the others
 
@@ -65,23 +60,6 @@ double motionCost(const JointVector& from, const JointVector& to, const JointVec
 double moveSeconds(const JointVector& from, const JointVector& to, const JointVector& speed,
                    const JointVector& acceleration);
 
-enum class MoveKind {
-  Start,         // the configuration at the operator's start pose (no motion counted)
-  Step,          // the top of the open list was within the motion limit
-  PushBackPick,  // a deeper hypothesis taken after pushing back the ones above it
-  SafePoint,     // retract to the safe point (first half of a transit)
-  Transit,       // from the safe point (or direct, if it is out of reach) to the target
-};
-std::string toString(MoveKind kind);  // "start", "step", "push_back_pick", "safe_point", "transit"
-
-struct RobotMove {
-  JointVector q;  // configuration reached, rad
-  MoveKind kind = MoveKind::Step;
-  double cost = 0.0;        // weighted motion of this move
-  double seconds = 0.0;     // duration of this move, s
-  std::int64_t probe = -1;  // index into ScanResult::probes (-1 for Start / SafePoint)
-};
-
 struct RobotScanReport {
   std::vector<RobotMove> moves;              // in execution order
   std::vector<SensorPose> targets;           // tool poses visited by the robot, in probe order
@@ -101,43 +79,41 @@ struct RobotScanReport {
   double totalSeconds() const { return motionSeconds + dwellSeconds; }
 };
 
-struct RobotScanResult {
-  ScanResult scan;
-  RobotScanReport robot;
+// Section 3's policy between the planner and the robot, used by the drive loop (scan/drive.h).
+class MotionPolicy {
+ public:
+  struct Pick {
+    Hypothesis target;
+    SensorPose pose;
+  };
+  // `workspace` places the safe point; `standoff` is the sensor's.
+  MotionPolicy(Robot& robot, const MotionOptions& motion, const Aabb& workspace, double standoff);
+  // Moves to the start pose when it is reachable (from MotionOptions::home's branch); returns whether.
+  bool start(const SensorPose& pose);
+  // The next target to measure, with the robot already moved there; unreachable targets on the way
+  // are reported to the planner as no-data probes. Nothing when the planner has nothing left.
+  std::optional<Pick> next(Planner& planner);
+  // Ends the scan: the report with the dwell time added.
+  RobotScanReport finish();
+
+ private:
+  struct Candidate {
+    Hypothesis h;
+    SensorPose pose;
+    JointVector q;
+    double cost = 0.0;
+  };
+  std::optional<Candidate> evaluate(const Hypothesis& h) const;
+  void move(const JointVector& to, MoveKind kind, std::int64_t probe);
+  // Pops up to K candidates: the first within the limit, or nothing with `aside` holding the rest.
+  std::optional<Candidate> popCandidates(Planner& planner, std::vector<Candidate>& aside);
+  void transit(Candidate& pick);
+
+  Robot& robot_;
+  MotionOptions m_;
+  double standoff_;
+  Eigen::Vector3d safeOrigin_;
+  RobotScanReport report_;
 };
-
-// The robot-aware counterpart of runCsfa(). Throws InputError when the start pose is reachable but its
-// probe sees no surface (like runCsfa); an unreachable start gives an empty scan, not an exception.
-RobotScanResult runRobotCsfa(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options,
-                             const Ur10e& robot, const MotionOptions& motion,
-                             const ProgressCallback& progress = {}, std::size_t progressEvery = 100000);
-
-struct RobotSimulatedScan {
-  RobotScanReport robot;
-  // The surface the robot's reach leaves uncovered: ground-truth samples (the coverage sampling) not
-  // within d of a discovered point whose nearest probe target is an unreachable one. Zero when every
-  // target was reachable; the whole part when the start is out of reach.
-  std::size_t unreachableSamples = 0;
-  double unreachableArea = 0.0;  // mm^2: their share of the ground truth x mesh area
-};
-
-// simulateScan() with runRobotCsfa() as its driver; `out` receives the scan as simulateScan() returns
-// it. The unreachable area needs options.evaluate (else it stays 0).
-RobotSimulatedScan simulateRobotScan(const TriangleMesh& mesh, const SimulatedScanOptions& options,
-                                     const Ur10eOptions& robot, const MotionOptions& motion,
-                                     SimulatedScan& out);
-
-// joints.csv: one row per move: index,kind,probe,q1..q6 (rad),cost,seconds.
-void writeJointsCsv(const std::filesystem::path& path, const RobotScanReport& report);
-// path_robodk.csv: one row per visited target, x,y,z,i,j,k: TCP position (mm) and tool z axis (the beam
-// direction, unit), no header (RoboDK's curve import format).
-void writeRoboDkCsv(const std::filesystem::path& path, const RobotScanReport& report);
-
-// Parses "Q1,Q2,Q3,Q4,Q5,Q6" (six numbers); throws ParameterError naming `option`.
-JointVector parseJointVector(const std::string& text, const std::string& option);
-
-// Parses "X,Y,Z[,RX,RY,RZ]" (mm, and a rotation vector in rad: axis * angle) into a pose; throws
-// ParameterError naming `option`.
-Eigen::Isometry3d parsePose(const std::string& text, const std::string& option);
 
 }  // namespace csfa

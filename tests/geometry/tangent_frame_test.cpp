@@ -1,4 +1,4 @@
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,89 @@
+#pragma once
+// The CLI's side of "options in one place": the library's options structs list their fields once
+// (describeFields in scan/planner_setup.h, scan/simulated_scan.h, robot/robot_setup.h), with their
+// defaults in-struct. OptionBinder turns each field into a flag ("--key", '_' as '-') whose help shows
+// the struct's default, and after parsing converts what was given with the library's one strict parser
+// (io/parse.h). OptionsJson writes the same fields into run.json. Neither knows any option by name.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "csfa/geometry/aabb.h"
+#include "csfa/memory/visited_memory.h"
+#include "csfa/planner/csfa.h"
+#include "csfa/robot/ur10e.h"
+
+namespace csfa::cli {
+
+// Seeds are std::uint64_t and counts std::size_t: one overload serves both here.
+static_assert(std::is_same_v<std::size_t, std::uint64_t>);
+
+std::string flagFor(const std::string& key);  // "auto_leaf" -> "--auto-leaf"
+// Keys bound on the command line being run, so that an error naming one can be shown as its flag.
+bool isBoundKey(const std::string& key);
+
+class OptionBinder {
+ public:
+  explicit OptionBinder(CLI::App& sub) : sub_(sub) {}
+  void operator()(const std::string& key, double& v, const std::string& help);
+  void operator()(const std::string& key, std::optional<double>& v, const std::string& help);
+  void operator()(const std::string& key, bool& v, const std::string& help);
+  void operator()(const std::string& key, std::size_t& v, const std::string& help);
+  void operator()(const std::string& key, std::string& v, const std::string& help);
+  void operator()(const std::string& key, std::optional<Eigen::Vector3d>& v, const std::string& help);
+  void operator()(const std::string& key, std::optional<Aabb>& v, const std::string& help);
+  void operator()(const std::string& key, std::optional<Eigen::Isometry3d>& v, const std::string& help);
+  void operator()(const std::string& key, JointVector& v, const std::string& help);
+  void operator()(const std::string& key, AliasRule& v, const std::string& help);
+  void operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help);
+  // Converts every given value into its field; throws ParameterError naming the key.
+  void apply() const;
+
+ private:
+  // Binds "--key" to a string; `convert` stores it into the field after parsing.
+  void bind(const std::string& key, const std::string& help, const std::string& shown,
+            std::function<void(const std::string&)> convert);
+  CLI::App& sub_;
+  struct Pending {
+    std::string key;
+    std::shared_ptr<std::string> text;
+    CLI::Option* option;
+    std::function<void(const std::string&)> convert;
+  };
+  std::vector<Pending> pending_;
+};
+
+// Writes each field as "key": value into a JSON object (null for an unset optional or an infinite limit).
+class OptionsJson {
+ public:
+  explicit OptionsJson(nlohmann::json& out) : out_(out) {}
+  template <class T>
+  void operator()(const std::string& key, const T& v, const std::string&) {
+    out_[key] = toJson(v);
+  }
+
+ private:
+  template <class T>
+  static nlohmann::json toJson(const std::optional<T>& v) {
+    return v ? toJson(*v) : nlohmann::json();
+  }
+  static nlohmann::json toJson(double v) { return v; }
+  static nlohmann::json toJson(bool v) { return v; }
+  static nlohmann::json toJson(std::size_t v) { return v; }
+  static nlohmann::json toJson(const std::string& v) { return v; }
+  static nlohmann::json toJson(const Eigen::Vector3d& v);
+  static nlohmann::json toJson(const Aabb& v);
+  static nlohmann::json toJson(const Eigen::Isometry3d& v);  // [x, y, z, rx, ry, rz]
+  static nlohmann::json toJson(const JointVector& v);
+  static nlohmann::json toJson(AliasRule v);
+  static nlohmann::json toJson(MemoryBackend v);
+  nlohmann::json& out_;
+};
+
+}  // namespace csfa::cli

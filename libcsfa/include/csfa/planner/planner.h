@@ -1,0 +1,78 @@
+#pragma once
+// The planner seam (DESIGN.md, "Data flow"): a planner is asked for the next target and told what the
+// sensor read there. It never knows whether the sensor is simulated, a replayed log or real hardware,
+// nor whether a robot carries it. CSFA (planner/csfa.h) is one implementation; the drive loop
+// (scan/drive.h) runs any of them.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "csfa/sensor/sensor.h"
+
+namespace csfa {
+
+// A position to probe: the hypothesised surface point and the normal of the point it came from. The
+// sensor is placed at stand-off along that normal and looks along its negative.
+struct Hypothesis {
+  Eigen::Vector3d point;
+  Eigen::Vector3d normal;
+  std::int64_t parent = -1;  // index into ScanResult::points of the point it was hypothesised from
+};
+
+// Where the sensor goes for `h`: origin at `standoff` along h.normal, looking along -h.normal.
+SensorPose poseFor(const Hypothesis& h, double standoff);
+
+enum class ProbeOutcome { Surface, Boundary };
+
+struct ProbeRecord {
+  Eigen::Vector3d target;  // hypothesised surface point, mm
+  SensorPose pose;         // where the sensor was
+  ProbeOutcome outcome = ProbeOutcome::Boundary;
+  Eigen::Vector3d measured = Eigen::Vector3d::Zero();  // surface point measured (Surface only)
+};
+
+struct ScanResult {
+  std::vector<Eigen::Vector3d> points;   // discovered surface points, in discovery order, mm
+  std::vector<Eigen::Vector3d> normals;  // their measured unit normals (sensor side)
+  std::vector<double> stepCurvature;     // per point: normal curvature along the step from its parent
+                                         // (planner/online_curvature.h), 1/mm; NaN for the start
+  std::vector<ProbeRecord> probes;       // every probe in order
+  std::size_t hypotheses = 0;            // hypotheses put on the open list
+  std::size_t aliased = 0;               // hypotheses dropped because their leaf was already taken
+  std::size_t outsideWorkspace = 0;      // hypotheses dropped outside the workspace box
+  std::size_t boundaryProbes = 0;        // probes that returned no data
+  std::size_t occupiedLeaves = 0;        // leaves taken at the end
+  std::size_t memoryBytes = 0;           // memory backend footprint at the end
+  bool budgetExhausted = false;          // stopped by the probe budget with targets left
+  std::vector<Eigen::Vector3d> dropped;  // aliased hypotheses (only when the planner records them)
+};
+
+// Ask/tell. The drive loop calls begin() once with the start reading (P1, N1), then alternates
+// next() and report() until next() returns nothing; a robot's motion policy may take several targets
+// with next() and hand back the ones it does not probe with putBack() before the next report().
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  // The first target: the reading at the operator's placement (Algorithm 2, lines 3-5).
+  virtual void begin(const Hypothesis& first) = 0;
+  // The next target worth probing, or nothing when the scan is over.
+  virtual std::optional<Hypothesis> next() = 0;
+  // Returns targets taken with next() but not probed; aside[0] is offered again first.
+  virtual void putBack(const std::vector<Hypothesis>& aside) = 0;
+  // The reading taken at `pose` for target `h` (nothing = no data: ambient space or out of reach).
+  virtual void report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) = 0;
+  virtual std::size_t openTargets() const = 0;  // targets still waiting (for progress reports)
+  virtual const ScanResult& result() const = 0;
+  virtual ScanResult takeResult() = 0;  // ends the scan: the planner is spent afterwards
+};
+
+struct ScanProgress {
+  std::size_t probes = 0, points = 0, open = 0;
+};
+using ProgressCallback = std::function<void(const ScanProgress&)>;
+
+}  // namespace csfa

@@ -1,0 +1,74 @@
+#pragma once
+// The planner options a user gives, the same for a simulated scan, a replay and `csfa serve`, and
+// how they resolve into CsfaOptions: the memory cell from --kappa (Eq. 3), --leaf, --auto-leaf (the
+// mesh's curvature) or --online (the proximity memory), and the workspace from --reach or the mesh.
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "csfa/geometry/aabb.h"
+#include "csfa/planner/csfa.h"
+
+namespace csfa {
+
+struct TriangleMesh;
+
+// The online mode. A hypothesis is dropped when a point already taken lies within r = d / sqrt(2) of
+// it: the radius within which an ideal square raster of pitch d covers every surface point, so a
+// hypothesis that close adds nothing such a raster would add. A ball, unlike a leaf, does not depend on
+// the surface's orientation against the world axes, and a step of length d leaves the ball of its
+// start whatever the curvature (the measured chord is ~d(1 + (kappa d)^2 / 8) >= d > r), so no
+// curvature bound is needed. The curvature the sensor measures between neighbouring readings is
+// reported (planner/online_curvature.h) so the operator can see whether the step suits the part.
+constexpr double kOnlineRadiusPerStep = 0.70710678118654752;  // 1 / sqrt(2)
+
+struct PlannerSetup {
+  double step = 3.0;                         // d, mm; default 3; (0, 1000]
+  std::optional<double> kappa;               // max principal curvature for Eq. (3), 1/mm; >= 0, < 2/d
+  std::optional<double> leafWidth;           // leaf width w, overrides Eq. (3), mm; [d/100, 100 d]
+  bool autoLeaf = false;                     // Eq. (3) with the mesh's robust curvature maximum
+                                             // (area-weighted 99.5% quantile of max |k|); needs a mesh;
+                                             // excludes kappa; default off
+  bool online = false;                       // no curvature input: proximity memory with exclusion
+                                             // radius d / sqrt(2); excludes kappa, leaf, auto-leaf and
+                                             // memory; default off
+  std::optional<Aabb> reach;                 // workspace box, mm; default the mesh box grown by
+                                             // reachMargin (a scan without a mesh must give it)
+  double reachMargin = 50.0;                 // mm; default 50; [0, 1e5]
+  AliasRule rule = AliasRule::Consuming;     // consuming (default) or literal (see planner/csfa.h)
+  std::optional<MemoryBackend> memory;       // default hash (same answers as the paper's octree);
+                                             // proximity uses the leaf width as its ball radius
+  std::size_t probeBudget = 0;               // stop after this many probes; 0 = none (literal: 2e7)
+  bool recordDropped = false;                // keep aliased hypotheses (diagnostics, tests)
+};
+
+// The fields a user sets, by key (flag "--key" with '_' as '-', run.json "options"), with a help text.
+// `f(key, field, help)` is called once per field; front ends bind or serialise through it, so each
+// default is written only here, in the struct.
+template <class Fields>
+void describeFields(PlannerSetup& o, Fields&& f) {
+  f("step", o.step, "Step d between neighbouring positions, mm; (0, 1000]");
+  f("kappa", o.kappa, "Maximum principal curvature of the part, 1/mm (sets the leaf by Eq. 3)");
+  f("leaf", o.leafWidth, "Octree leaf width w, mm (overrides --kappa); [d/100, 100 d]");
+  f("auto_leaf", o.autoLeaf, "Leaf by Eq. 3 from the mesh's curvature (99.5% area quantile of max |k|, CGAL jet fitting)");
+  f("online", o.online, "No curvature input: proximity memory with exclusion radius d/sqrt(2) instead of octree leaves");
+  f("reach", o.reach, "MINX,MINY,MINZ,MAXX,MAXY,MAXZ workspace box, mm (default: the mesh box grown by --reach-margin)");
+  f("reach_margin", o.reachMargin, "Default workspace: mesh box grown by this, mm; [0, 1e5]");
+  f("alias_rule", o.rule, "consuming (terminates by construction) or literal (Algorithm 2 as printed)");
+  f("memory", o.memory, "Visited-memory backend: hash (default, fast), octree (PCL, the paper's; same answers) or proximity");
+  f("probe_budget", o.probeBudget, "Stop after this many probes (0: none; literal: 2e7)");
+}
+
+struct ResolvedPlanner {
+  CsfaOptions options;           // what the planner runs with
+  double cell = 0.0;             // the leaf width, or the exclusion radius of the proximity memory, mm
+  std::string cellSource;        // "--leaf", "Eq. (3) with --kappa", "auto: ...", "online: ..."
+  std::optional<double> kappa;   // curvature Eq. (3) was given (kappa or auto-leaf), 1/mm
+};
+
+// Checks the combination (one validate for the struct) and resolves it. `mesh` may be null (replay,
+// serve): auto-leaf and a default reach then are errors naming the option. Throws ParameterError.
+void validate(const PlannerSetup& setup);
+ResolvedPlanner resolvePlanner(const PlannerSetup& setup, const TriangleMesh* mesh);
+
+}  // namespace csfa

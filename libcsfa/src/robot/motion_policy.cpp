@@ -1,0 +1,194 @@
+#include "csfa/robot/motion_policy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+#include "csfa/error.h"
+
+namespace csfa {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The least-cost configuration among `sols` from `from`; sols must be non-empty.
+std::pair<JointVector, double> leastMotion(const std::vector<JointVector>& sols, const JointVector& from,
+                                           const JointVector& weights) {
+  std::size_t best = 0;
+  double bestCost = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < sols.size(); ++i) {
+    const double c = motionCost(from, sols[i], weights);
+    if (c < bestCost) {  // strict: ties keep the first (IK branch order), deterministic
+      bestCost = c;
+      best = i;
+    }
+  }
+  return {sols[best], bestCost};
+}
+
+bool positive(const JointVector& v) { return v.allFinite() && (v.array() > 0.0).all(); }
+
+}  // namespace
+
+JointVector ur10eSpeedLimits() {
+  return (JointVector() << 120.0, 120.0, 180.0, 180.0, 180.0, 180.0).finished() * kDeg;
+}
+
+void validate(const MotionOptions& o) {
+  if (!o.weights.allFinite() || (o.weights.array() < 0.0).any() || !(o.weights.sum() > 0.0))
+    throw ParameterError("joint_weights", "must be finite, >= 0 and not all zero");
+  if (!(o.motionLimit > 0.0)) throw ParameterError("motion_limit", "must be > 0 rad");
+  if (o.candidates < 1) throw ParameterError("motion_candidates", "must be >= 1");
+  if (!(o.retractHeight >= 0.0) || !std::isfinite(o.retractHeight))
+    throw ParameterError("retract", "must be >= 0 mm");
+  if (!positive(o.speed)) throw ParameterError("joint_speed", "must be > 0 rad/s");
+  if (!positive(o.acceleration)) throw ParameterError("joint_acceleration", "must be > 0 rad/s^2");
+  if (!(o.dwell >= 0.0) || !std::isfinite(o.dwell)) throw ParameterError("dwell", "must be >= 0 s");
+  if (!o.home.allFinite()) throw ParameterError("home", "must be finite");
+}
+
+double motionCost(const JointVector& from, const JointVector& to, const JointVector& weights) {
+  return weights.dot((to - from).cwiseAbs());
+}
+
+double moveSeconds(const JointVector& from, const JointVector& to, const JointVector& speed,
+                   const JointVector& acceleration) {
+  double t = 0.0;
+  for (int j = 0; j < 6; ++j) {
+    const double d = std::abs(to[j] - from[j]), v = speed[j], a = acceleration[j];
+    // Trapezoid when the joint reaches its speed limit (d >= v^2 / a), triangle otherwise.
+    const double tj = d >= v * v / a ? d / v + v / a : 2.0 * std::sqrt(d / a);
+    t = std::max(t, tj);
+  }
+  return t;
+}
+
+std::string toString(MoveKind kind) {
+  switch (kind) {
+    case MoveKind::Start:
+      return "start";
+    case MoveKind::Step:
+      return "step";
+    case MoveKind::PushBackPick:
+      return "push_back_pick";
+    case MoveKind::SafePoint:
+      return "safe_point";
+    case MoveKind::Transit:
+      return "transit";
+  }
+  return "?";
+}
+
+MotionPolicy::MotionPolicy(Robot& robot, const MotionOptions& motion, const Aabb& workspace, double standoff)
+    : robot_(robot), m_(motion), standoff_(standoff) {
+  validate(motion);
+  const Eigen::Vector3d c = 0.5 * (workspace.min + workspace.max);
+  safeOrigin_ = Eigen::Vector3d(c.x(), c.y(), workspace.max.z() + motion.retractHeight);
+}
+
+bool MotionPolicy::start(const SensorPose& pose) {
+  const std::vector<JointVector> sols = robot_.kinematics().solveAxis(pose.origin, pose.axis, m_.home);
+  report_.startReachable = !sols.empty();
+  if (!report_.startReachable) return false;
+  const RobotMove first{leastMotion(sols, m_.home, m_.weights).first, MoveKind::Start, 0.0, 0.0, -1};
+  robot_.execute(first);
+  report_.moves.push_back(first);
+  return true;
+}
+
+void MotionPolicy::move(const JointVector& to, MoveKind kind, std::int64_t probe) {
+  const JointVector q = robot_.configuration();
+  const RobotMove mv{to, kind, motionCost(q, to, m_.weights), moveSeconds(q, to, m_.speed, m_.acceleration), probe};
+  report_.travel += (to - q).cwiseAbs();
+  if ((to - q).cwiseAbs().maxCoeff() > std::numbers::pi) ++report_.unwinds;
+  report_.weightedTravel += mv.cost;
+  report_.motionSeconds += mv.seconds;
+  robot_.execute(mv);
+  report_.moves.push_back(mv);
+}
+
+std::optional<MotionPolicy::Candidate> MotionPolicy::evaluate(const Hypothesis& h) const {
+  const SensorPose pose = poseFor(h, standoff_);
+  const JointVector q = robot_.configuration();
+  const std::vector<JointVector> sols = robot_.kinematics().solveAxis(pose.origin, pose.axis, q);
+  if (sols.empty()) return std::nullopt;
+  const auto [best, cost] = leastMotion(sols, q, m_.weights);
+  return Candidate{h, pose, best, cost};
+}
+
+std::optional<MotionPolicy::Candidate> MotionPolicy::popCandidates(Planner& planner,
+                                                                   std::vector<Candidate>& aside) {
+  while (aside.size() < m_.candidates) {
+    const std::optional<Hypothesis> h = planner.next();
+    if (!h) break;
+    std::optional<Candidate> c = evaluate(*h);
+    if (!c) {
+      // Out of reach: a probe with no data for the planner (it hypothesises nothing from here).
+      report_.unreachable.push_back(h->point);
+      planner.report(*h, poseFor(*h, standoff_), std::nullopt);
+      continue;
+    }
+    if (c->cost <= m_.motionLimit) return c;
+    aside.push_back(std::move(*c));
+  }
+  return std::nullopt;
+}
+
+void MotionPolicy::transit(Candidate& pick) {
+  ++report_.transits;
+  const JointVector q = robot_.configuration();
+  const std::vector<JointVector> safe = robot_.kinematics().solveAxis(safeOrigin_, -Eigen::Vector3d::UnitZ(), q);
+  if (safe.empty()) {
+    ++report_.transitsWithoutSafePoint;
+    return;
+  }
+  move(leastMotion(safe, q, m_.weights).first, MoveKind::SafePoint, -1);
+  // From the safe point the least-motion configuration of the target may differ.
+  pick = evaluate(pick.h).value_or(pick);
+}
+
+std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
+  std::vector<Candidate> aside;
+  std::optional<Candidate> pick = popCandidates(planner, aside);
+  const auto hypotheses = [](const std::vector<Candidate>& cs) {
+    std::vector<Hypothesis> hs;
+    for (const Candidate& c : cs) hs.push_back(c.h);
+    return hs;
+  };
+  if (!pick && planner.result().budgetExhausted) {
+    planner.putBack(hypotheses(aside));
+    return std::nullopt;
+  }
+  MoveKind kind = MoveKind::Step;
+  if (pick) {
+    if (!aside.empty()) kind = MoveKind::PushBackPick;
+  } else {
+    if (aside.empty()) return std::nullopt;  // open list exhausted
+    const auto smallest = std::min_element(aside.begin(), aside.end(),
+                                           [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    pick = *smallest;
+    aside.erase(smallest);
+    kind = MoveKind::Transit;
+  }
+  // Push back: the ones set aside return in their original order (the first popped on top), below
+  // whatever the probe of the pick adds.
+  planner.putBack(hypotheses(aside));
+  report_.pushBacks += aside.size();
+
+  const auto probe = static_cast<std::int64_t>(planner.result().probes.size());
+  if (kind == MoveKind::Transit) transit(*pick);
+  if (kind == MoveKind::PushBackPick) ++report_.pushBackPicks;
+  move(pick->q, kind, probe);
+  report_.targets.push_back(pick->pose);
+  ++report_.reachable;
+  return Pick{pick->h, pick->pose};
+}
+
+RobotScanReport MotionPolicy::finish() {
+  report_.dwellSeconds = static_cast<double>(report_.reachable) * m_.dwell;
+  return std::move(report_);
+}
+
+}  // namespace csfa

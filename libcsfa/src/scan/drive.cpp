@@ -1,0 +1,54 @@
+#include "csfa/scan/drive.h"
+
+#include "csfa/error.h"
+
+namespace csfa {
+
+namespace {
+
+Hypothesis firstTarget(Sensor& sensor, const Hypothesis& start) {
+  const std::optional<Measurement> first = sensor.measure(poseFor(start, sensor.standoff()));
+  if (!first)
+    throw ParameterError("start",
+                         "the sensor sees no surface at the start placement (is the start on the part, and the "
+                         "start normal on the scanned side?)");
+  return {first->point, first->normal, -1};
+}
+
+bool cancelled(const DriveOptions& o) { return o.cancel && o.cancel->load(std::memory_order_relaxed); }
+
+}  // namespace
+
+DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, const DriveOptions& options,
+                  const RobotInLoop* robot) {
+  const std::size_t every = options.progressEvery == 0 ? 1 : options.progressEvery;
+  std::optional<MotionPolicy> policy;
+  if (robot) policy.emplace(robot->robot, robot->motion, robot->workspace, sensor.standoff());
+
+  const bool reachable = !policy || policy->start(poseFor(start, sensor.standoff()));
+  planner.begin(reachable ? firstTarget(sensor, start) : start);
+
+  DriveResult out;
+  std::size_t count = 0;
+  for (;;) {
+    if (cancelled(options)) {
+      out.cancelled = planner.openTargets() > 0;
+      break;
+    }
+    std::optional<MotionPolicy::Pick> pick;
+    if (policy) {
+      pick = policy->next(planner);
+    } else if (std::optional<Hypothesis> h = planner.next()) {
+      pick = MotionPolicy::Pick{*h, poseFor(*h, sensor.standoff())};
+    }
+    if (!pick) break;
+    planner.report(pick->target, pick->pose, sensor.measure(pick->pose));
+    if (options.progress && ++count % every == 0)
+      options.progress({planner.result().probes.size(), planner.result().points.size(), planner.openTargets()});
+  }
+  if (policy) out.robot = policy->finish();
+  out.scan = planner.takeResult();
+  return out;
+}
+
+}  // namespace csfa
