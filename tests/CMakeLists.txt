@@ -35,3 +35,14 @@ add_test(NAME InstalledPackage.ConsumerBuildsAndRuns
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(InstalledPackage.ConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
+
+# `csfa serve` against the shipped Python client (scripts/serve_client.py), over a pipe and over
+# loopback TCP; replay and serve byte-identical to the simulator; protocol errors. Debian's python3.
+set(CSFA_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the Python-driven tests (standard library only)")
+if(TARGET csfa_cli)
+  foreach(case pipe tcp identical protocol)
+    add_test(NAME Serve.PythonClient.${case}
+      COMMAND ${CSFA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/serve/serve_test.py $<TARGET_FILE:csfa_cli> ${case})
+    set_tests_properties(Serve.PythonClient.${case} PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()

@@ -56,7 +56,8 @@ void run(ServeCommand& c) {
     serve(c, *channel, folder);
     return;
   }
-  auto channel = acceptTcp(c.listen, [](int port) { progress("serve: listening on port " + std::to_string(port)); });
+  // Printed even with --quiet: with port 0 the client needs it to connect.
+  auto channel = acceptTcp(c.listen, [](int port) { std::cerr << "serve: listening on port " << port << std::endl; });
   serve(c, *channel, folder);
 }
 
@@ -70,7 +71,7 @@ const CommandRegistration kServe{
       (*binder)("start_normal", c->options.startNormal, "NX,NY,NZ: the sensor side at the start (required)");
       describeFields(c->options.robot, *binder);
       (*binder)("standoff", c->sensor.standoff, "The sensor's stand-off: targets are this far from the surface, mm");
-      sub.add_option("--listen", c->listen, "HOST:PORT: serve one TCP connection instead of stdin/stdout (port 0: any)");
+      (*binder)("listen", c->listen, "HOST:PORT: serve one TCP connection instead of stdin/stdout (port 0: any)");
       sub.add_option("--out", c->out, "Output folder")->required();
       sub.add_flag("--quiet", c->quiet, "No progress on stderr");
       return [c, binder] {

@@ -164,4 +164,38 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
 }
 
 }  // namespace
+// Library errors name the options-struct field; the CLI shows the flag the user gave, and numbers read
+// as numbers (regressions: "--leaf ... is absurd" without --leaf, "--kappa" for --auto-leaf,
+// "-9223372036854775808 probes", "2/kappa = 0.000000 mm", a seed of 2^64 clamped).
+TEST_F(Cli, MessagesNameTheOptionTheUserGave) {
+  struct Case {
+    std::string args, expect, never;
+  };
+  const fs::path readings = dir_ / "readings.csv";
+  std::ofstream(readings) << "index,origin_x,origin_y,origin_z,direction_x,direction_y,direction_z,result,point_x,"
+                             "point_y,point_z,normal_x,normal_y,normal_z\n0,0,0,30,0,0,-1,no_data,,,,,,\n";
+  const std::vector<Case> cases = {
+      {"scan --piece flat_plate --kappa 0.666 --step 3", "--kappa: Eq. (3) gives a leaf width of 0.00173205 mm", "--leaf"},
+      {"scan --piece bowl --auto-leaf --step 400", "--auto-leaf:", "--kappa"},
+      {"scan --piece flat_plate --kappa 0 --step 1e-320", "--step:", "-9223372036854775808"},
+      {"scan --piece flat_plate --kappa 1e9 --step 3", "2/kappa = 2e-09 mm", "0.000000"},
+      {"scan --piece flat_plate --kappa 0 --seed 18446744073709551616", "--seed: '18446744073709551616'", "clamp"},
+      {"scan --piece flat_plate --memory proximity --online", "--memory:", "--leaf"},
+      {"replay --readings " + readings.string() + " --kappa 0", "--reach: is required without a mesh", "internal"},
+      {"replay --readings " + (dir_ / "none.csv").string() + " --kappa 0", "cannot open the readings file", "internal"},
+      {"serve --kappa 0 --reach -1,-1,-1,1,1,1", "--start: is required", "internal"},
+      {"serve --kappa 0 --reach -1,-1,-1,1,1,1 --start 0,0,0 --start-normal 0,0,1 --listen nowhere",
+       "--listen: 'nowhere' is not HOST:PORT", "internal"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir_ / "out";
+    const CliRun r = csfa(c.args + " --quiet --out " + out.string(), dir_);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find(c.never), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+}
+
 }  // namespace csfa

@@ -13,32 +13,8 @@
 namespace csfa {
 namespace {
 
-// An analytic sensor over the plane z = 0 restricted to |x|, |y| <= h: the oracle the planner runs
-// against without any ray casting.
-class PlaneSensor final : public Sensor {
- public:
-  explicit PlaneSensor(double h) : h_(h) {}
-  std::optional<Measurement> measure(const SensorPose& pose) override {
-    if (pose.axis.z() >= 0.0) return std::nullopt;
-    const double s = -pose.origin.z() / pose.axis.z();
-    const Eigen::Vector3d p = pose.origin + s * pose.axis;
-    if (std::abs(p.x()) > h_ || std::abs(p.y()) > h_ || s < 25.0 || s > 35.0) return std::nullopt;
-    return Measurement{p, Eigen::Vector3d::UnitZ()};
-  }
-  double standoff() const override { return 30.0; }
-
- private:
-  double h_;
-};
-
-CsfaOptions planeOptions(double step, double h) {
-  CsfaOptions o;
-  o.step = step;
-  o.leafWidth = leafWidthFlat(step);
-  o.workspace = Aabb{Eigen::Vector3d(-h - 50, -h - 50, -50), Eigen::Vector3d(h + 50, h + 50, 50)};
-  o.recordDropped = true;
-  return o;
-}
+using testing::PlaneSensor;
+using testing::planeOptions;
 
 TEST(Csfa, FlatSquareIsAnExactLattice) {
   // On a plane the frame never changes, so CSFA visits the lattice of pitch d once per node: a square

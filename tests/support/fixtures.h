@@ -1,14 +1,43 @@
 #pragma once
-// Small meshes built once and shared by tests.
+// Small meshes built once and shared by tests, and an analytic sensor oracle.
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <string>
 
 #include "csfa/mesh/triangle_mesh.h"
 #include "csfa/planner/csfa.h"
+#include "csfa/planner/leaf_width.h"
 #include "csfa/scan/drive.h"
 
 namespace csfa::testing {
+
+// An analytic sensor over the plane z = 0 restricted to |x|, |y| <= h: the oracle the planner runs
+// against without any ray casting.
+class PlaneSensor final : public Sensor {
+ public:
+  explicit PlaneSensor(double h) : h_(h) {}
+  std::optional<Measurement> measure(const SensorPose& pose) override {
+    if (pose.axis.z() >= 0.0) return std::nullopt;
+    const double s = -pose.origin.z() / pose.axis.z();
+    const Eigen::Vector3d p = pose.origin + s * pose.axis;
+    if (std::abs(p.x()) > h_ || std::abs(p.y()) > h_ || s < 25.0 || s > 35.0) return std::nullopt;
+    return Measurement{p, Eigen::Vector3d::UnitZ()};
+  }
+  double standoff() const override { return 30.0; }
+
+ private:
+  double h_;
+};
+
+inline CsfaOptions planeOptions(double step, double h) {
+  CsfaOptions o;
+  o.step = step;
+  o.leafWidth = leafWidthFlat(step);
+  o.workspace = Aabb{Eigen::Vector3d(-h - 50, -h - 50, -50), Eigen::Vector3d(h + 50, h + 50, 50)};
+  o.recordDropped = true;
+  return o;
+}
 
 // One CSFA scan through the drive loop (scan/drive.h), no robot.
 inline ScanResult scanOnce(Sensor& sensor, const Hypothesis& start, const CsfaOptions& options) {
