@@ -120,14 +120,12 @@ Eigen::Vector3d fromCgal(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z(
 
 double PrincipalCurvatures::maxAbs(std::size_t v) const { return std::max(std::abs(k1[v]), std::abs(k2[v])); }
 
-PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const PrincipalCurvatureOptions& o) {
-  validate(o);
-  if (mesh.faces.empty() || mesh.vertices.empty()) throw InputError("curvature: the mesh has no faces");
-  const std::size_t nv = mesh.vertices.size();
-  const std::size_t coefficients = jetCoefficients(o.jetDegree);
-  const std::size_t minPoints = std::max(coefficients, o.minPoints == 0 ? 2 * coefficients : o.minPoints);
+namespace {
 
-  PrincipalCurvatures out;
+// Area-weighted vertex normals (sensor side: the faces' orientation) and one third of each adjacent
+// face's area per vertex.
+void vertexNormalsAndAreas(const TriangleMesh& mesh, PrincipalCurvatures& out) {
+  const std::size_t nv = mesh.vertices.size();
   out.k1.resize(nv);
   out.k2.resize(nv);
   out.d1.resize(nv);
@@ -148,6 +146,32 @@ PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const Principa
       throw InputError("curvature: vertex " + std::to_string(v) + " has no non-degenerate face");
     out.normals[v] /= len;
   }
+}
+
+// The degree-`jetDegree` Monge fit over `ring` at vertex v: k1 >= k2 and their directions.
+template <class Points>
+void fitVertex(const Points& points, std::size_t v, int jetDegree, PrincipalCurvatures& out) {
+  MongeFit fit;
+  MongeFit::Monge_form form = fit(points.begin(), points.end(), static_cast<std::size_t>(jetDegree), 2);
+  form.comply_wrt_given_normal(toCgal(out.normals[v]));
+  // CGAL: height along its (now sensor-side) normal is +(k u^2)/2, i.e. positive bends towards the
+  // sensor. Ours is the opposite (positive = convex seen by the sensor), which also swaps the order.
+  out.k1[v] = -form.principal_curvatures(1);
+  out.k2[v] = -form.principal_curvatures(0);
+  out.d1[v] = fromCgal(form.minimal_principal_direction()).normalized();
+  out.d2[v] = fromCgal(form.maximal_principal_direction()).normalized();
+}
+
+}  // namespace
+
+PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const PrincipalCurvatureOptions& o) {
+  validate(o);
+  if (mesh.faces.empty() || mesh.vertices.empty()) throw InputError("curvature: the mesh has no faces");
+  const std::size_t nv = mesh.vertices.size();
+  const std::size_t coefficients = jetCoefficients(o.jetDegree);
+  const std::size_t minPoints = std::max(coefficients, o.minPoints == 0 ? 2 * coefficients : o.minPoints);
+  PrincipalCurvatures out;
+  vertexNormalsAndAreas(mesh, out);
 
   const Adjacency adj = buildAdjacency(mesh);
   out.meanEdge = adj.meanEdge;
@@ -179,15 +203,7 @@ PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const Principa
         const Eigen::Vector3d& p = mesh.vertices[w];
         s.points.emplace_back(p.x(), p.y(), p.z());
       }
-      MongeFit fit;
-      MongeFit::Monge_form form = fit(s.points.begin(), s.points.end(), static_cast<std::size_t>(o.jetDegree), 2);
-      form.comply_wrt_given_normal(toCgal(out.normals[v]));
-      // CGAL: height along its (now sensor-side) normal is +(k u^2)/2, i.e. positive bends towards the
-      // sensor. Ours is the opposite (positive = convex seen by the sensor), which also swaps the order.
-      out.k1[v] = -form.principal_curvatures(1);
-      out.k2[v] = -form.principal_curvatures(0);
-      out.d1[v] = fromCgal(form.minimal_principal_direction()).normalized();
-      out.d2[v] = fromCgal(form.maximal_principal_direction()).normalized();
+      fitVertex(s.points, v, o.jetDegree, out);
     }
   });
   for (std::size_t v = 0; v < nv; ++v)

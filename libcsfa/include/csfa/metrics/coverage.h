@@ -55,7 +55,8 @@ CoverageReport evaluateCoverage(const GroundTruth& truth, const std::vector<Eige
 CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points,
                                 const CoverageOptions& options);
 
-// Distance from each query to the nearest of `points` (PCL k-d tree); +inf when `points` is empty.
+// Distance from each query to the nearest of `points` (exact, nanoflann k-d tree in double precision);
+// +inf when `points` is empty.
 std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
                                      const std::vector<Eigen::Vector3d>& queries);
 
