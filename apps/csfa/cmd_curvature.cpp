@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "command.h"
-#include "csfa/curvature/curvature_files.h"
+#include "csfa/io/curvature_files.h"
 #include "csfa/curvature/principal_curvatures.h"
 #include "csfa/error.h"
 #include "csfa/io/scan_files.h"

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
-#include "csfa/curvature/curvature_files.h"
+#include "csfa/io/curvature_files.h"
 #include "csfa/curvature/principal_curvatures.h"
 #include "csfa/error.h"
 #include "csfa/io/scan_files.h"

@@ -1,4 +1,4 @@
-#include "csfa/curvature/curvature_files.h"
+#include "csfa/io/curvature_files.h"
 
 #include <cstdio>
 #include <string>
