@@ -1,7 +1,10 @@
 #pragma once
 // The sensor seam: the planner asks for a pose and receives a measurement or "no data". It never knows
 // whether the sensor is simulated, a replayed log or real hardware.
+#include <cstddef>
+#include <limits>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -26,6 +29,24 @@ class Sensor {
   virtual std::optional<Measurement> measure(const SensorPose& pose) = 0;
   // Nominal distance from the tool centre point to the surface along the axis, mm.
   virtual double standoff() const = 0;
+
+  // The optional rest of the interface has defaults that describe a sensor reading once, from the
+  // requested pose, with nothing to report. The scan loop queries it after every measure().
+
+  // Sensor positions occupied by the last measure(), in visiting order, one entry per reading taken
+  // (a position repeated when the sensor re-read without moving). Empty (default) means exactly one
+  // reading at the requested pose. The point sensor returns its three positions around the target
+  // (six when re-measured): the scan loop counts every entry as a probe move, adds the distances
+  // requested-pose predecessor -> entry 0 -> entry 1 -> ... to the path length and moves the robot
+  // through them; the next move starts from the last entry.
+  virtual std::vector<SensorPose> lastVisitedPoses() const { return {}; }
+  // RMS distance of the last reading's beam points from the fitted surface, mm; NaN (default) when
+  // the fit has no redundancy (three beams) or there was no reading.
+  virtual double lastResidual() const { return std::numeric_limits<double>::quiet_NaN(); }
+  // Readings discarded as inconsistent since construction (robust measurement, robust_sensor.h).
+  virtual std::size_t rejectedReadings() const { return 0; }
+  // Readings repeated once because the first was inconsistent or empty, since construction.
+  virtual std::size_t remeasuredReadings() const { return 0; }
 };
 
 }  // namespace csfa
