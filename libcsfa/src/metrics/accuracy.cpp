@@ -1,16 +1,16 @@
 #include "csfa/metrics/accuracy.h"
 
-#include <algorithm>
-#include <cmath>
-#include <numbers>
-#include <numeric>
-
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
 
 #include "csfa/error.h"
 
@@ -46,7 +46,8 @@ AccuracyReport evaluateAccuracy(const TriangleMesh& mesh, const std::vector<Eige
   Triangles triangles;
   triangles.reserve(mesh.faces.size());
   for (const auto& f : mesh.faces)
-    triangles.emplace_back(toCgal(mesh.vertices[f[0]]), toCgal(mesh.vertices[f[1]]), toCgal(mesh.vertices[f[2]]));
+    triangles.emplace_back(toCgal(mesh.vertices[f[0]]), toCgal(mesh.vertices[f[1]]),
+                           toCgal(mesh.vertices[f[2]]));
   Tree tree(triangles.begin(), triangles.end());
   tree.accelerate_distance_queries();
 

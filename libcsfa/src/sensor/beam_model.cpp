@@ -1,17 +1,15 @@
 #include "csfa/sensor/beam_model.h"
 
-#include "sensor/internal/beam_rig.h"
-
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
-
 #include "csfa/error.h"
+#include "sensor/internal/beam_rig.h"
 
 namespace csfa {
 
@@ -27,7 +25,8 @@ void validate(const SensorFaults& f) {
   if (!(f.outliers >= 0.0 && f.outliers <= 1.0))
     throw ParameterError("--outliers must be a probability in [0, 1], got " + num(f.outliers));
   if (!(f.maxIncidenceDeg > 0.0 && f.maxIncidenceDeg <= 90.0))
-    throw ParameterError("--max-incidence must be in (0, 90] degrees (90 = off), got " + num(f.maxIncidenceDeg));
+    throw ParameterError("--max-incidence must be in (0, 90] degrees (90 = off), got " +
+                         num(f.maxIncidenceDeg));
 }
 
 void validate(const BeamModelOptions& o) {
@@ -122,10 +121,12 @@ bool BeamRig::beamReturns(const Ray& ray, const RayHit& hit, double& range) {
 }
 
 std::optional<std::vector<Eigen::Vector3d>> BeamRig::read(const std::vector<BeamShot>& shots,
-                                                          const Eigen::Vector3d& axis, const TangentFrame& frame) {
+                                                          const Eigen::Vector3d& axis,
+                                                          const TangentFrame& frame) {
   std::vector<Ray> rays;
   rays.reserve(shots.size());
-  for (const BeamShot& s : shots) rays.push_back(Ray{s.origin, direction(s.laser, axis, frame), options_.maxRange + 1.0});
+  for (const BeamShot& s : shots)
+    rays.push_back(Ray{s.origin, direction(s.laser, axis, frame), options_.maxRange + 1.0});
   std::vector<std::optional<RayHit>> hits;
   cast(rays, hits);
   for (const auto& hit : hits)

@@ -1,12 +1,11 @@
 #include "csfa/sensor/line_sensor.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <unordered_map>
-
-#include <Eigen/Geometry>
 
 #include "csfa/error.h"
 #include "sensor/internal/beam_rig.h"
@@ -50,8 +49,8 @@ struct LineSensor::Impl {
   std::vector<StoredLine> lines;
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;  // cell of `parentRadius` -> lines
 
-  std::optional<LineRead> read(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, const TangentFrame& f,
-                               const Eigen::Vector3d& u);
+  std::optional<LineRead> read(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis,
+                               const TangentFrame& f, const Eigen::Vector3d& u);
   const StoredLine* findParent(const Eigen::Vector3d& target, const Eigen::Vector3d& axis) const;
   void store(StoredLine line);
 };
@@ -60,7 +59,8 @@ std::optional<LineRead> LineSensor::Impl::read(const Eigen::Vector3d& origin, co
                                                const TangentFrame& f, const Eigen::Vector3d& u) {
   const double r = rig.options().beamRadius;
   std::vector<internal::BeamShot> shots;
-  for (std::size_t k = 0; k < unit.size(); ++k) shots.push_back({origin + (r * unit[k]) * u, static_cast<int>(k)});
+  for (std::size_t k = 0; k < unit.size(); ++k)
+    shots.push_back({origin + (r * unit[k]) * u, static_cast<int>(k)});
   const auto points = rig.read(shots, axis, f);
   if (!points) return std::nullopt;
   std::vector<double> t, h;
@@ -77,7 +77,8 @@ std::optional<LineRead> LineSensor::Impl::read(const Eigen::Vector3d& origin, co
   return out;
 }
 
-const StoredLine* LineSensor::Impl::findParent(const Eigen::Vector3d& target, const Eigen::Vector3d& axis) const {
+const StoredLine* LineSensor::Impl::findParent(const Eigen::Vector3d& target,
+                                               const Eigen::Vector3d& axis) const {
   const StoredLine* best = nullptr;
   double bestDot = -2.0, bestDist = 0.0;
   for (int dz = -1; dz <= 1; ++dz)
@@ -112,9 +113,12 @@ void LineSensor::Impl::store(StoredLine line) {
 LineSensor::LineSensor(const RayCaster& caster, const BeamModelOptions& beams, const LineSensorOptions& line)
     : impl_([&] {
         validate(line);
-        auto impl = std::make_unique<Impl>(Impl{internal::BeamRig(caster, beams, line.beams),
-                                                line.parentRadius > 0.0 ? line.parentRadius : 2.0 * beams.beamRadius,
-                                                {}, {}, {}});
+        auto impl =
+            std::make_unique<Impl>(Impl{internal::BeamRig(caster, beams, line.beams),
+                                        line.parentRadius > 0.0 ? line.parentRadius : 2.0 * beams.beamRadius,
+                                        {},
+                                        {},
+                                        {}});
         for (int k = 0; k < line.beams; ++k) impl->unit.push_back(-1.0 + 2.0 * k / (line.beams - 1));
         return impl;
       }()),
@@ -133,8 +137,10 @@ std::optional<Measurement> LineSensor::measure(const SensorPose& pose) {
   Eigen::Vector3d u = f.x;
   if (parent) {
     const Eigen::Vector3d across = axis.cross(parent->u);
-    if (across.norm() > 0.5) u = across.normalized();  // else the parent's line is too steep to cross
-    else parent = nullptr;
+    if (across.norm() > 0.5)
+      u = across.normalized();  // else the parent's line is too steep to cross
+    else
+      parent = nullptr;
   }
   const auto first = impl_->read(pose.origin, axis, f, u);
   if (!first) return std::nullopt;

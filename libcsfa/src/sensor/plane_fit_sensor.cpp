@@ -19,7 +19,8 @@ BeamPattern triLaserPattern() {
 }
 
 BeamPattern gridPattern(int n) {
-  if (n < 2 || n > 100) throw ParameterError("--sensor array:N needs N in [2, 100], got " + std::to_string(n));
+  if (n < 2 || n > 100)
+    throw ParameterError("--sensor array:N needs N in [2, 100], got " + std::to_string(n));
   BeamPattern out;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) out.emplace_back(-1.0 + 2.0 * i / (n - 1), -1.0 + 2.0 * j / (n - 1));
@@ -39,7 +40,8 @@ int checkedBeams(const BeamPattern& pattern) {
 }  // namespace
 
 PlaneFitSensor::PlaneFitSensor(const RayCaster& caster, const BeamModelOptions& options, BeamPattern pattern)
-    : impl_(std::make_unique<Impl>(Impl{internal::BeamRig(caster, options, checkedBeams(pattern)), std::move(pattern)})),
+    : impl_(std::make_unique<Impl>(
+          Impl{internal::BeamRig(caster, options, checkedBeams(pattern)), std::move(pattern)})),
       lastResidual_(std::numeric_limits<double>::quiet_NaN()) {}
 
 PlaneFitSensor::~PlaneFitSensor() = default;

@@ -34,8 +34,10 @@ std::optional<Measurement> RobustSensor::measure(const SensorPose& pose) {
   visited_.clear();
   auto appendVisited = [&] {
     const auto v = inner_->lastVisitedPoses();
-    if (v.empty()) visited_.push_back(pose);
-    else visited_.insert(visited_.end(), v.begin(), v.end());
+    if (v.empty())
+      visited_.push_back(pose);
+    else
+      visited_.insert(visited_.end(), v.begin(), v.end());
   };
   auto first = inner_->measure(pose);
   const bool firstOk = first && consistent(pose, *first);

@@ -1,8 +1,8 @@
 #include "csfa/sensor/sensor_model.h"
 
 #include <charconv>
-#include <utility>
 #include <sstream>
+#include <utility>
 
 #include "csfa/error.h"
 #include "csfa/sensor/line_sensor.h"
@@ -36,7 +36,8 @@ SensorSpec parseSensorSpec(const std::string& text) {
   SensorSpec s;
   if (text == "trilaser") return s;
   if (text == "point") return SensorSpec{SensorKind::Point, 0};
-  for (const auto& [prefix, kind] : {std::pair{"array:", SensorKind::Array}, std::pair{"line:", SensorKind::Line}}) {
+  for (const auto& [prefix, kind] :
+       {std::pair{"array:", SensorKind::Array}, std::pair{"line:", SensorKind::Line}}) {
     const std::string p = prefix;
     if (text.rfind(p, 0) == 0) {
       s = SensorSpec{kind, parseCount(text.substr(p.size()), text)};
@@ -49,10 +50,14 @@ SensorSpec parseSensorSpec(const std::string& text) {
 
 std::string toString(const SensorSpec& s) {
   switch (s.kind) {
-    case SensorKind::TriLaser: return "trilaser";
-    case SensorKind::Array: return "array:" + std::to_string(s.beams);
-    case SensorKind::Line: return "line:" + std::to_string(s.beams);
-    case SensorKind::Point: return "point";
+    case SensorKind::TriLaser:
+      return "trilaser";
+    case SensorKind::Array:
+      return "array:" + std::to_string(s.beams);
+    case SensorKind::Line:
+      return "line:" + std::to_string(s.beams);
+    case SensorKind::Point:
+      return "point";
   }
   return "?";
 }
@@ -60,7 +65,8 @@ std::string toString(const SensorSpec& s) {
 std::string describe(SensorKind kind, const BeamModelOptions& o) {
   std::ostringstream w;
   w << "range window " << o.minRange << "-" << o.maxRange << " mm (stand-off " << o.standoff
-    << " mm), Gaussian range noise sigma " << o.noiseSigma << " mm per beam; a beam that misses or reads outside "
+    << " mm), Gaussian range noise sigma " << o.noiseSigma
+    << " mm per beam; a beam that misses or reads outside "
     << "the window makes the reading 'no data' (ambient space).";
   const std::string window = w.str();
   std::ostringstream radius;
@@ -73,20 +79,25 @@ std::string describe(SensorKind kind, const BeamModelOptions& o) {
              " Normal: the plane through the three beam points; point: where the tool axis crosses it "
              "(off a curved surface by kappa r^2 / 2). One reading per probe.";
     case SensorKind::Array:
-      return "array:N: N x N parallel beams on a square grid of half-width " + r + " mm about the tool axis; " +
-             window +
-             " Normal: least-squares plane through the N^2 beam points; point: where the tool axis crosses it. "
+      return "array:N: N x N parallel beams on a square grid of half-width " + r +
+             " mm about the tool axis; " + window +
+             " Normal: least-squares plane through the N^2 beam points; point: where the tool axis crosses "
+             "it. "
              "The plane-fit residual flags an inconsistent beam. One reading per probe.";
     case SensorKind::Line:
       return "line:N: a line profiler, N parallel beams on a segment of half-width " + r +
-             " mm across the tool axis, turned perpendicular to the line read at the parent position; " + window +
-             " Point: the fitted line's range on the axis; normal: the fitted line's tangent crossed with the "
-             "parent line's tangent where the parent line passes the new point. Without a parent (the first "
+             " mm across the tool axis, turned perpendicular to the line read at the parent position; " +
+             window +
+             " Normal: the fitted line's tangent crossed with the parent line's tangent where the parent "
+             "line "
+             "passes the new point; point: the fitted line's range on the axis. Without a parent (the first "
              "reading) it reads a second, crossed line at the same pose (two readings).";
     case SensorKind::Point:
-      return "point: a single laser distance beam. The robot reads it at three positions on a circle of radius " +
+      return "point: a single laser distance beam. The robot reads it at three positions on a circle of "
+             "radius " +
              r + " mm about the tool axis, 120 degrees apart; " + window +
-             " Normal: the plane through the three points; point: where the tool axis crosses it. Three moves "
+             " Normal: the plane through the three points; point: where the tool axis crosses it. Three "
+             "moves "
              "per probe, counted in probes, path length and robot time.";
   }
   return "";
@@ -107,14 +118,19 @@ std::unique_ptr<Sensor> makeSensor(const RayCaster& caster, const SensorModelOpt
   validate(o);
   std::unique_ptr<Sensor> sensor;
   switch (o.spec.kind) {
-    case SensorKind::TriLaser: sensor = std::make_unique<PlaneFitSensor>(caster, o.beams, triLaserPattern()); break;
+    case SensorKind::TriLaser:
+      sensor = std::make_unique<PlaneFitSensor>(caster, o.beams, triLaserPattern());
+      break;
     case SensorKind::Array:
       sensor = std::make_unique<PlaneFitSensor>(caster, o.beams, gridPattern(o.spec.beams));
       break;
     case SensorKind::Line:
-      sensor = std::make_unique<LineSensor>(caster, o.beams, LineSensorOptions{o.spec.beams, o.lineParentRadius});
+      sensor =
+          std::make_unique<LineSensor>(caster, o.beams, LineSensorOptions{o.spec.beams, o.lineParentRadius});
       break;
-    case SensorKind::Point: sensor = std::make_unique<PointSensor>(caster, o.beams); break;
+    case SensorKind::Point:
+      sensor = std::make_unique<PointSensor>(caster, o.beams);
+      break;
   }
   if (!o.robust) return sensor;
   RobustOptions r = o.robustOptions;

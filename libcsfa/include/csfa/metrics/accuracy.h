@@ -2,10 +2,9 @@
 // How wrong the measured surface is, against the true mesh: the distance of every measured point from
 // the surface and the angle between every measured normal and the true normal at the surface point
 // closest to it (the normal of the face that point lies on).
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "csfa/mesh/triangle_mesh.h"
 
@@ -14,8 +13,8 @@ namespace csfa {
 struct ErrorStats {
   std::size_t count = 0;  // values summarised
   double mean = 0.0;
-  double p99 = 0.0;       // nearest-rank 99th percentile: the ceil(0.99 count)-th smallest value
-  double max = 0.0;       // all three are 0 when count is 0
+  double p99 = 0.0;  // nearest-rank 99th percentile: the ceil(0.99 count)-th smallest value
+  double max = 0.0;  // all three are 0 when count is 0
 };
 
 struct AccuracyReport {

@@ -20,14 +20,14 @@
 namespace csfa {
 
 struct SensorFaults {
-  double misalignDeg = 0.0;      // every laser tilted from the tool axis by this angle towards a fixed
-                                 // direction drawn once per laser from the seed (a cradle's assembly
-                                 // error), degrees; default 0 (off); [0, 90)
-  double dropout = 0.0;          // probability that a beam returns nothing; default 0; [0, 1]
-  double outliers = 0.0;         // probability that a beam returns a range uniform in the window instead
-                                 // of the true one; default 0; [0, 1]
-  double maxIncidenceDeg = 90.0; // a beam whose angle to the true surface normal exceeds this returns
-                                 // nothing (weak or specular return), degrees; default 90 (off); (0, 90]
+  double misalignDeg = 0.0;       // every laser tilted from the tool axis by this angle towards a fixed
+                                  // direction drawn once per laser from the seed (a cradle's assembly
+                                  // error), degrees; default 0 (off); [0, 90)
+  double dropout = 0.0;           // probability that a beam returns nothing; default 0; [0, 1]
+  double outliers = 0.0;          // probability that a beam returns a range uniform in the window instead
+                                  // of the true one; default 0; [0, 1]
+  double maxIncidenceDeg = 90.0;  // a beam whose angle to the true surface normal exceeds this returns
+                                  // nothing (weak or specular return), degrees; default 90 (off); (0, 90]
   bool any() const { return misalignDeg > 0.0 || dropout > 0.0 || outliers > 0.0 || maxIncidenceDeg < 90.0; }
 };
 // Throws ParameterError naming the field (--misalign, --dropout, --outliers, --max-incidence).

@@ -9,12 +9,11 @@
 // kappa r^2 (N + 1) / (3 (N - 1)) for the array. The normal is exact on a sphere when the axis is
 // along the normal; a tilted axis adds a small second-order error. Range noise sigma gives a point
 // error of about sigma / sqrt(beams) and a normal error of about sigma / (r sqrt(beams / 2)) rad.
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "csfa/raycast/ray_caster.h"
 #include "csfa/sensor/beam_model.h"

@@ -1,12 +1,11 @@
 #pragma once
 // The sensor seam: the planner asks for a pose and receives a measurement or "no data". It never knows
 // whether the sensor is simulated, a replayed log or real hardware.
+#include <Eigen/Core>
 #include <cstddef>
 #include <limits>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace csfa {
 

@@ -30,11 +30,11 @@ std::string toString(const SensorSpec& spec);  // the parseable name, e.g. "arra
 std::string describe(SensorKind kind, const BeamModelOptions& options = {});
 
 struct SensorModelOptions {
-  SensorSpec spec;                // which sensor; default trilaser
-  BeamModelOptions beams;         // aperture, window, noise sigma, seed, faults (beam_model.h)
-  bool robust = false;            // wrap in RobustSensor (robust_sensor.h); default off
+  SensorSpec spec;         // which sensor; default trilaser
+  BeamModelOptions beams;  // aperture, window, noise sigma, seed, faults (beam_model.h)
+  bool robust = false;     // wrap in RobustSensor (robust_sensor.h); default off
   RobustOptions robustOptions{.maxResidual = 0.0};  // used when `robust`; here maxResidual 0 (default)
-                                                   // = 0.1 mm + 4 beams.noiseSigma
+                                                    // = 0.1 mm + 4 beams.noiseSigma
   double lineParentRadius = 0.0;  // line sensor: LineSensorOptions::parentRadius, mm; default 0 (auto)
 };
 // Throws ParameterError naming the field (--sensor, --beam-radius, --noise, --misalign, ...).

@@ -1,12 +1,11 @@
 #pragma once
 // Private machinery of the beam sensors: the random streams, the beam reading with its faults
 // (beam_model.h describes the order of events) and the fits.
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "csfa/planner/tangent_frame.h"
 #include "csfa/raycast/ray_caster.h"
@@ -54,8 +53,8 @@ class BeamRig {
   // Beam points origin + range * axis (the sensor believes every beam is along the unit `axis`), one
   // per shot, or nothing when the reading has no data. `frame` is tangentFrame(axis): the tool frame in
   // which misalignment directions are fixed.
-  std::optional<std::vector<Eigen::Vector3d>> read(const std::vector<BeamShot>& shots, const Eigen::Vector3d& axis,
-                                                   const TangentFrame& frame);
+  std::optional<std::vector<Eigen::Vector3d>> read(const std::vector<BeamShot>& shots,
+                                                   const Eigen::Vector3d& axis, const TangentFrame& frame);
 
  private:
   Eigen::Vector3d direction(int laser, const Eigen::Vector3d& axis, const TangentFrame& frame) const;
