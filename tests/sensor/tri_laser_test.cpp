@@ -2,9 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+
+#include <Eigen/Geometry>
 
 #include "csfa/error.h"
 #include "csfa/raycast/embree_scene.h"

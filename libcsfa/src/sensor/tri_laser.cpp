@@ -1,9 +1,10 @@
 #include "csfa/sensor/tri_laser.h"
 
-#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <string>
+
+#include <Eigen/Geometry>
 
 #include "csfa/error.h"
 #include "csfa/planner/tangent_frame.h"
