@@ -1,0 +1,109 @@
+#include "csfa/metrics/accuracy.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "csfa/error.h"
+#include "csfa/meshes/test_pieces.h"
+#include "support/fixtures.h"
+
+namespace csfa {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(Accuracy, SummaryIsMeanNearestRankP99AndMax) {
+  std::vector<double> v;
+  for (int i = 1000; i >= 1; --i) v.push_back(i);
+  const ErrorStats s = summarize(v);
+  EXPECT_EQ(s.count, 1000u);
+  EXPECT_DOUBLE_EQ(s.mean, 500.5);
+  EXPECT_EQ(s.p99, 990.0);
+  EXPECT_EQ(s.max, 1000.0);
+  EXPECT_EQ(summarize({7.0}).p99, 7.0);
+  EXPECT_EQ(summarize({}).count, 0u);
+}
+
+TEST(Accuracy, ExactPointsOnAPlaneHaveNoError) {
+  const TriangleMesh plane = testing::gridPlane(50.0, 10, 2.0);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  std::vector<Eigen::Vector3d> points, normals;
+  for (int i = 0; i < 2000; ++i) {
+    points.emplace_back(u(rng), u(rng), 2.0);
+    normals.push_back(Eigen::Vector3d::UnitZ());
+  }
+  points.push_back(plane.vertices[17]);  // on a vertex and an edge too
+  normals.push_back(Eigen::Vector3d::UnitZ());
+  const AccuracyReport r = evaluateAccuracy(plane, points, normals);
+  EXPECT_EQ(r.pointErrorMm.count, points.size());
+  EXPECT_LT(r.pointErrorMm.max, 1e-12);
+  EXPECT_LT(r.normalErrorDeg.max, 1e-12);
+}
+
+// Off each face of a sphere mesh along its normal by a known offset, normals tilted from the face normal
+// by known angles: the report is exact (the closest point of a point just off a face's centroid is that
+// centroid on a convex mesh).
+TEST(Accuracy, KnownOffsetsAndTiltsOffASphereMesh) {
+  const TriangleMesh mesh = meshes::sphere(150);
+  std::vector<Eigen::Vector3d> points, normals;
+  std::vector<double> offsets, tilts;
+  for (std::size_t f = 0; f < mesh.faces.size(); f += 7) {
+    const auto& t = mesh.faces[f];
+    const Eigen::Vector3d c = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
+    const Eigen::Vector3d n = faceNormal(mesh, f);
+    const double offset = 0.001 * static_cast<double>(points.size() % 100);  // 0 .. 0.099 mm
+    const double tilt = 0.05 * static_cast<double>(points.size() % 60);      // 0 .. 2.95 degrees
+    const Eigen::Vector3d side = n.unitOrthogonal();
+    points.push_back(c + (points.size() % 2 ? offset : -offset) * n);
+    normals.push_back(Eigen::AngleAxisd(tilt * kDeg, side) * n);
+    offsets.push_back(offset);
+    tilts.push_back(tilt);
+  }
+  const AccuracyReport r = evaluateAccuracy(mesh, points, normals);
+  const ErrorStats po = summarize(offsets), pt = summarize(tilts);
+  EXPECT_NEAR(r.pointErrorMm.mean, po.mean, 1e-9);
+  EXPECT_NEAR(r.pointErrorMm.p99, po.p99, 1e-9);
+  EXPECT_NEAR(r.pointErrorMm.max, po.max, 1e-9);
+  EXPECT_NEAR(r.normalErrorDeg.mean, pt.mean, 1e-7);
+  EXPECT_NEAR(r.normalErrorDeg.p99, pt.p99, 1e-7);
+  EXPECT_NEAR(r.normalErrorDeg.max, pt.max, 1e-7);
+}
+
+// Points at known radii about the centre of a 150 mm sphere mesh, with the analytic normal: the error
+// is the radial offset and zero, up to the facets (sagitta under 0.01 mm, facet normals within
+// edge / R = 1.2 degrees of the radial direction).
+TEST(Accuracy, RadialOffsetsOnASphereOfKnownRadius) {
+  const TriangleMesh mesh = meshes::sphere(150);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Eigen::Vector3d> points, normals;
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Vector3d dir = Eigen::Vector3d(g(rng), g(rng), std::abs(g(rng))).normalized();
+    points.push_back((150.0 + 0.5) * dir);
+    normals.push_back(dir);
+  }
+  const AccuracyReport r = evaluateAccuracy(mesh, points, normals);
+  EXPECT_NEAR(r.pointErrorMm.mean, 0.5, 0.01);
+  EXPECT_NEAR(r.pointErrorMm.max, 0.5, 0.011);
+  EXPECT_LT(r.normalErrorDeg.max, 1.2);
+}
+
+TEST(Accuracy, RejectsMismatchedInput) {
+  const TriangleMesh plane = testing::gridPlane(10.0, 2);
+  EXPECT_THROW(evaluateAccuracy(plane, {Eigen::Vector3d::Zero()},
+                                {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()}),
+               InputError);
+  EXPECT_THROW(evaluateAccuracy(TriangleMesh{}, {}, {}), InputError);
+  const AccuracyReport noNormals = evaluateAccuracy(plane, {Eigen::Vector3d(0, 0, 1)}, {});
+  EXPECT_EQ(noNormals.normalErrorDeg.count, 0u);
+  EXPECT_DOUBLE_EQ(noNormals.pointErrorMm.max, 1.0);
+}
+
+}  // namespace
+}  // namespace csfa
