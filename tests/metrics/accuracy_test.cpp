@@ -47,8 +47,8 @@ TEST(Accuracy, ExactPointsOnAPlaneHaveNoError) {
 }
 
 // Off each face of a sphere mesh along its normal by a known offset, normals tilted from the face normal
-// by known angles: the report is exact (the closest point of a point just off a face's centroid is that
-// centroid on a convex mesh).
+// by known angles: the report against the face normals is exact (the closest point of a point just off a
+// face's centroid is that centroid on a convex mesh).
 TEST(Accuracy, KnownOffsetsAndTiltsOffASphereMesh) {
   const TriangleMesh mesh = meshes::sphere(150);
   std::vector<Eigen::Vector3d> points, normals;
@@ -65,7 +65,7 @@ TEST(Accuracy, KnownOffsetsAndTiltsOffASphereMesh) {
     offsets.push_back(offset);
     tilts.push_back(tilt);
   }
-  const AccuracyReport r = evaluateAccuracy(mesh, points, normals);
+  const AccuracyReport r = evaluateAccuracy(mesh, points, normals, AccuracyOptions{NormalTruth::Face});
   const ErrorStats po = summarize(offsets), pt = summarize(tilts);
   EXPECT_NEAR(r.pointErrorMm.mean, po.mean, 1e-9);
   EXPECT_NEAR(r.pointErrorMm.p99, po.p99, 1e-9);
@@ -76,8 +76,8 @@ TEST(Accuracy, KnownOffsetsAndTiltsOffASphereMesh) {
 }
 
 // Points at known radii about the centre of a 150 mm sphere mesh, with the analytic normal: the error
-// is the radial offset and zero, up to the facets (sagitta under 0.01 mm, facet normals within
-// edge / R = 1.2 degrees of the radial direction).
+// is the radial offset up to the facets' sagitta (under 0.01 mm). The face normals lie up to about
+// edge / R (1.2 degrees) off the radial direction; the smooth truth follows the sphere to second order.
 TEST(Accuracy, RadialOffsetsOnASphereOfKnownRadius) {
   const TriangleMesh mesh = meshes::sphere(150);
   std::mt19937_64 rng(5);
@@ -88,10 +88,35 @@ TEST(Accuracy, RadialOffsetsOnASphereOfKnownRadius) {
     points.push_back((150.0 + 0.5) * dir);
     normals.push_back(dir);
   }
-  const AccuracyReport r = evaluateAccuracy(mesh, points, normals);
-  EXPECT_NEAR(r.pointErrorMm.mean, 0.5, 0.01);
-  EXPECT_NEAR(r.pointErrorMm.max, 0.5, 0.011);
-  EXPECT_LT(r.normalErrorDeg.max, 1.2);
+  const AccuracyReport smooth = evaluateAccuracy(mesh, points, normals);
+  const AccuracyReport face = evaluateAccuracy(mesh, points, normals, AccuracyOptions{NormalTruth::Face});
+  EXPECT_NEAR(smooth.pointErrorMm.mean, 0.5, 0.01);
+  EXPECT_NEAR(smooth.pointErrorMm.max, 0.5, 0.011);
+  EXPECT_EQ(smooth.pointErrorMm.p99, face.pointErrorMm.p99);
+  EXPECT_LT(face.normalErrorDeg.max, 1.2);
+  EXPECT_GT(face.normalErrorDeg.p99, 0.2);
+  EXPECT_LT(smooth.normalErrorDeg.max, 0.1);
+}
+
+// Exact points and normals either side of a 45-degree fold: the crease angle keeps both faces' normals.
+TEST(Accuracy, SmoothTruthKeepsCreasesSharp) {
+  const TriangleMesh fold =
+      testing::heightField(20, 20, 1.0, {-10, -10}, [](double x, double) { return std::max(0.0, x); });
+  const Eigen::Vector3d flat = Eigen::Vector3d::UnitZ(), slope = Eigen::Vector3d(-1, 0, 1).normalized();
+  std::vector<Eigen::Vector3d> points, normals;
+  for (double x : {-9.5, -3.0, -0.6, -0.1, 0.1, 0.6, 3.0, 9.5})
+    for (double y : {-8.3, 0.2, 7.7}) {
+      points.emplace_back(x, y, std::max(0.0, x));
+      normals.push_back(x < 0 ? flat : slope);
+    }
+  const AccuracyReport r = evaluateAccuracy(fold, points, normals);
+  EXPECT_LT(r.pointErrorMm.max, 1e-12);
+  EXPECT_LT(r.normalErrorDeg.max, 1e-9);
+  AccuracyOptions blurred;
+  blurred.creaseAngleDeg = 60.0;  // the fold is now smoothed over: points beside it are off
+  EXPECT_GT(evaluateAccuracy(fold, points, normals, blurred).normalErrorDeg.max, 5.0);
+  blurred.creaseAngleDeg = 0.0;
+  EXPECT_THROW(evaluateAccuracy(fold, points, normals, blurred), ParameterError);
 }
 
 TEST(Accuracy, RejectsMismatchedInput) {

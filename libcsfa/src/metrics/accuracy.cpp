@@ -9,9 +9,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <numeric>
+#include <string>
 
 #include "csfa/error.h"
 
@@ -24,7 +27,60 @@ using Primitive = CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterato
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
 Kernel::Point_3 toCgal(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+// Per face, the three corner normals: at corner v of face f, the faces around v whose normals lie
+// within the crease angle of f's, weighted by their angle at v.
+std::vector<std::array<Eigen::Vector3d, 3>> cornerNormals(const TriangleMesh& mesh, double creaseAngleDeg) {
+  const std::size_t nf = mesh.faces.size();
+  std::vector<Eigen::Vector3d> normal(nf);
+  std::vector<std::array<double, 3>> angle(nf);
+  std::vector<std::vector<std::size_t>> around(mesh.vertices.size());
+  for (std::size_t f = 0; f < nf; ++f) {
+    normal[f] = faceNormal(mesh, f);
+    const auto& t = mesh.faces[f];
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d a = mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[t[k]];
+      const Eigen::Vector3d b = mesh.vertices[t[(k + 2) % 3]] - mesh.vertices[t[k]];
+      angle[f][static_cast<std::size_t>(k)] = std::atan2(a.cross(b).norm(), a.dot(b));
+      around[t[k]].push_back(f);
+    }
+  }
+  const double cosCrease = std::cos(creaseAngleDeg * std::numbers::pi / 180.0);
+  std::vector<std::array<Eigen::Vector3d, 3>> out(nf);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = mesh.faces[f][static_cast<std::size_t>(k)];
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (const std::size_t g : around[v]) {
+        if (normal[g].dot(normal[f]) < cosCrease) continue;
+        const auto& tg = mesh.faces[g];
+        const std::size_t corner = tg[0] == v ? 0 : tg[1] == v ? 1 : 2;
+        sum += angle[g][corner] * normal[g];
+      }
+      out[f][static_cast<std::size_t>(k)] = sum.norm() > 0.0 ? Eigen::Vector3d(sum.normalized()) : normal[f];
+    }
+  return out;
+}
+
+// The smooth truth at `p` on face f: corner normals blended with p's barycentric coordinates.
+Eigen::Vector3d blend(const TriangleMesh& mesh, std::size_t f, const std::array<Eigen::Vector3d, 3>& corner,
+                      const Eigen::Vector3d& p) {
+  const auto& t = mesh.faces[f];
+  const Eigen::Vector3d a = mesh.vertices[t[0]], b = mesh.vertices[t[1]], c = mesh.vertices[t[2]];
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double area2 = n.squaredNorm();
+  if (!(area2 > 0.0)) return faceNormal(mesh, f);
+  const double wa = (c - b).cross(p - b).dot(n) / area2, wb = (a - c).cross(p - c).dot(n) / area2;
+  const Eigen::Vector3d s = wa * corner[0] + wb * corner[1] + (1.0 - wa - wb) * corner[2];
+  return s.norm() > 0.0 ? Eigen::Vector3d(s.normalized()) : faceNormal(mesh, f);
+}
 }  // namespace
+
+void validate(const AccuracyOptions& o) {
+  if (!(o.creaseAngleDeg > 0.0 && o.creaseAngleDeg <= 180.0))
+    throw ParameterError("accuracy crease angle must be in (0, 180] degrees, got " +
+                         std::to_string(o.creaseAngleDeg));
+}
 
 ErrorStats summarize(std::vector<double> values) {
   ErrorStats s;
@@ -39,7 +95,8 @@ ErrorStats summarize(std::vector<double> values) {
 }
 
 AccuracyReport evaluateAccuracy(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points,
-                                const std::vector<Eigen::Vector3d>& normals) {
+                                const std::vector<Eigen::Vector3d>& normals, const AccuracyOptions& options) {
+  validate(options);
   if (mesh.faces.empty()) throw InputError("accuracy: the mesh has no faces");
   if (!normals.empty() && normals.size() != points.size())
     throw InputError("accuracy: " + std::to_string(normals.size()) + " normals for " +
@@ -51,6 +108,9 @@ AccuracyReport evaluateAccuracy(const TriangleMesh& mesh, const std::vector<Eige
                            toCgal(mesh.vertices[f[2]]));
   Tree tree(triangles.begin(), triangles.end());
   tree.accelerate_distance_queries();
+  const bool smooth = options.normalTruth == NormalTruth::Smooth && !normals.empty();
+  const auto corners =
+      smooth ? cornerNormals(mesh, options.creaseAngleDeg) : decltype(cornerNormals(mesh, 1.0)){};
 
   std::vector<double> distance(points.size()), angle(normals.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& range) {
@@ -60,7 +120,8 @@ AccuracyReport evaluateAccuracy(const TriangleMesh& mesh, const std::vector<Eige
       distance[i] = (points[i] - c).norm();
       if (normals.empty()) continue;
       const auto face = static_cast<std::size_t>(primitive - triangles.cbegin());
-      const Eigen::Vector3d n = normals[i].normalized(), truth = faceNormal(mesh, face);
+      const Eigen::Vector3d n = normals[i].normalized();
+      const Eigen::Vector3d truth = smooth ? blend(mesh, face, corners[face], c) : faceNormal(mesh, face);
       // atan2 keeps small angles exact where acos of a dot product near 1 loses them.
       angle[i] = std::atan2(n.cross(truth).norm(), n.dot(truth)) * 180.0 / std::numbers::pi;
     }
