@@ -54,12 +54,15 @@ class AnalyticSphere final : public RayCaster {
   bool inside_;
 };
 
-// y^2 + z^2 = R^2 (axis along x), seen from outside: normals point away from the axis.
+// y^2 + z^2 = R^2 in a local frame (axis along local x) placed in the world by the rotation `toWorld`,
+// seen from outside: normals point away from the axis.
 class AnalyticCylinder final : public RayCaster {
  public:
-  explicit AnalyticCylinder(double radius) : r_(radius) {}
+  explicit AnalyticCylinder(double radius, Eigen::Matrix3d toWorld = Eigen::Matrix3d::Identity())
+      : r_(radius), rot_(toWorld) {}
   std::optional<RayHit> intersect(const Ray& ray) const override {
-    const Eigen::Vector2d o(ray.origin.y(), ray.origin.z()), d(ray.direction.y(), ray.direction.z());
+    const Eigen::Vector3d lo = rot_.transpose() * ray.origin, ld = rot_.transpose() * ray.direction;
+    const Eigen::Vector2d o(lo.y(), lo.z()), d(ld.y(), ld.z());
     const double a = d.squaredNorm();
     if (a < 1e-15) return std::nullopt;
     const double b = o.dot(d) / a, q = (o.squaredNorm() - r_ * r_) / a;
@@ -70,12 +73,17 @@ class AnalyticCylinder final : public RayCaster {
     return RayHit{t, normalNear(ray.origin + t * ray.direction), 0};
   }
   Eigen::Vector3d normalNear(const Eigen::Vector3d& p) const {
-    return Eigen::Vector3d(0, p.y(), p.z()).normalized();
+    const Eigen::Vector3d l = rot_.transpose() * p;
+    return rot_ * Eigen::Vector3d(0, l.y(), l.z()).normalized();
   }
-  double distance(const Eigen::Vector3d& p) const { return std::abs(std::hypot(p.y(), p.z()) - r_); }
+  double distance(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d l = rot_.transpose() * p;
+    return std::abs(std::hypot(l.y(), l.z()) - r_);
+  }
 
  private:
   double r_;
+  Eigen::Matrix3d rot_;
 };
 
 inline double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {

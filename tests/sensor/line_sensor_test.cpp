@@ -35,7 +35,7 @@ struct WalkError {
 // the exact surface distance and normal near a point.
 WalkError walk(Sensor& s, const Eigen::Vector3d& start, const Eigen::Vector3d& startNormal, double d,
                const std::function<double(const Eigen::Vector3d&)>& distance,
-               const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& truth) {
+               const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& truth, bool crossed) {
   WalkError e;
   std::vector<Measurement> generation{*s.measure(poseFor(start, startNormal))};
   for (int g = 0; g < 3; ++g) {
@@ -45,7 +45,7 @@ WalkError walk(Sensor& s, const Eigen::Vector3d& start, const Eigen::Vector3d& s
       for (const Eigen::Vector3d& dir : {f.x, Eigen::Vector3d(-f.x), f.y, Eigen::Vector3d(-f.y)}) {
         const auto child = s.measure(poseFor(m.point + d * dir, m.normal));
         if (!child) continue;
-        EXPECT_TRUE(s.lastVisitedPoses().empty()) << "a child found no parent";
+        EXPECT_EQ(s.lastVisitedPoses().size(), crossed ? 2u : 0u) << "a child found no parent";
         e.point = std::max(e.point, distance(child->point));
         e.normal = std::max(e.normal, testing::angleDeg(child->normal, truth(child->point)));
         ++e.readings;
@@ -79,11 +79,10 @@ TEST(LineSensor, FirstReadingCrossesTwoLinesThenChildrenUseTheParent) {
   EXPECT_EQ(s.crossedReadings(), 2u);
 }
 
-// Normal first-order exact: on a 150 mm sphere and a 60 mm cylinder at d = 3 mm the parent's tangent
-// is taken at the new point, so the error is second order (below 0.05 degrees, against d kappa =
-// 1.1 and 2.9 degrees for the parent's own normal); the point lies off by the mean sagitta of the line,
-// kappa r^2 (N + 1) / (6 (N - 1)).
-TEST(LineSensor, WalksCurvedSurfacesWithinItsStatedAccuracy) {
+// On a sphere the normal section's twist is zero, so the parent's tangent is a tangent at the new point
+// to first order: error second order (below 0.05 degrees, against d kappa = 1.1 degrees for the
+// parent's own normal). The point lies off by the mean sagitta of the line, kappa r^2 (N+1) / (6(N-1)).
+TEST(LineSensor, WalksASphereWithinItsStatedAccuracy) {
   const int n = 9;
   const double r = 5.0, sag = r * r * (n + 1) / (6.0 * (n - 1));
   const testing::AnalyticSphere sphere(Eigen::Vector3d::Zero(), 150.0);
@@ -91,20 +90,36 @@ TEST(LineSensor, WalksCurvedSurfacesWithinItsStatedAccuracy) {
   const Eigen::Vector3d p = 150.0 * Eigen::Vector3d(0.2, 0.5, 0.8).normalized();
   const WalkError es = walk(
       a, p, p.normalized(), 3.0, [&](const Eigen::Vector3d& q) { return sphere.distance(q); },
-      [&](const Eigen::Vector3d& q) { return sphere.normalNear(q); });
+      [&](const Eigen::Vector3d& q) { return sphere.normalNear(q); }, false);
   EXPECT_GT(es.readings, 80);
   EXPECT_LT(es.normal, 0.05);
   EXPECT_LT(es.point, 1.05 * sag / 150.0);
+}
 
-  const testing::AnalyticCylinder cylinder(60.0);
-  LineSensor b(cylinder, exact(), LineSensorOptions{n});
-  const Eigen::Vector3d q(3.0, 60.0 * std::cos(0.7), 60.0 * std::sin(0.7));
-  const WalkError ec = walk(
-      b, q, cylinder.normalNear(q), 3.0, [&](const Eigen::Vector3d& x) { return cylinder.distance(x); },
-      [&](const Eigen::Vector3d& x) { return cylinder.normalNear(x); });
-  EXPECT_GT(ec.readings, 80);
-  EXPECT_LT(ec.normal, 0.05);
-  EXPECT_LT(ec.point, 1.05 * sag / 60.0);
+// A 60 mm cylinder whose axis is 30 degrees off the tangent frame's x: steps across the parent's line
+// miss the twist II(s, u) = kappa sin(60 deg) / 2, so the normal is off by up to d kappa / 2 (1.43
+// degrees at d = 3 mm); two crossed lines at one pose see it and stay second-order exact.
+TEST(LineSensor, ParentLineMissesTheTwistCrossedLinesDoNot) {
+  const int n = 9;
+  const double radius = 60.0, d = 3.0, bound = d / (2 * radius) * 180.0 / std::numbers::pi;
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(std::numbers::pi / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const testing::AnalyticCylinder cylinder(radius, rot);
+  const Eigen::Vector3d q = rot * Eigen::Vector3d(3.0, 60.0 * std::cos(1.5), 60.0 * std::sin(1.5));
+  auto run = [&](bool cross) {
+    LineSensor s(cylinder, exact(), LineSensorOptions{n, 0.0, cross});
+    return walk(
+        s, q, cylinder.normalNear(q), d, [&](const Eigen::Vector3d& x) { return cylinder.distance(x); },
+        [&](const Eigen::Vector3d& x) { return cylinder.normalNear(x); }, cross);
+  };
+  const WalkError parent = run(false), crossed = run(true);
+  EXPECT_GT(parent.readings, 80);
+  EXPECT_LT(parent.normal, 1.05 * bound);
+  EXPECT_GT(parent.normal, 0.5 * bound);
+  EXPECT_GT(crossed.readings, 80);
+  EXPECT_LT(crossed.normal, 0.05);
+  const double sag = 5.0 * 5.0 * (n + 1) / (6.0 * (n - 1)) / radius;
+  EXPECT_LT(std::max(parent.point, crossed.point), 1.05 * sag);
 }
 
 TEST(LineSensor, RejectsAbsurdOptions) {

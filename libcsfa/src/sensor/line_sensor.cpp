@@ -45,6 +45,7 @@ std::int64_t cellKey(const Eigen::Vector3d& p, double cell) {
 struct LineSensor::Impl {
   internal::BeamRig rig;
   double parentRadius;
+  bool alwaysCross;
   std::vector<double> unit;  // beam positions along the line, in units of the beam radius
   std::vector<StoredLine> lines;
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;  // cell of `parentRadius` -> lines
@@ -116,6 +117,7 @@ LineSensor::LineSensor(const RayCaster& caster, const BeamModelOptions& beams, c
         auto impl =
             std::make_unique<Impl>(Impl{internal::BeamRig(caster, beams, line.beams),
                                         line.parentRadius > 0.0 ? line.parentRadius : 2.0 * beams.beamRadius,
+                                        line.alwaysCross,
                                         {},
                                         {},
                                         {}});
@@ -133,7 +135,9 @@ std::optional<Measurement> LineSensor::measure(const SensorPose& pose) {
   lastResidual_ = std::numeric_limits<double>::quiet_NaN();
   const Eigen::Vector3d axis = pose.axis.normalized();
   const TangentFrame f = tangentFrame(axis);
-  const StoredLine* parent = impl_->findParent(pose.origin + impl_->rig.options().standoff * axis, axis);
+  const StoredLine* parent =
+      impl_->alwaysCross ? nullptr
+                         : impl_->findParent(pose.origin + impl_->rig.options().standoff * axis, axis);
   Eigen::Vector3d u = f.x;
   if (parent) {
     const Eigen::Vector3d across = axis.cross(parent->u);
@@ -169,7 +173,7 @@ std::optional<Measurement> LineSensor::measure(const SensorPose& pose) {
   if (!(len > 1e-9)) return std::nullopt;
   n /= len;
   if (n.dot(axis) > 0.0) n = -n;
-  impl_->store(StoredLine{pose.origin, axis, u, point, n, first->profile});
+  if (!impl_->alwaysCross) impl_->store(StoredLine{pose.origin, axis, u, point, n, first->profile});
   return Measurement{point, n};
 }
 

@@ -125,8 +125,8 @@ std::unique_ptr<Sensor> makeSensor(const RayCaster& caster, const SensorModelOpt
       sensor = std::make_unique<PlaneFitSensor>(caster, o.beams, gridPattern(o.spec.beams));
       break;
     case SensorKind::Line:
-      sensor =
-          std::make_unique<LineSensor>(caster, o.beams, LineSensorOptions{o.spec.beams, o.lineParentRadius});
+      sensor = std::make_unique<LineSensor>(
+          caster, o.beams, LineSensorOptions{o.spec.beams, o.lineParentRadius, o.lineAlwaysCross});
       break;
     case SensorKind::Point:
       sensor = std::make_unique<PointSensor>(caster, o.beams);

@@ -14,15 +14,18 @@
 //  * Profile fit h(t) = a + b t (least squares over the beams; t along u, h the range): the tangent
 //    at the axis is u + b axis, and the point is origin + a axis.
 //  * The parent's tangent is evaluated where the parent line passes nearest the new point, from a
-//    least-squares quadratic of the parent profile (a line for N = 2), so the parent's tangent is taken
-//    at the new point rather than at the parent (first-order exact on curved surfaces).
+//    least-squares quadratic of the parent profile (a line for N = 2).
 //  * normal = new tangent x parent tangent, oriented towards the sensor.
-//  * Without a parent (the first reading, or a stored line too far away) the sensor reads a second
-//    line at the same position turned by 90 degrees about the axis; lastVisitedPoses() then reports
-//    the pose twice (two readings, no translation).
+//  * Without a parent (the first reading, a stored line too far away, or `alwaysCross`) the sensor
+//    reads a second line at the same position turned by 90 degrees about the axis; lastVisitedPoses()
+//    then reports the pose twice (two readings, no translation).
 // Accuracy without noise: the point lies off the surface by the profile's mean sagitta,
-// kappa r^2 (N + 1) / (6 (N - 1)); the normal is first-order exact. Noise sigma gives a slope error of
-// about sigma / (r sqrt(N / 3)) per line.
+// kappa r^2 (N + 1) / (6 (N - 1)). The normal is exact to first order when the step ran along the
+// parent's line (the parent line passes through the new point) and with crossed lines. When the step s
+// ran across the parent's line u, that line is a tangent at the parent, one step d away, and the normal
+// is off by about d |II(s, u)| <= d |kappa1 - kappa2| / 2: nothing on a plane or sphere, up to 1.4
+// degrees on a 60 mm cylinder at d = 3 mm (two lines at different places cannot see the surface's
+// twist). Noise sigma gives a slope error of about sigma / (r sqrt(N / 3)) per line.
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -38,6 +41,8 @@ struct LineSensorOptions {
   int beams = 10;             // N beams on the line; default 10; [2, 10000]
   double parentRadius = 0.0;  // how far from the target a stored line may be to serve as the parent, mm;
                               // default 0 = 2 * beamRadius (covers steps up to the aperture); >= 0
+  bool alwaysCross = false;   // read two crossed lines at every pose (two readings per probe) instead of
+                              // using the parent's line; default false
 };
 void validate(const LineSensorOptions& options);  // throws ParameterError naming the field
 

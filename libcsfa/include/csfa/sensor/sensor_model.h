@@ -36,6 +36,7 @@ struct SensorModelOptions {
   RobustOptions robustOptions{.maxResidual = 0.0};  // used when `robust`; here maxResidual 0 (default)
                                                     // = 0.1 mm + 4 beams.noiseSigma
   double lineParentRadius = 0.0;  // line sensor: LineSensorOptions::parentRadius, mm; default 0 (auto)
+  bool lineAlwaysCross = false;   // line sensor: two crossed lines per probe (LineSensorOptions)
 };
 // Throws ParameterError naming the field (--sensor, --beam-radius, --noise, --misalign, ...).
 void validate(const SensorModelOptions& options);
