@@ -33,11 +33,11 @@ class Sensor {
   // requested pose, with nothing to report. The scan loop queries it after every measure().
 
   // Sensor positions occupied by the last measure(), in visiting order, one entry per reading taken
-  // (a position repeated when the sensor re-read without moving). Empty (default) means exactly one
-  // reading at the requested pose. The point sensor returns its three positions around the target
-  // (six when re-measured): the scan loop counts every entry as a probe move, adds the distances
-  // requested-pose predecessor -> entry 0 -> entry 1 -> ... to the path length and moves the robot
-  // through them; the next move starts from the last entry.
+  // (a position repeated when the sensor read again without moving). Empty (default): exactly one
+  // reading, at the requested pose. The point sensor returns its three positions around the target
+  // (six when re-measured). The scan loop counts every entry as one probe move, runs the path (and
+  // the robot) from the previous position through the entries in turn, and starts the next move from
+  // the last entry.
   virtual std::vector<SensorPose> lastVisitedPoses() const { return {}; }
   // RMS distance of the last reading's beam points from the fitted surface, mm; NaN (default) when
   // the fit has no redundancy (three beams) or there was no reading.
