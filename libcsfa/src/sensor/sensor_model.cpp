@@ -66,8 +66,8 @@ std::string describe(SensorKind kind, const BeamModelOptions& o) {
   std::ostringstream w;
   w << "range window " << o.minRange << "-" << o.maxRange << " mm (stand-off " << o.standoff
     << " mm), Gaussian range noise sigma " << o.noiseSigma
-    << " mm per beam; a beam that misses or reads outside "
-    << "the window makes the reading 'no data' (ambient space).";
+    << " mm per beam; a beam that misses or reads outside the window makes the reading 'no data' "
+       "(ambient space).";
   const std::string window = w.str();
   std::ostringstream radius;
   radius << o.beamRadius;
@@ -76,29 +76,29 @@ std::string describe(SensorKind kind, const BeamModelOptions& o) {
     case SensorKind::TriLaser:
       return "trilaser: three parallel laser distance beams 120 degrees apart on a circle of radius " + r +
              " mm about the tool axis (the paper's cradle); " + window +
-             " Normal: the plane through the three beam points; point: where the tool axis crosses it "
-             "(off a curved surface by kappa r^2 / 2). One reading per probe.";
+             " Normal: the plane through the three beam points; point: where the tool axis crosses it (off "
+             "a curved surface by kappa r^2 / 2; three beams tilt the normal by |k1 - k2| r / 4 where the "
+             "principal curvatures differ). One reading per probe.";
     case SensorKind::Array:
       return "array:N: N x N parallel beams on a square grid of half-width " + r +
              " mm about the tool axis; " + window +
-             " Normal: least-squares plane through the N^2 beam points; point: where the tool axis crosses "
-             "it. "
-             "The plane-fit residual flags an inconsistent beam. One reading per probe.";
+             " Normal: the least-squares plane through the N^2 beam points; point: where the tool axis "
+             "crosses it. The plane-fit residual flags an inconsistent beam. One reading per probe.";
     case SensorKind::Line:
       return "line:N: a line profiler, N parallel beams on a segment of half-width " + r +
              " mm across the tool axis, turned perpendicular to the line read at the parent position; " +
              window +
              " Normal: the fitted line's tangent crossed with the parent line's tangent where the parent "
-             "line "
-             "passes the new point; point: the fitted line's range on the axis. Without a parent (the first "
-             "reading) it reads a second, crossed line at the same pose (two readings).";
+             "line passes the new point; point: the fitted line's range on the axis. Without a parent (the "
+             "first reading, or always with lineAlwaysCross) it reads a second, crossed line at the same "
+             "pose (two readings). A step across the parent's line misses the surface's twist: up to "
+             "d |k1 - k2| / 2.";
     case SensorKind::Point:
-      return "point: a single laser distance beam. The robot reads it at three positions on a circle of "
-             "radius " +
-             r + " mm about the tool axis, 120 degrees apart; " + window +
+      return "point: a single laser distance beam, read by the robot at three positions 120 degrees apart "
+             "on a circle of radius " +
+             r + " mm about the tool axis; " + window +
              " Normal: the plane through the three points; point: where the tool axis crosses it. Three "
-             "moves "
-             "per probe, counted in probes, path length and robot time.";
+             "moves per probe, counted in probes, path length and robot time.";
   }
   return "";
 }

@@ -35,7 +35,7 @@ struct SensorModelOptions {
   bool robust = false;     // wrap in RobustSensor (robust_sensor.h); default off
   RobustOptions robustOptions{.maxResidual = 0.0};  // used when `robust`; here maxResidual 0 (default)
                                                     // = 0.1 mm + 4 beams.noiseSigma
-  double lineParentRadius = 0.0;  // line sensor: LineSensorOptions::parentRadius, mm; default 0 (auto)
+  double lineParentRadius = 0.0;  // line sensor: LineSensorOptions::parentRadius, mm; default 0 (auto); >= 0
   bool lineAlwaysCross = false;   // line sensor: two crossed lines per probe (LineSensorOptions)
 };
 // Throws ParameterError naming the field (--sensor, --beam-radius, --noise, --misalign, ...).
