@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -76,7 +77,7 @@ TEST(SensorModel, RejectsAbsurdValuesNamingTheField) {
     cases.push_back({"--beam-radius", [v](auto& o) { o.beams.beamRadius = v; }});
   cases.push_back({"--sensor", [](auto& o) { o.spec = SensorSpec{SensorKind::Array, 1}; }});
   cases.push_back({"--sensor", [](auto& o) { o.spec = SensorSpec{SensorKind::TriLaser, 3}; }});
-  for (double v : {0.0, 95.0, nan})
+  for (double v : {-1.0, 95.0, nan})
     cases.push_back({"normal deviation", [v](auto& o) {
                        o.robust = true;
                        o.robustOptions.maxNormalDeviationDeg = v;
@@ -139,6 +140,47 @@ TEST(SensorModel, TrilaserWithoutFaultsReadsExactlyWhatTriLaserReads) {
     EXPECT_GT(empty, 10);
     EXPECT_TRUE(sensor->lastVisitedPoses().empty());
     EXPECT_EQ(sensor->rejectedReadings(), 0u);
+  }
+}
+
+// Automatic robust thresholds: the normal check widens with the noise so that noise alone seldom fails
+// it (4 sigma of the normal per axis), never below 10 degrees; explicit values are kept.
+TEST(SensorModel, RobustThresholdsFollowTheNoise) {
+  SensorModelOptions o;
+  o.robust = true;
+  o.beams.noiseSigma = 0.01;
+  EXPECT_DOUBLE_EQ(robustThresholds(o).maxNormalDeviationDeg, 10.0);
+  EXPECT_DOUBLE_EQ(robustThresholds(o).maxResidual, 0.14);
+  o.beams.noiseSigma = 0.81;
+  const double tri = 0.81 / (5.0 * std::sqrt(1.5)) * 180.0 / std::numbers::pi;  // 7.58 degrees
+  EXPECT_NEAR(normalNoiseDeg(o), tri, 1e-9);
+  EXPECT_NEAR(robustThresholds(o).maxNormalDeviationDeg, 4 * tri, 1e-9);
+  o.spec = parseSensorSpec("array:4");  // sum of x^2 over the grid: 16 r^2 5 / 9
+  EXPECT_NEAR(normalNoiseDeg(o), 0.81 / (5.0 * std::sqrt(80.0 / 9.0)) * 180.0 / std::numbers::pi, 1e-9);
+  o.robustOptions.maxNormalDeviationDeg = 5.0;
+  o.robustOptions.maxResidual = 0.3;
+  EXPECT_EQ(robustThresholds(o).maxNormalDeviationDeg, 5.0);
+  EXPECT_EQ(robustThresholds(o).maxResidual, 0.3);
+}
+
+// The stated normal noise is what the sensor shows: per-axis spread on a plane seen square on.
+TEST(SensorModel, NormalNoiseIsWhatTheSensorsShow) {
+  const TriangleMesh mesh = meshes::flatPlate(200, 200, 10);
+  const EmbreeScene scene(mesh);
+  for (const std::string name : {"trilaser", "array:3", "point"}) {
+    SensorModelOptions o;
+    o.spec = parseSensorSpec(name);
+    o.beams.noiseSigma = 0.05;
+    const auto s = makeSensor(scene, o);
+    double sum = 0.0;
+    const int count = 4000;
+    for (int i = 0; i < count; ++i) {
+      const auto m = s->measure({Eigen::Vector3d(1, 2, 30), -Eigen::Vector3d::UnitZ()});
+      ASSERT_TRUE(m);
+      sum += m->normal.x() * m->normal.x() + m->normal.y() * m->normal.y();
+    }
+    const double perAxisDeg = std::sqrt(sum / (2 * count)) * 180.0 / std::numbers::pi;
+    EXPECT_NEAR(perAxisDeg, normalNoiseDeg(o), 0.05 * normalNoiseDeg(o)) << name;
   }
 }
 

@@ -1,6 +1,9 @@
 #include "csfa/sensor/sensor_model.h"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <numbers>
 #include <sstream>
 #include <utility>
 
@@ -106,12 +109,26 @@ std::string describe(SensorKind kind, const BeamModelOptions& o) {
 void validate(const SensorModelOptions& o) {
   checkBeams(o.spec);
   validate(o.beams);
-  if (o.robust) {
-    RobustOptions r = o.robustOptions;
-    if (r.maxResidual == 0.0) r.maxResidual = 0.1;  // the automatic value is always valid
-    validate(r);
-  }
+  if (o.robust) validate(robustThresholds(o));
   validate(LineSensorOptions{o.spec.kind == SensorKind::Line ? o.spec.beams : 2, o.lineParentRadius});
+}
+
+double normalNoiseDeg(const SensorModelOptions& o) {
+  const double r = o.beams.beamRadius;
+  const double n = o.spec.beams;
+  // Sum over the beams of the squared offset along one tangent axis, mm^2.
+  double sumSq = 1.5 * r * r;  // tri-laser and point: r^2 (1 + 2 cos^2 120 deg)
+  if (o.spec.kind == SensorKind::Array) sumSq = n * n * r * r * (n + 1) / (3 * (n - 1));
+  if (o.spec.kind == SensorKind::Line) sumSq = n * r * r * (n + 1) / (3 * (n - 1));
+  return o.beams.noiseSigma / std::sqrt(sumSq) * 180.0 / std::numbers::pi;
+}
+
+RobustOptions robustThresholds(const SensorModelOptions& o) {
+  RobustOptions r = o.robustOptions;
+  if (r.maxNormalDeviationDeg == 0.0)
+    r.maxNormalDeviationDeg = std::min(90.0, std::max(10.0, 4.0 * normalNoiseDeg(o)));
+  if (r.maxResidual == 0.0) r.maxResidual = 0.1 + 4.0 * o.beams.noiseSigma;
+  return r;
 }
 
 std::unique_ptr<Sensor> makeSensor(const RayCaster& caster, const SensorModelOptions& o) {
@@ -133,9 +150,7 @@ std::unique_ptr<Sensor> makeSensor(const RayCaster& caster, const SensorModelOpt
       break;
   }
   if (!o.robust) return sensor;
-  RobustOptions r = o.robustOptions;
-  if (r.maxResidual == 0.0) r.maxResidual = 0.1 + 4.0 * o.beams.noiseSigma;
-  return std::make_unique<RobustSensor>(std::move(sensor), r);
+  return std::make_unique<RobustSensor>(std::move(sensor), robustThresholds(o));
 }
 
 }  // namespace csfa

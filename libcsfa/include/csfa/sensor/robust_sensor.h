@@ -32,7 +32,8 @@ namespace csfa {
 struct RobustOptions {
   double maxNormalDeviationDeg = 10.0;  // largest accepted angle between the measured normal and
                                         // -pose.axis, degrees; default 10 (d kappa of the test pieces
-                                        // at their steps is <= 3.5); (0, 90]
+                                        // at their steps is <= 3.5; the factory's 0 widens it with
+                                        // the noise, sensor_model.h); (0, 90]
   double maxResidual = 0.25;            // largest accepted RMS beam residual, mm; default 0.25
                                         // (5 sigma at 0.05 mm noise; the factory's 0 means
                                         // 0.1 + 4 sigma); > 0

@@ -33,13 +33,22 @@ struct SensorModelOptions {
   SensorSpec spec;         // which sensor; default trilaser
   BeamModelOptions beams;  // aperture, window, noise sigma, seed, faults (beam_model.h)
   bool robust = false;     // wrap in RobustSensor (robust_sensor.h); default off
-  RobustOptions robustOptions{.maxResidual = 0.0};  // used when `robust`; here maxResidual 0 (default)
-                                                    // = 0.1 mm + 4 beams.noiseSigma
+  // Used when `robust`. Here both thresholds default to 0 = automatic (robustThresholds()).
+  RobustOptions robustOptions{.maxNormalDeviationDeg = 0.0, .maxResidual = 0.0};
   double lineParentRadius = 0.0;  // line sensor: LineSensorOptions::parentRadius, mm; default 0 (auto); >= 0
   bool lineAlwaysCross = false;   // line sensor: two crossed lines per probe (LineSensorOptions)
 };
 // Throws ParameterError naming the field (--sensor, --beam-radius, --noise, --misalign, ...).
 void validate(const SensorModelOptions& options);
+
+// Per-axis standard deviation of the sensor's normal from range noise alone on a plane seen square on,
+// degrees: sigma / sqrt(sum of the beams' squared offsets along one tangent axis) (for the line, that
+// of its slope).
+double normalNoiseDeg(const SensorModelOptions& options);
+// The robust options makeSensor() uses: a 0 threshold becomes automatic, the normal check
+// max(10 degrees, 4 normalNoiseDeg()) (so that noise alone fails it for 1 reading in 3000) and the
+// residual check 0.1 mm + 4 noise sigma. Record these in a run's configuration.
+RobustOptions robustThresholds(const SensorModelOptions& options);
 
 // The sensor `options` describe, over `caster` (which must outlive it). With every fault off and
 // robust off, "trilaser" reads exactly what TriLaser reads for the same window, noise and seed.
