@@ -1,9 +1,11 @@
 #pragma once
 // The sensor seam: the planner asks for a pose and receives a measurement or "no data". It never knows
 // whether the sensor is simulated, a replayed log or real hardware.
-#include <optional>
-
 #include <Eigen/Core>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <vector>
 
 namespace csfa {
 
@@ -26,6 +28,24 @@ class Sensor {
   virtual std::optional<Measurement> measure(const SensorPose& pose) = 0;
   // Nominal distance from the tool centre point to the surface along the axis, mm.
   virtual double standoff() const = 0;
+
+  // The optional rest of the interface has defaults that describe a sensor reading once, from the
+  // requested pose, with nothing to report. The scan loop queries it after every measure().
+
+  // Sensor positions occupied by the last measure(), in visiting order, one entry per reading taken
+  // (a position repeated when the sensor read again without moving). Empty (default): exactly one
+  // reading, at the requested pose. The point sensor returns its three positions around the target
+  // (six when re-measured). The scan loop counts every entry as one probe move, runs the path (and
+  // the robot) from the previous position through the entries in turn, and starts the next move from
+  // the last entry.
+  virtual std::vector<SensorPose> lastVisitedPoses() const { return {}; }
+  // RMS distance of the last reading's beam points from the fitted surface, mm; NaN (default) when
+  // the fit has no redundancy (three beams) or there was no reading.
+  virtual double lastResidual() const { return std::numeric_limits<double>::quiet_NaN(); }
+  // Readings discarded as inconsistent since construction (robust measurement, robust_sensor.h).
+  virtual std::size_t rejectedReadings() const { return 0; }
+  // Readings repeated once because the first was inconsistent or empty, since construction.
+  virtual std::size_t remeasuredReadings() const { return 0; }
 };
 
 }  // namespace csfa
