@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
       meshes.push_back(csfa::meshes::makePiece(pieces[p]));
       csfa::CoverageOptions truthOptions;
       truthOptions.step = step;
-      truthOptions.rimBand = defaults.sensor.beamRadius;
+      truthOptions.rimBand = defaults.sensor.beams.beamRadius;
       truths.push_back(csfa::makeGroundTruth(meshes.back(), truthOptions));
       const double kappa = csfa::meshes::pieceInfo(pieces[p]).kappaMax;
       const double w3 = csfa::leafWidthForCurvature(step, kappa) / step;

@@ -29,7 +29,7 @@ void run(const PiecesArgs& a) {
     SimulatedScanOptions o;
     o.step = a.step;
     o.kappa = info.kappaMax;
-    o.sensor.seed = a.seed;
+    o.sensor.beams.seed = a.seed;
     progress("pieces: scanning " + info.name);
     const SimulatedScan s = simulateScan(meshes::makePiece(info.name), o);
     char row[256];

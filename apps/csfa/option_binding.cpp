@@ -89,6 +89,10 @@ void OptionBinder::operator()(const std::string& key, std::optional<MemoryBacken
   bind(key, help, v ? toString(*v) : "", [&v](const std::string& s) { v = parseMemoryBackend(s); });
 }
 
+void OptionBinder::operator()(const std::string& key, SensorSpec& v, const std::string& help) {
+  bind(key, help, toString(v), [&v](const std::string& s) { v = parseSensorSpec(s); });
+}
+
 nlohmann::json OptionsJson::toJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 nlohmann::json OptionsJson::toJson(const Aabb& v) {
   return nlohmann::json::array({v.min.x(), v.min.y(), v.min.z(), v.max.x(), v.max.y(), v.max.z()});

@@ -18,6 +18,7 @@
 #include "csfa/memory/visited_memory.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/robot/ur10e.h"
+#include "csfa/sensor/sensor_model.h"
 
 namespace csfa::cli {
 
@@ -42,6 +43,7 @@ class OptionBinder {
   void operator()(const std::string& key, JointVector& v, const std::string& help);
   void operator()(const std::string& key, AliasRule& v, const std::string& help);
   void operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help);
+  void operator()(const std::string& key, SensorSpec& v, const std::string& help);
   // Converts every given value into its field; throws ParameterError naming the key.
   void apply() const;
 
@@ -83,6 +85,7 @@ class OptionsJson {
   static nlohmann::json toJson(const JointVector& v);
   static nlohmann::json toJson(AliasRule v);
   static nlohmann::json toJson(MemoryBackend v);
+  static nlohmann::json toJson(const SensorSpec& v) { return toString(v); }
   nlohmann::json& out_;
 };
 

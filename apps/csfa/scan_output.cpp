@@ -55,6 +55,17 @@ nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth
   metrics["rearrangements"] = s.path.rearrangements;
   metrics["rearrangement_length_mm"] = s.path.rearrangementLength;
   if (s.robot) metrics["robot"] = robotMetrics(s);
+  const auto stats = [](const ErrorStats& e) {
+    return nlohmann::json{{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"count", e.count}};
+  };
+  if (groundTruth && s.accuracy) {
+    metrics["point_error_mm"] = stats(s.accuracy->pointErrorMm);
+    metrics["normal_error_deg"] = stats(s.accuracy->normalErrorDeg);
+  }
+  metrics["sensor"] = {{"readings_rejected", s.rejectedReadings},
+                       {"readings_remeasured", s.remeasuredReadings},
+                       {"extra_moves", s.sensorMoves},
+                       {"extra_moves_mm", s.sensorMovesLength}};
   return metrics;
 }
 
@@ -76,10 +87,18 @@ nlohmann::json runJson(SimulatedScanOptions o, const SimulatedScan& s, const std
       {"start_normal", toJson(s.start.normal)},
       {"workspace_min", toJson(s.workspace.min)},
       {"workspace_max", toJson(s.workspace.max)},
-      {"standoff_mm", o.sensor.standoff},
-      {"range_mm", {o.sensor.minRange, o.sensor.maxRange}},
+      {"sensor", toString(o.sensor.spec)},
+      {"sensor_description", describe(o.sensor.spec.kind, o.sensor.beams)},
+      {"standoff_mm", o.sensor.beams.standoff},
+      {"range_mm", {o.sensor.beams.minRange, o.sensor.beams.maxRange}},
       {"ground_truth_samples", s.coverage.samples},
   };
+  if (o.sensor.robust) {
+    const RobustOptions t = robustThresholds(o.sensor);
+    run["configuration"]["robust_thresholds"] = {{"max_normal_deviation_deg", t.maxNormalDeviationDeg},
+                                                 {"max_residual_mm", t.maxResidual},
+                                                 {"remeasure_no_data", t.remeasureNoData}};
+  }
   run["versions"] = versionsJson();
   run["timing_s"] = {{"scan", s.scanSeconds}, {"evaluate", s.evalSeconds}};
   return run;

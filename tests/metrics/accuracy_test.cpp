@@ -20,13 +20,13 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 TEST(Accuracy, SummaryIsMeanNearestRankP99AndMax) {
   std::vector<double> v;
   for (int i = 1000; i >= 1; --i) v.push_back(i);
-  const ErrorStats s = summarize(v);
+  const ErrorStats s = errorStats(v);
   EXPECT_EQ(s.count, 1000u);
   EXPECT_DOUBLE_EQ(s.mean, 500.5);
   EXPECT_EQ(s.p99, 990.0);
   EXPECT_EQ(s.max, 1000.0);
-  EXPECT_EQ(summarize({7.0}).p99, 7.0);
-  EXPECT_EQ(summarize({}).count, 0u);
+  EXPECT_EQ(errorStats({7.0}).p99, 7.0);
+  EXPECT_EQ(errorStats({}).count, 0u);
 }
 
 TEST(Accuracy, ExactPointsOnAPlaneHaveNoError) {
@@ -66,7 +66,7 @@ TEST(Accuracy, KnownOffsetsAndTiltsOffASphereMesh) {
     tilts.push_back(tilt);
   }
   const AccuracyReport r = evaluateAccuracy(mesh, points, normals, AccuracyOptions{NormalTruth::Face});
-  const ErrorStats po = summarize(offsets), pt = summarize(tilts);
+  const ErrorStats po = errorStats(offsets), pt = errorStats(tilts);
   EXPECT_NEAR(r.pointErrorMm.mean, po.mean, 1e-9);
   EXPECT_NEAR(r.pointErrorMm.p99, po.p99, 1e-9);
   EXPECT_NEAR(r.pointErrorMm.max, po.max, 1e-9);

@@ -50,7 +50,7 @@ struct PlateSetup {
   PlateSetup() {
     scan.step = 6.0;
     scan.kappa = 0.0;
-    scan.sensor.noiseSigma = 0.0;
+    scan.sensor.beams.noiseSigma = 0.0;
     robot.model = "ur10e";
     robot.base = Eigen::Isometry3d::Identity();
     robot.base->translation() = Eigen::Vector3d(-650.0, 0.0, -300.0);

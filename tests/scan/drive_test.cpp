@@ -135,8 +135,8 @@ TEST(Drive, TheRobotIsToldEveryMoveBeforeTheSensorMeasures) {
   LoggingRobot arm(ur10eOptions(o.robot), o.robot.motion.home);
   const ResolvedPlanner resolved = resolvePlanner(o, &mesh);
   const EmbreeScene scene(mesh);
-  TriLaser laser(scene, o.sensor);
-  const SimulatedScan s = scanWith(laser, resolveStart(mesh, o), o, resolved, &arm);
+  const std::unique_ptr<Sensor> laser = makeSensor(scene, o.sensor);
+  const SimulatedScan s = scanWith(*laser, resolveStart(mesh, o), o, resolved, &arm);
   ASSERT_EQ(arm.told.size(), s.robot->moves.size());
   std::size_t safePoints = 0;
   for (std::size_t i = 0; i < arm.told.size(); ++i) {

@@ -58,7 +58,7 @@ TEST(SimulatedScan, NoisyFlatPlateIsNotSplitAcrossALeafBoundary) {
     SimulatedScanOptions o;
     o.step = 3.0;
     o.kappa = 0.0;
-    o.sensor.noiseSigma = noise;
+    o.sensor.beams.noiseSigma = noise;
     return simulateScan(meshes::makePiece("flat_plate"), o);
   };
   const SimulatedScan noisy = run(0.01), exact = run(0.0);
@@ -81,7 +81,7 @@ TEST(SimulatedScan, NoFalseBoundariesInsideAPlate) {
     for (const auto& p : s.scan.probes)
       if (p.outcome == ProbeOutcome::Boundary) boundary.push_back(p.target);
     ASSERT_FALSE(boundary.empty());
-    const double reach = o.sensor.beamRadius + o.step + 0.1;
+    const double reach = o.sensor.beams.beamRadius + o.step + 0.1;
     const std::vector<double> rim = distancesToBoundary(mesh, boundary, reach);
     for (std::size_t i = 0; i < boundary.size(); ++i)
       EXPECT_LE(rim[i], reach) << piece << ": boundary probe at " << boundary[i].transpose();
@@ -93,7 +93,7 @@ TEST(SimulatedScan, SameSeedSameScanOtherSeedOtherNoise) {
     SimulatedScanOptions o;
     o.step = 3.0;
     o.kappa = 1.0 / 150.0;
-    o.sensor.seed = seed;
+    o.sensor.beams.seed = seed;
     o.evaluate = false;
     return simulateScan(meshes::makePiece("saddle"), o).scan;
   };

@@ -18,7 +18,7 @@ TEST(Sweep, ParallelRunsEqualSerialRuns) {
         c.options.step = step;
         c.options.leafWidth = leafScale * step / std::sqrt(3.0);
         c.options.coverage.samples = 20000;
-        c.options.sensor.seed = static_cast<std::uint64_t>(cases.size() + 1);
+        c.options.sensor.beams.seed = static_cast<std::uint64_t>(cases.size() + 1);
         cases.push_back(c);
       }
   const auto serial = sweep(cases, {false});

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "csfa/error.h"
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 #include "sensor/analytic_surfaces.h"
 
 namespace csfa {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 #include "csfa/sensor/plane_fit_sensor.h"
 #include "csfa/sensor/tri_laser.h"
 #include "sensor/analytic_surfaces.h"

@@ -82,7 +82,7 @@ void validate(const AccuracyOptions& o) {
                          std::to_string(o.creaseAngleDeg));
 }
 
-ErrorStats summarize(std::vector<double> values) {
+ErrorStats errorStats(std::vector<double> values) {
   ErrorStats s;
   s.count = values.size();
   if (values.empty()) return s;
@@ -126,7 +126,7 @@ AccuracyReport evaluateAccuracy(const TriangleMesh& mesh, const std::vector<Eige
       angle[i] = std::atan2(n.cross(truth).norm(), n.dot(truth)) * 180.0 / std::numbers::pi;
     }
   });
-  return AccuracyReport{summarize(std::move(distance)), summarize(std::move(angle))};
+  return AccuracyReport{errorStats(std::move(distance)), errorStats(std::move(angle))};
 }
 
 }  // namespace csfa

@@ -17,6 +17,19 @@ Hypothesis firstTarget(Sensor& sensor, const Hypothesis& start) {
 
 bool cancelled(const DriveOptions& o) { return o.cancel && o.cancel->load(std::memory_order_relaxed); }
 
+// The positions the last reading took beyond `pose` (DriveResult::sensorMoves).
+void countVisits(const Sensor& sensor, const SensorPose& pose, DriveResult& out) {
+  const std::vector<SensorPose> visited = sensor.lastVisitedPoses();
+  if (visited.size() <= 1) return;
+  out.sensorMoves += visited.size() - 1;
+  Eigen::Vector3d at = pose.origin;
+  for (const SensorPose& v : visited) {
+    out.sensorMovesLength += (v.origin - at).norm();
+    at = v.origin;
+  }
+  out.sensorMovesLength += (pose.origin - at).norm();
+}
+
 }  // namespace
 
 DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, const DriveOptions& options,
@@ -43,6 +56,7 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
     }
     if (!pick) break;
     planner.report(pick->target, pick->pose, sensor.measure(pick->pose));
+    countVisits(sensor, pick->pose, out);
     if (options.progress && ++count % every == 0)
       options.progress({planner.result().probes.size(), planner.result().points.size(), planner.openTargets()});
   }

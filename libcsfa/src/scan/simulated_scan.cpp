@@ -72,8 +72,9 @@ void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o, Simul
   const auto t1 = std::chrono::steady_clock::now();
   CoverageOptions c = o.coverage;
   c.step = o.step;
-  c.rimBand = o.sensor.beamRadius;
+  c.rimBand = o.sensor.beams.beamRadius;
   out.coverage = evaluateCoverage(mesh, out.scan.points, c);
+  out.accuracy = evaluateAccuracy(mesh, out.scan.points, out.scan.normals);
   if (out.robot && !out.robot->unreachable.empty()) {
     out.unreachableSamples = unreachableSamples(mesh, o, out);
     out.unreachableArea = out.coverage.area * static_cast<double>(out.unreachableSamples) /
@@ -83,10 +84,10 @@ void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o, Simul
 }
 
 Hypothesis resolveStart(const TriangleMesh& mesh, const SimulatedScanOptions& o) {
-  const Eigen::Vector3d query = o.start ? *o.start : defaultStartPoint(mesh, 2.0 * o.sensor.beamRadius);
+  const Eigen::Vector3d query = o.start ? *o.start : defaultStartPoint(mesh, 2.0 * o.sensor.beams.beamRadius);
   const ClosestPoint cp = closestPoint(mesh, query);
   // The operator puts the sensor on the part or holds it within the sensor's range of it.
-  const double within = std::max(10.0, o.sensor.maxRange);
+  const double within = std::max(10.0, o.sensor.beams.maxRange);
   if (o.start && cp.distance > within)
     throw ParameterError("start", formatNumber(cp.distance) + " mm from the surface: put it on the part, or within " +
                                       formatNumber(within) + " mm of it (the sensor's range)");
@@ -128,6 +129,12 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
   out.cancelled = r.cancelled;
   if (o.record) out.readings = recorder.log();
   out.path = pathMetrics(out.scan, resolved.options.step);
+  out.sensorMoves = r.sensorMoves;
+  out.sensorMovesLength = r.sensorMovesLength;
+  out.path.probes += r.sensorMoves;
+  out.path.pathLength += r.sensorMovesLength;
+  out.rejectedReadings = sensor.rejectedReadings();
+  out.remeasuredReadings = sensor.remeasuredReadings();
   return out;
 }
 
@@ -139,8 +146,8 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   const Hypothesis start = resolveStart(mesh, o);
   checkSize(mesh, o, resolved.cell);
   const EmbreeScene scene(mesh);
-  TriLaser laser(scene, o.sensor);
-  SimulatedScan out = scanWith(laser, start, o, resolved);
+  const std::unique_ptr<Sensor> sensor = makeSensor(scene, o.sensor);
+  SimulatedScan out = scanWith(*sensor, start, o, resolved);
   if (o.evaluate) evaluateScan(mesh, o, out);
   return out;
 }

@@ -51,6 +51,6 @@ AccuracyReport evaluateAccuracy(const TriangleMesh& mesh, const std::vector<Eige
                                 const AccuracyOptions& options = {});
 
 // Mean, nearest-rank p99 and max of `values` (any order).
-ErrorStats summarize(std::vector<double> values);
+ErrorStats errorStats(std::vector<double> values);
 
 }  // namespace csfa

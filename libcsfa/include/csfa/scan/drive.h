@@ -35,6 +35,11 @@ struct DriveResult {
   ScanResult scan;
   std::optional<RobotScanReport> robot;  // with a robot in the loop
   bool cancelled = false;                // stopped by DriveOptions::cancel, targets left
+  // Sensors that read at several positions per measurement (Sensor::lastVisitedPoses: the point
+  // sensor's three) move beyond the one pose per probe: the extra positions, and the path out from the
+  // probe's pose through them and back, mm. The probe records keep the pose the planner asked for.
+  std::size_t sensorMoves = 0;
+  double sensorMovesLength = 0.0;
 };
 
 // Throws ParameterError("start", ...) when the sensor sees no surface at a (reachable) start.

@@ -23,6 +23,10 @@ class RecordingSensor : public Sensor {
   explicit RecordingSensor(Sensor& inner) : inner_(inner) {}
   std::optional<Measurement> measure(const SensorPose& pose) override;
   double standoff() const override { return inner_.standoff(); }
+  std::vector<SensorPose> lastVisitedPoses() const override { return inner_.lastVisitedPoses(); }
+  double lastResidual() const override { return inner_.lastResidual(); }
+  std::size_t rejectedReadings() const override { return inner_.rejectedReadings(); }
+  std::size_t remeasuredReadings() const override { return inner_.remeasuredReadings(); }
   const std::vector<ReadingRecord>& log() const { return log_; }
 
  private:

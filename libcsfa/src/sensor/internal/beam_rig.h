@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "csfa/planner/tangent_frame.h"
+#include "csfa/geometry/tangent_frame.h"
 #include "csfa/raycast/ray_caster.h"
 #include "csfa/sensor/beam_model.h"
 
