@@ -35,3 +35,19 @@ add_test(NAME InstalledPackage.ConsumerBuildsAndRuns
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(InstalledPackage.ConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
+
+# `csfa view` in a real browser: headless Chromium renders a flat-plate page and the screenshot is checked
+# (tests/cli/view_browser_test.py). Skipped (exit 77) where Chromium is not installed; scripts/ci_view.sh
+# installs it and requires the test to run.
+if(TARGET csfa_cli)
+  if(DEFINED ENV{PYTHON})
+    set(CSFA_PYTHON_DEFAULT $ENV{PYTHON})
+  else()
+    set(CSFA_PYTHON_DEFAULT /usr/bin/python3)
+  endif()
+  set(CSFA_PYTHON ${CSFA_PYTHON_DEFAULT} CACHE FILEPATH "Python 3 that runs the script tests")
+  add_test(NAME CliView.RendersInHeadlessChromium
+    COMMAND ${CSFA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/view_browser_test.py
+      --csfa $<TARGET_FILE:csfa_cli> --work ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
+  set_tests_properties(CliView.RendersInHeadlessChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+endif()
