@@ -5,7 +5,8 @@
 Checks: the capture is not blank; the plate is drawn where the page's top view puts it (the page frames
 the bounding box of part, points and probe targets with 10 % margin, centred, orthographic); the plate's
 rectangle is filled; nothing is drawn far outside the framed box; the points are drawn in the colour ramp
-(saturated blues, several shades), distinct from the background and from the grey part.
+(saturated blues, several shades), distinct from the background and from the grey part; and the replay
+opened at a tenth of the probes (page.html#probe=N) shows correspondingly fewer points.
 
 Exit 77 (ctest SKIP_RETURN_CODE) when no Chromium is installed. Python standard library only.
   view_browser_test.py --csfa build/bin/csfa --work DIR [--chromium PATH] [--keep-png FILE]
@@ -99,7 +100,7 @@ def run(cmd):
         sys.exit("FAIL: %s exited %d: %s" % (" ".join(cmd), result.returncode, result.stderr.strip()))
 
 
-def screenshot(chromium, page, png, work):
+def screenshot(chromium, page, png, work, extra=""):
     profile = os.path.join(work, "chromium-profile")
     shutil.rmtree(profile, ignore_errors=True)
     run([chromium, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
@@ -108,7 +109,7 @@ def screenshot(chromium, page, png, work):
          # Any network request would go to a closed port: the page must render from the file alone.
          "--proxy-server=http://127.0.0.1:9", "--proxy-bypass-list=<-loopback>",
          "--window-size=%d,%d" % (WIDTH, HEIGHT), "--virtual-time-budget=8000", "--screenshot=" + png,
-         "file://" + os.path.abspath(page) + "#view=top&panel=0"])
+         "file://" + os.path.abspath(page) + "#view=top&panel=0" + extra])
 
 
 def expected_rects(folder, stl):
@@ -131,6 +132,11 @@ def expected_rects(folder, stl):
 
 def inside(x, y, r, margin):
     return r[0] - margin <= x <= r[2] + margin and r[1] - margin <= y <= r[3] + margin
+
+
+def blue_pixels(rows, rect):
+    return sum(1 for y in range(int(rect[1]), int(rect[3])) for x in range(int(rect[0]), int(rect[2]))
+               if rows[y][x][2] > rows[y][x][0] + 30)
 
 
 def check(rows, framed, plate):
@@ -183,7 +189,15 @@ def main():
     if args.keep_png:
         shutil.copyfile(png, args.keep_png)
     framed, plate = expected_rects(folder, stl)
-    failures = check(read_png(png), framed, plate)
+    rows = read_png(png)
+    failures = check(rows, framed, plate)
+    # Replay: after a tenth of the probes about a tenth of the points exist (the part stays grey).
+    probes = len(path_targets(os.path.join(folder, "path.csv")))
+    early = os.path.join(args.work, "plate_early.png")
+    screenshot(chromium, page, early, args.work, "&probe=%d" % (probes // 10))
+    full, part = blue_pixels(rows, plate), blue_pixels(read_png(early), plate)
+    if not 0.03 * full < part < 0.25 * full:
+        failures.append("replay at probe %d: %d blue pixels against %d for the whole scan" % (probes // 10, part, full))
     for f in failures:
         print("FAIL: " + f)
     if not failures:

@@ -1,7 +1,8 @@
 // The csfa scan viewer. Reads the scan embedded by `csfa view` (JSON in #scan-data: coordinates in mm,
 // flat x,y,z arrays; *_probe arrays give the probe index at which each element appears) and draws the
 // part, the discovered points coloured by one metric, the probe path and the boundary probes, with a
-// slider that replays the probes in order. URL hash options: view=top|iso|front, panel=0 hides the panel.
+// slider that replays the probes in order. URL hash options: view=top|iso|front, panel=0 hides the panel,
+// probe=N opens the replay after probe N (0-based).
 (function () {
   'use strict';
   const data = JSON.parse(document.getElementById('scan-data').textContent);
@@ -98,7 +99,7 @@
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.target.copy(centre);
 
-  // Orthographic frame that fits the bounding box seen from `direction` with 10 % margin.
+  // Orthographic frame that fits the bounding box, seen from the named view, with 10 % margin.
   function setView(name) {
     const dirs = { top: [0, -1e-4, 1], front: [0, -1, 0], iso: [1, -1, 1.2] };
     const d = dirs[name] || dirs.iso;
@@ -179,7 +180,8 @@
 
   fillPanel();
   slider.max = Math.max(data.probes_total - 1, 0);
-  slider.value = slider.max;
+  const start = Number(hash.get('probe'));
+  slider.value = hash.has('probe') && start >= 0 ? Math.min(start, Number(slider.max)) : slider.max;
   slider.addEventListener('input', () => showUpTo(Number(slider.value)));
   document.getElementById('play').addEventListener('click', togglePlay);
   window.addEventListener('resize', () => { renderer.setSize(window.innerWidth, window.innerHeight); setView(currentView); });
@@ -189,6 +191,6 @@
   });
   let currentView = hash.get('view') || 'iso';
   setView(currentView);
-  showUpTo(Number(slider.max));
+  showUpTo(Number(slider.value));
   renderer.setAnimationLoop(frame);
 })();
