@@ -36,7 +36,7 @@ run() {  # name piece step camera (figure3d.py --camera: preset or azimuth,eleva
   "$csfa" scan --piece "$piece" --step "$step" --kappa "$(kappa "$piece")" --out "$out/$name" --quiet > "$out/$name.json"
   "$python" scripts/plot_scan.py "$out/$name" "$out/$name.png" --title "$name: $piece, d = $step mm"
   with_display "$python" scripts/figure3d.py "$out/$name" "$out/${name}_3d.png" --csfa "$csfa" --camera="$camera" \
-    --panel2d --title "$name: $piece, d = $step mm"
+    --size 800,600 --panel2d --title "$name: $piece, d = $step mm"
   "$python" - "$out/$name.json" "$name" "$piece" "$step" >> "$out/summary.csv" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
