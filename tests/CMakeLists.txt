@@ -51,3 +51,11 @@ if(TARGET csfa_cli)
       --csfa $<TARGET_FILE:csfa_cli> --work ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
   set_tests_properties(CliView.RendersInHeadlessChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
 endif()
+# scripts/figure3d.py renders a flat-plate scan in the paper's colours, deterministically; skipped (exit 77)
+# without python3-vtk9 and xvfb.
+if(TARGET csfa_cli)
+  add_test(NAME Figure3d.RendersPlateInPaperColours
+    COMMAND ${CSFA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/figure3d_test.py
+      --csfa $<TARGET_FILE:csfa_cli> --work ${CMAKE_CURRENT_BINARY_DIR}/figure3d)
+  set_tests_properties(Figure3d.RendersPlateInPaperColours PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -188,8 +188,9 @@ void runView(const ViewArgs& a) {
   const std::optional<TriangleMesh> part = loadPart(a, run, scene.meshName);
   scene.mesh = part ? &*part : nullptr;
   colourBy(a.colour, scene.mesh, scene);
-  scene.title = "csfa scan " + fs::path(a.dir).lexically_normal().filename().string();
-  if (scene.title == "csfa scan ") scene.title = "csfa scan " + a.dir;
+  fs::path name = fs::absolute(dir).lexically_normal();
+  if (name.filename().empty()) name = name.parent_path();  // "scans/part/"
+  scene.title = "csfa scan " + name.filename().string();
   writePage(viewPage(scene, {a.maxPoints}), a.out);
   progress("csfa view: wrote " + a.out + " (" + std::to_string(scene.points.size()) + " points, " +
            std::to_string(scene.probes.size()) + " probes)");
