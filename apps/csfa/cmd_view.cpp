@@ -131,6 +131,7 @@ std::optional<MeshSource> meshFromRun(const nlohmann::json& run, const fs::path&
 
 std::optional<TriangleMesh> loadPart(const ViewArgs& a, const nlohmann::json& run, std::string& name) {
   std::optional<MeshSource> source;
+  if (a.mesh.scale != 1.0 && a.mesh.file.empty()) throw ParameterError("--scale applies to --mesh files");
   if (!a.mesh.file.empty() || !a.mesh.piece.empty())
     source = a.mesh;
   else

@@ -165,14 +165,15 @@ TEST_F(View, BadInputIsOneLineAndExitTwo) {
   fs::copy_file(scanDir() / "points.ply", bare / "points.ply", fs::copy_options::overwrite_existing);
   const std::string out = " --out " + (*dir_ / "x.html").string();
   const std::vector<std::string> cases = {
-      "view " + empty.string() + out,                                                 // no points.ply
-      "view " + (*dir_ / "nowhere").string() + out,                                   // no folder
-      "view " + broken.string() + out,                                                // malformed path.csv
-      "view " + badPly.string() + out,                                                // malformed points.ply
-      "view " + badRun.string() + out,                                                // malformed run.json
-      "view " + scanDir().string() + " --out /nonexistent/dir/x.html",                // unwritable --out
-      "view " + scanDir().string(),                                                   // no --out
-      "view " + scanDir().string() + out + " --color height",                         // unknown metric
+      "view " + empty.string() + out,                                   // no points.ply
+      "view " + (*dir_ / "nowhere").string() + out,                     // no folder
+      "view " + broken.string() + out,                                  // malformed path.csv
+      "view " + badPly.string() + out,                                  // malformed points.ply
+      "view " + badRun.string() + out,                                  // malformed run.json
+      "view " + scanDir().string() + " --out /nonexistent/dir/x.html",  // unwritable --out
+      "view " + scanDir().string(),                                     // no --out
+      "view " + scanDir().string() + out + " --scale 2",                // --scale without --mesh
+      "view " + scanDir().string() + out + " --color height",           // unknown metric
       "view " + scanDir().string() + out + " --mesh " + (*dir_ / "no.stl").string(),  // missing mesh
       "view " + bare.string() + out + " --color error",                               // error metric, no part
   };
