@@ -47,6 +47,8 @@ for n in "${names[@]}"; do
   "$python" -m nbconvert --to html --execute --ExecutePreprocessor.timeout=1800 \
     --ExecutePreprocessor.kernel_name=csfa-python --output-dir "$html_dir" --output "$n" "notebooks/$n.ipynb" \
     > "$tmp/$n.log" 2>&1 || { cat "$tmp/$n.log" >&2; echo "notebooks.sh: $n failed" >&2; exit 1; }
+  # Every notebook plots; an export without an image means the figures were lost (e.g. a non-inline backend).
+  grep -q '<img src="data:image/' "$html_dir/$n.html" || { echo "notebooks.sh: $n exported no figure" >&2; exit 1; }
   echo "notebooks.sh: $n executed in $((SECONDS - start)) s -> $html_dir/$n.html" >&2
 done
 ((check)) || exit 0
