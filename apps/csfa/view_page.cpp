@@ -39,7 +39,8 @@ std::size_t strideFor(std::size_t count, std::size_t max) {
 }
 
 // Colour range: the 2nd to 98th percentile of the finite values, so that a few outliers do not wash out
-// the rest.
+// the rest, widened about its middle to at least 5 % of its magnitude so that a near-constant metric
+// (raster spacing on a plate) is not stretched into colourful noise.
 std::pair<double, double> valueRange(const std::vector<double>& values) {
   std::vector<double> v;
   for (double x : values)
@@ -49,7 +50,14 @@ std::pair<double, double> valueRange(const std::vector<double>& values) {
   const auto at = [&](double q) {
     return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
   };
-  return {at(0.02), at(0.98)};
+  double lo = at(0.02), hi = at(0.98);
+  const double minWidth = 0.05 * std::max(std::abs(lo), std::abs(hi));
+  if (hi - lo < minWidth) {
+    const double mid = 0.5 * (lo + hi);
+    lo = mid - 0.5 * minWidth;
+    hi = mid + 0.5 * minWidth;
+  }
+  return {lo, hi};
 }
 
 struct Decimated {

@@ -119,8 +119,9 @@ TEST_F(View, ColourMetricsMeanWhatTheySay) {
   const std::string base = "view " + scanDir().string() + " --quiet --out " + page.string();
   ASSERT_EQ(csfa(base + " --color nn", *dir_).code, 0);
   auto [lo, hi] = valueRange(slurp(page));
-  EXPECT_NEAR(lo, 6.0, 0.1);
-  EXPECT_NEAR(hi, 6.0, 0.1);
+  EXPECT_NEAR(lo, 6.0, 0.2);
+  EXPECT_NEAR(hi, 6.0, 0.2);
+  EXPECT_GT(hi - lo, 0.25) << "a near-constant metric is shown on a range of at least 5 %";
   ASSERT_EQ(csfa(base + " --color error --piece flat_plate", *dir_).code, 0);
   std::tie(lo, hi) = valueRange(slurp(page));
   EXPECT_GE(lo, 0.0);
