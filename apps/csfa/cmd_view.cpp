@@ -1,6 +1,7 @@
 // csfa view: one self-contained HTML page of a scan folder (`csfa view DIR --out scan.html`): the part,
 // the discovered points coloured by a metric, the probe path, the boundary probes and a slider that
 // replays the probes in order. three.js is compiled into the binary, so the page needs no network.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -141,18 +142,22 @@ std::optional<TriangleMesh> loadPart(const ViewArgs& a, const nlohmann::json& ru
   return source->load();
 }
 
-void colourBy(const std::string& colour, const TriangleMesh* mesh, ViewScene& scene) {
-  if (colour == "nn") {
-    scene.values = nearestNeighbourDistances(scene.points);
-    scene.metricLabel = "distance to the nearest other point (mm)";
-  } else if (colour == "order") {
-    for (std::size_t i = 0; i < scene.points.size(); ++i) scene.values.push_back(static_cast<double>(i));
-    scene.metricLabel = "discovery order (point index)";
-  } else {
-    if (!mesh) throw ParameterError("--color error needs the part: give --mesh FILE or --piece NAME");
-    scene.values = distancesToMesh(*mesh, scene.points);
-    scene.metricLabel = "point error: distance to the part surface (mm)";
-  }
+// Every metric the page can switch between, `colour` first: nearest-neighbour distance and discovery
+// order always, the point error when the part is known.
+std::vector<ViewMetric> metricsFor(const std::string& colour, const ViewScene& scene) {
+  if (colour == "error" && !scene.mesh)
+    throw ParameterError("--color error needs the part: give --mesh FILE or --piece NAME");
+  std::vector<ViewMetric> metrics;
+  metrics.push_back(
+      {"nn", "distance to the nearest other point (mm)", nearestNeighbourDistances(scene.points)});
+  ViewMetric order{"order", "discovery order (point index)", {}};
+  for (std::size_t i = 0; i < scene.points.size(); ++i) order.values.push_back(static_cast<double>(i));
+  metrics.push_back(std::move(order));
+  if (scene.mesh)
+    metrics.push_back({"error", "point error: distance to the part surface (mm)",
+                       distancesToMesh(*scene.mesh, scene.points)});
+  std::stable_partition(metrics.begin(), metrics.end(), [&](const ViewMetric& m) { return m.key == colour; });
+  return metrics;
 }
 
 // Written beside the target and renamed into place, so a failed run leaves no partial page.
@@ -188,7 +193,7 @@ void runView(const ViewArgs& a) {
     scene.step = config["step_mm"].get<double>();
   const std::optional<TriangleMesh> part = loadPart(a, run, scene.meshName);
   scene.mesh = part ? &*part : nullptr;
-  colourBy(a.colour, scene.mesh, scene);
+  scene.metrics = metricsFor(a.colour, scene);
   fs::path name = fs::absolute(dir).lexically_normal();
   if (name.filename().empty()) name = name.parent_path();  // "scans/part/"
   scene.title = "csfa scan " + name.filename().string();
@@ -206,8 +211,8 @@ const CommandRegistration kView{
       sub.add_option("--out,-o", a->out, "Output HTML file")->required();
       a->mesh.addOptions(sub);
       sub.add_option("--color", a->colour,
-                     "Point colour: nn (distance to nearest neighbour), order (discovery), "
-                     "error (distance to the part)")
+                     "Initial point colour (the page switches between them): nn (distance to the nearest "
+                     "neighbour), order (discovery), error (distance to the part)")
           ->check(CLI::IsMember({"nn", "order", "error"}))
           ->default_val("nn");
       sub.add_option("--max-points", a->maxPoints,

@@ -62,7 +62,8 @@ std::pair<double, double> valueRange(const std::vector<double>& values) {
 
 struct Decimated {
   std::vector<Eigen::Vector3d> points, path, boundary;
-  std::vector<double> values, pointProbe, pathProbe, boundaryProbe;
+  std::vector<std::vector<double>> values;  // per metric, per kept point
+  std::vector<double> pointProbe, pathProbe, boundaryProbe;
   std::size_t pointStride = 1, probeStride = 1, boundaryTotal = 0;
 };
 
@@ -70,9 +71,10 @@ struct Decimated {
 Decimated decimate(const ViewScene& s, std::size_t maxPoints) {
   Decimated d;
   d.pointStride = strideFor(s.points.size(), maxPoints);
+  d.values.resize(s.metrics.size());
   for (std::size_t i = 0; i < s.points.size(); i += d.pointStride) {
     d.points.push_back(s.points[i]);
-    d.values.push_back(s.values[i]);
+    for (std::size_t m = 0; m < s.metrics.size(); ++m) d.values[m].push_back(s.metrics[m].values[i]);
     d.pointProbe.push_back(static_cast<double>(s.pointProbe[i]));
   }
   d.probeStride = strideFor(s.probes.size(), maxPoints);
@@ -112,11 +114,25 @@ std::string meshJson(const TriangleMesh& mesh) {
   return "{\"positions\":" + numberArray(mesh.vertices, "%.3f", xyz) + ",\"indices\":" + indices + "]}";
 }
 
+// The colour metrics as [{"key", "label", "range": [lo, hi], "values": [...]}, ...].
+std::string metricsJson(const ViewScene& s, const Decimated& d) {
+  auto scalar = [](double v) { return std::vector<double>{v}; };
+  std::string out = "[";
+  for (std::size_t m = 0; m < s.metrics.size(); ++m) {
+    const auto [lo, hi] = valueRange(d.values[m]);
+    nlohmann::json head = {{"key", s.metrics[m].key}, {"label", s.metrics[m].label}};
+    std::string item = head.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    item.pop_back();
+    item += ",\"range\":" + numberArray(std::vector<double>{lo, hi}, "%.6g", scalar);
+    item += ",\"values\":" + numberArray(d.values[m], "%.6g", scalar) + "}";
+    out += (m ? "," : "") + item;
+  }
+  return out + "]";
+}
+
 std::string dataJson(const ViewScene& s, const Decimated& d) {
-  const auto [lo, hi] = valueRange(d.values);
   nlohmann::json head = {{"title", s.title},
                          {"mesh_name", s.meshName},
-                         {"metric_label", s.metricLabel},
                          {"points_total", s.points.size()},
                          {"probes_total", s.probes.size()},
                          {"boundary_total", d.boundaryTotal},
@@ -126,9 +142,8 @@ std::string dataJson(const ViewScene& s, const Decimated& d) {
   std::string out = head.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   out.pop_back();  // the closing brace; the arrays follow
   auto scalar = [](double v) { return std::vector<double>{v}; };
-  out += ",\"value_range\":" + numberArray(std::vector<double>{lo, hi}, "%.6g", scalar);
+  out += ",\"metrics\":" + metricsJson(s, d);
   out += ",\"points\":" + numberArray(d.points, "%.3f", xyz);
-  out += ",\"values\":" + numberArray(d.values, "%.6g", scalar);
   out += ",\"point_probe\":" + numberArray(d.pointProbe, "%.0f", scalar);
   out += ",\"path\":" + numberArray(d.path, "%.3f", xyz);
   out += ",\"path_probe\":" + numberArray(d.pathProbe, "%.0f", scalar);

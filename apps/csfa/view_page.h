@@ -16,14 +16,19 @@ struct ViewProbe {
   bool boundary = false;   // no surface data there (ambient space)
 };
 
+struct ViewMetric {
+  std::string key;             // "nn", "order", "error"
+  std::string label;           // what the values are, with unit
+  std::vector<double> values;  // one per point
+};
+
 struct ViewScene {
   std::string title;
   std::string meshName;                 // empty when no part is shown
   const TriangleMesh* mesh = nullptr;   // the part, or null
   std::vector<Eigen::Vector3d> points;  // discovered points in discovery order, mm
   std::vector<std::size_t> pointProbe;  // per point: index of the probe that found it (non-decreasing)
-  std::vector<double> values;           // per point: the colour metric
-  std::string metricLabel;              // what `values` are, with unit
+  std::vector<ViewMetric> metrics;      // what the points can be coloured by; the first is shown first
   std::vector<ViewProbe> probes;        // every probe in order
   std::optional<double> step;           // d, mm, when known
 };

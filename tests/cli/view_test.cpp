@@ -69,6 +69,9 @@ class View : public ::testing::Test {
     const ViewRun scan =
         csfa("scan --piece flat_plate --step 6 --kappa 0 --quiet --out " + (*dir_ / "plate").string(), *dir_);
     ASSERT_EQ(scan.code, 0) << scan.err;
+    // Points only: no path, no run.json, hence no part.
+    fs::create_directories(*dir_ / "bare");
+    fs::copy_file(scanDir() / "points.ply", *dir_ / "bare" / "points.ply");
   }
   static void TearDownTestSuite() { delete dir_; }
   static fs::path scanDir() { return *dir_ / "plate"; }
@@ -101,34 +104,48 @@ TEST_F(View, SameScanGivesByteIdenticalPage) {
   EXPECT_EQ(slurp(a), slurp(b));
 }
 
-// The colour range (2nd-98th percentile) in the page: about d between raster neighbours, about the
-// sensor noise (sigma 0.01 mm) for the distance to the part, and the index range for discovery order.
-std::pair<double, double> valueRange(const std::string& html) {
-  std::smatch m;
-  const std::string key = "\"value_range\":[";
-  const std::size_t at = html.find(key);
-  if (at == std::string::npos) return {NAN, NAN};
-  const std::string tail = html.substr(at + key.size(), 64);
+// The colour range (2nd-98th percentile) of a metric in the page, and whether it is the one shown first:
+// about d between raster neighbours, about the sensor noise (sigma 0.01 mm) for the distance to the part,
+// and the index range for discovery order.
+struct MetricInPage {
   double lo = NAN, hi = NAN;
-  std::sscanf(tail.c_str(), "%lf,%lf", &lo, &hi);
-  return {lo, hi};
+  bool first = false;
+  bool present = false;
+};
+MetricInPage metricIn(const std::string& html, const std::string& key) {
+  MetricInPage m;
+  const std::size_t list = html.find("\"metrics\":[");
+  const std::size_t at = html.find("{\"key\":\"" + key + "\"", list);
+  if (list == std::string::npos || at == std::string::npos) return m;
+  m.present = true;
+  m.first = at == list + std::string("\"metrics\":[").size();
+  const std::size_t range = html.find("\"range\":[", at);
+  std::sscanf(html.c_str() + range + std::string("\"range\":[").size(), "%lf,%lf", &m.lo, &m.hi);
+  return m;
 }
 
 TEST_F(View, ColourMetricsMeanWhatTheySay) {
   const fs::path page = *dir_ / "metric.html";
   const std::string base = "view " + scanDir().string() + " --quiet --out " + page.string();
   ASSERT_EQ(csfa(base + " --color nn", *dir_).code, 0);
-  auto [lo, hi] = valueRange(slurp(page));
-  EXPECT_NEAR(lo, 6.0, 0.2);
-  EXPECT_NEAR(hi, 6.0, 0.2);
-  EXPECT_GT(hi - lo, 0.25) << "a near-constant metric is shown on a range of at least 5 %";
-  ASSERT_EQ(csfa(base + " --color error --piece flat_plate", *dir_).code, 0);
-  std::tie(lo, hi) = valueRange(slurp(page));
-  EXPECT_GE(lo, 0.0);
-  EXPECT_LT(hi, 0.05);
+  std::string html = slurp(page);
+  const MetricInPage nn = metricIn(html, "nn");
+  EXPECT_TRUE(nn.first);
+  EXPECT_NEAR(nn.lo, 6.0, 0.2);
+  EXPECT_NEAR(nn.hi, 6.0, 0.2);
+  EXPECT_GT(nn.hi - nn.lo, 0.25) << "a near-constant metric is shown on a range of at least 5 %";
+  const MetricInPage error = metricIn(html, "error");  // run.json names the piece
+  ASSERT_TRUE(error.present);
+  EXPECT_FALSE(error.first);
+  EXPECT_GE(error.lo, 0.0);
+  EXPECT_LT(error.hi, 0.05);
   ASSERT_EQ(csfa(base + " --color order", *dir_).code, 0);
-  std::tie(lo, hi) = valueRange(slurp(page));
-  EXPECT_GT(hi - lo, 500.0);
+  html = slurp(page);
+  const MetricInPage order = metricIn(html, "order");
+  EXPECT_TRUE(order.first);
+  EXPECT_GT(order.hi - order.lo, 500.0);
+  ASSERT_EQ(csfa("view " + (*dir_ / "bare").string() + " --quiet --out " + page.string(), *dir_).code, 0);
+  EXPECT_FALSE(metricIn(slurp(page), "error").present) << "no part, no point error";
 }
 
 TEST_F(View, LargeScanIsDecimatedAndSaysSo) {
@@ -161,9 +178,7 @@ TEST_F(View, BadInputIsOneLineAndExitTwo) {
   fs::create_directories(badRun);
   fs::copy_file(scanDir() / "points.ply", badRun / "points.ply", fs::copy_options::overwrite_existing);
   std::ofstream(badRun / "run.json") << "{\"mesh\": ";
-  const fs::path bare = *dir_ / "bare";  // points only: no path, no run.json, hence no part
-  fs::create_directories(bare);
-  fs::copy_file(scanDir() / "points.ply", bare / "points.ply", fs::copy_options::overwrite_existing);
+  const fs::path bare = *dir_ / "bare";
   const std::string out = " --out " + (*dir_ / "x.html").string();
   const std::vector<std::string> cases = {
       "view " + empty.string() + out,                                   // no points.ply

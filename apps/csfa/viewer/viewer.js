@@ -74,10 +74,17 @@
 
   const pointGeometry = new THREE.BufferGeometry();
   pointGeometry.setAttribute('position', floatAttribute(data.points));
-  const colours = new Float32Array(data.values.length * 3);
-  const [lo, hi] = data.value_range;
-  data.values.forEach((v, i) => colours.set(colourAt(hi > lo ? (v - lo) / (hi - lo) : 0.5), 3 * i));
-  pointGeometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+  const colours = new THREE.BufferAttribute(new Float32Array(data.points.length), 3);
+  pointGeometry.setAttribute('color', colours);
+  // Colours the points by data.metrics[index] over its range (values outside it are clamped).
+  function colourBy(index) {
+    const metric = data.metrics[index];
+    const [lo, hi] = metric.range;
+    metric.values.forEach((v, i) => colours.array.set(colourAt(hi > lo ? (v - lo) / (hi - lo) : 0.5), 3 * i));
+    colours.needsUpdate = true;
+    document.getElementById('legend-lo').textContent = lo.toPrecision(6);
+    document.getElementById('legend-hi').textContent = hi.toPrecision(6);
+  }
   const pointMaterial = new THREE.PointsMaterial({ size: 3, vertexColors: true, sizeAttenuation: false });
   const points = new THREE.Points(pointGeometry, pointMaterial);
   scene.add(points);
@@ -147,9 +154,10 @@
     if (data.step_mm) parts.push('d = ' + data.step_mm + ' mm');
     document.getElementById('summary').textContent = parts.join(', ') + (data.mesh_name ? '; part: ' + data.mesh_name : '; no part mesh');
     document.getElementById('decimation').textContent = data.decimation_note;
-    document.getElementById('metric').textContent = 'colour: ' + data.metric_label;
-    document.getElementById('legend-lo').textContent = data.value_range[0].toPrecision(6);
-    document.getElementById('legend-hi').textContent = data.value_range[1].toPrecision(6);
+    const select = document.getElementById('metric');
+    data.metrics.forEach((m, i) => select.add(new Option(m.label, String(i))));
+    select.addEventListener('change', () => colourBy(Number(select.value)));
+    colourBy(0);
     const legend = document.getElementById('legend').getContext('2d');
     for (let x = 0; x < 256; ++x) {
       const c = colourAt(x / 255).map((v) => Math.round(v * 255));
