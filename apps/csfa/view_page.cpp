@@ -33,6 +33,7 @@ std::string numberArray(const Range& range, const char* format, Get get) {
 }
 
 std::vector<double> xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+std::vector<double> scalar(double v) { return {v}; }
 
 std::size_t strideFor(std::size_t count, std::size_t max) {
   return count <= max ? 1 : (count + max - 1) / max;
@@ -116,7 +117,6 @@ std::string meshJson(const TriangleMesh& mesh) {
 
 // The colour metrics as [{"key", "label", "range": [lo, hi], "values": [...]}, ...].
 std::string metricsJson(const ViewScene& s, const Decimated& d) {
-  auto scalar = [](double v) { return std::vector<double>{v}; };
   std::string out = "[";
   for (std::size_t m = 0; m < s.metrics.size(); ++m) {
     const auto [lo, hi] = valueRange(d.values[m]);
@@ -141,7 +141,6 @@ std::string dataJson(const ViewScene& s, const Decimated& d) {
                          {"step_mm", s.step ? nlohmann::json(*s.step) : nlohmann::json(nullptr)}};
   std::string out = head.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   out.pop_back();  // the closing brace; the arrays follow
-  auto scalar = [](double v) { return std::vector<double>{v}; };
   out += ",\"metrics\":" + metricsJson(s, d);
   out += ",\"points\":" + numberArray(d.points, "%.3f", xyz);
   out += ",\"point_probe\":" + numberArray(d.pointProbe, "%.0f", scalar);
