@@ -143,8 +143,9 @@ std::optional<TriangleMesh> loadPart(const ViewArgs& a, const nlohmann::json& ru
 }
 
 // Every metric the page can switch between, `colour` first: nearest-neighbour distance and discovery
-// order always, the point error when the part is known.
-std::vector<ViewMetric> metricsFor(const std::string& colour, const ViewScene& scene) {
+// order always, the point error when the part is known (its nearest faces also give the normals that
+// let the page hide points and path on the far side of the part).
+std::vector<ViewMetric> metricsFor(const std::string& colour, ViewScene& scene) {
   if (colour == "error" && !scene.mesh)
     throw ParameterError("--color error needs the part: give --mesh FILE or --piece NAME");
   std::vector<ViewMetric> metrics;
@@ -153,9 +154,14 @@ std::vector<ViewMetric> metricsFor(const std::string& colour, const ViewScene& s
   ViewMetric order{"order", "discovery order (point index)", {}};
   for (std::size_t i = 0; i < scene.points.size(); ++i) order.values.push_back(static_cast<double>(i));
   metrics.push_back(std::move(order));
-  if (scene.mesh)
-    metrics.push_back({"error", "point error: distance to the part surface (mm)",
-                       distancesToMesh(*scene.mesh, scene.points)});
+  if (scene.mesh) {
+    MeshProximity near = proximityToMesh(*scene.mesh, scene.points);
+    metrics.push_back({"error", "point error: distance to the part surface (mm)", std::move(near.distance)});
+    scene.pointNormals = std::move(near.normal);
+    std::vector<Eigen::Vector3d> targets;
+    for (const auto& probe : scene.probes) targets.push_back(probe.target);
+    scene.probeNormals = proximityToMesh(*scene.mesh, targets).normal;
+  }
   std::stable_partition(metrics.begin(), metrics.end(), [&](const ViewMetric& m) { return m.key == colour; });
   return metrics;
 }

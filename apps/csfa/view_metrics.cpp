@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <nanoflann.hpp>
+#include <optional>
 
 namespace csfa::cli {
 namespace {
@@ -79,20 +80,24 @@ std::vector<double> nearestNeighbourDistances(const std::vector<Eigen::Vector3d>
   return out;
 }
 
-std::vector<double> distancesToMesh(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points) {
+MeshProximity proximityToMesh(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points) {
   const FaceGrid grid = bucketFaces(mesh);
-  std::vector<double> out(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Cell c = grid.cellOf(points[i]);
-    double best = std::numeric_limits<double>::infinity();
+  MeshProximity out;
+  for (const auto& p : points) {
+    const Cell c = grid.cellOf(p);
+    std::optional<ClosestPoint> best;
     for (long dx = -1; dx <= 1; ++dx)
       for (long dy = -1; dy <= 1; ++dy)
         for (long dz = -1; dz <= 1; ++dz) {
           const auto it = grid.buckets.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it != grid.buckets.end()) best = std::min(best, closestPoint(it->second, points[i]).distance);
+          if (it == grid.buckets.end()) continue;
+          const ClosestPoint near = closestPoint(it->second, p);
+          if (!best || near.distance < best->distance) best = near;
         }
     // Any face nearer than one cell overlaps the 27 cells around the query, so `best` is exact then.
-    out[i] = best <= grid.cell ? best : closestPoint(mesh, points[i]).distance;
+    if (!best || best->distance > grid.cell) best = closestPoint(mesh, p);
+    out.distance.push_back(best->distance);
+    out.normal.push_back(best->normal);
   }
   return out;
 }

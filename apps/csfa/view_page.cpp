@@ -62,7 +62,7 @@ std::pair<double, double> valueRange(const std::vector<double>& values) {
 }
 
 struct Decimated {
-  std::vector<Eigen::Vector3d> points, path, boundary;
+  std::vector<Eigen::Vector3d> points, normals, path, pathNormals, boundary;
   std::vector<std::vector<double>> values;  // per metric, per kept point
   std::vector<double> pointProbe, pathProbe, boundaryProbe;
   std::size_t pointStride = 1, probeStride = 1, boundaryTotal = 0;
@@ -75,6 +75,7 @@ Decimated decimate(const ViewScene& s, std::size_t maxPoints) {
   d.values.resize(s.metrics.size());
   for (std::size_t i = 0; i < s.points.size(); i += d.pointStride) {
     d.points.push_back(s.points[i]);
+    if (!s.pointNormals.empty()) d.normals.push_back(s.pointNormals[i]);
     for (std::size_t m = 0; m < s.metrics.size(); ++m) d.values[m].push_back(s.metrics[m].values[i]);
     d.pointProbe.push_back(static_cast<double>(s.pointProbe[i]));
   }
@@ -86,6 +87,7 @@ Decimated decimate(const ViewScene& s, std::size_t maxPoints) {
     const bool last = i + 1 == s.probes.size();
     if (i % d.probeStride == 0 || last) {
       d.path.push_back(s.probes[i].target);
+      if (!s.probeNormals.empty()) d.pathNormals.push_back(s.probeNormals[i]);
       d.pathProbe.push_back(static_cast<double>(i));
     }
     if (s.probes[i].boundary && boundarySeen++ % boundaryStride == 0) {
@@ -143,8 +145,10 @@ std::string dataJson(const ViewScene& s, const Decimated& d) {
   out.pop_back();  // the closing brace; the arrays follow
   out += ",\"metrics\":" + metricsJson(s, d);
   out += ",\"points\":" + numberArray(d.points, "%.3f", xyz);
+  out += ",\"point_normals\":" + numberArray(d.normals, "%.3f", xyz);
   out += ",\"point_probe\":" + numberArray(d.pointProbe, "%.0f", scalar);
   out += ",\"path\":" + numberArray(d.path, "%.3f", xyz);
+  out += ",\"path_normals\":" + numberArray(d.pathNormals, "%.3f", xyz);
   out += ",\"path_probe\":" + numberArray(d.pathProbe, "%.0f", scalar);
   out += ",\"boundary\":" + numberArray(d.boundary, "%.3f", xyz);
   out += ",\"boundary_probe\":" + numberArray(d.boundaryProbe, "%.0f", scalar);

@@ -24,13 +24,16 @@ struct ViewMetric {
 
 struct ViewScene {
   std::string title;
-  std::string meshName;                 // empty when no part is shown
-  const TriangleMesh* mesh = nullptr;   // the part, or null
-  std::vector<Eigen::Vector3d> points;  // discovered points in discovery order, mm
-  std::vector<std::size_t> pointProbe;  // per point: index of the probe that found it (non-decreasing)
-  std::vector<ViewMetric> metrics;      // what the points can be coloured by; the first is shown first
-  std::vector<ViewProbe> probes;        // every probe in order
-  std::optional<double> step;           // d, mm, when known
+  std::string meshName;                       // empty when no part is shown
+  const TriangleMesh* mesh = nullptr;         // the part, or null
+  std::vector<Eigen::Vector3d> points;        // discovered points in discovery order, mm
+  std::vector<Eigen::Vector3d> pointNormals;  // per point: surface normal (sensor side), or empty; the
+                                              // page hides points whose surface faces away from the camera
+  std::vector<std::size_t> pointProbe;        // per point: index of the probe that found it (non-decreasing)
+  std::vector<ViewMetric> metrics;            // what the points can be coloured by; the first is shown first
+  std::vector<ViewProbe> probes;              // every probe in order
+  std::vector<Eigen::Vector3d> probeNormals;  // per probe: surface normal near its target, or empty
+  std::optional<double> step;                 // d, mm, when known
 };
 
 struct ViewPageOptions {

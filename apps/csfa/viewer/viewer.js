@@ -21,6 +21,21 @@
 
   function floatAttribute(flat) { return new THREE.Float32BufferAttribute(flat, 3); }
 
+  // A part is a zero-thickness shell: what was measured on its other side lies right behind the faces
+  // seen, so the depth test alone shows it through them. Given the surface normal at each vertex, the
+  // fragments of points and path on surface facing away from the camera are not drawn.
+  function cullBackFacing(material, geometry, normals) {
+    if (normals.length === 0 || normals.length !== geometry.getAttribute('position').array.length) return;
+    geometry.setAttribute('normal', floatAttribute(normals));
+    material.onBeforeCompile = (shader) => {
+      shader.vertexShader = shader.vertexShader
+        .replace('void main() {', 'varying float vFacing;\nvoid main() {')
+        .replace('#include <project_vertex>', '#include <project_vertex>\nvFacing = (normalMatrix * normal).z;');
+      shader.fragmentShader = shader.fragmentShader
+        .replace('void main() {', 'varying float vFacing;\nvoid main() {\nif (vFacing < 0.0) discard;');
+    };
+  }
+
   // Index of the last element whose probe index is <= probe (arrays are sorted), plus one.
   function countUpTo(probes, probe) {
     let lo = 0, hi = probes.length;
@@ -88,11 +103,14 @@
   const pointMaterial = new THREE.PointsMaterial({ size: 3, vertexColors: true, sizeAttenuation: false });
   const points = new THREE.Points(pointGeometry, pointMaterial);
   scene.add(points);
+  cullBackFacing(pointMaterial, pointGeometry, data.point_normals);
 
   const pathGeometry = new THREE.BufferGeometry();
   pathGeometry.setAttribute('position', floatAttribute(data.path));
-  const path = new THREE.Line(pathGeometry, new THREE.LineBasicMaterial({ color: 0xffd400, transparent: true, opacity: 0.55 }));
+  const pathMaterial = new THREE.LineBasicMaterial({ color: 0xffd400, transparent: true, opacity: 0.55 });
+  const path = new THREE.Line(pathGeometry, pathMaterial);
   scene.add(path);
+  cullBackFacing(pathMaterial, pathGeometry, data.path_normals);
 
   const boundaryGeometry = new THREE.BufferGeometry();
   boundaryGeometry.setAttribute('position', floatAttribute(data.boundary));
