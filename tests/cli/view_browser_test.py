@@ -6,7 +6,8 @@ Checks: the capture is not blank; the plate is drawn where the page's top view p
 the bounding box of part, points and probe targets with 10 % margin, centred, orthographic); the plate's
 rectangle is filled; nothing is drawn far outside the framed box; the points are drawn in the colour ramp
 (saturated blues, several shades), distinct from the background and from the grey part; and the replay
-opened at a tenth of the probes (page.html#probe=N) shows correspondingly fewer points.
+opened at a tenth of the probes (page.html#probe=N) shows correspondingly fewer points; seen from below
+(#view=bottom) the plate is drawn but its points, measured on the top side, are not.
 
 Exit 77 (ctest SKIP_RETURN_CODE) when no Chromium is installed. Python standard library only.
   view_browser_test.py --csfa build/bin/csfa --work DIR [--chromium PATH] [--keep-png FILE]
@@ -100,7 +101,7 @@ def run(cmd):
         sys.exit("FAIL: %s exited %d: %s" % (" ".join(cmd), result.returncode, result.stderr.strip()))
 
 
-def screenshot(chromium, page, png, work, extra=""):
+def screenshot(chromium, page, png, work, view="top", extra=""):
     profile = os.path.join(work, "chromium-profile")
     shutil.rmtree(profile, ignore_errors=True)
     run([chromium, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
@@ -109,7 +110,7 @@ def screenshot(chromium, page, png, work, extra=""):
          # Any network request would go to a closed port: the page must render from the file alone.
          "--proxy-server=http://127.0.0.1:9", "--proxy-bypass-list=<-loopback>",
          "--window-size=%d,%d" % (WIDTH, HEIGHT), "--virtual-time-budget=8000", "--screenshot=" + png,
-         "file://" + os.path.abspath(page) + "#view=top&panel=0" + extra])
+         "file://" + os.path.abspath(page) + "#view=" + view + "&panel=0" + extra])
 
 
 def expected_rects(folder, stl):
@@ -194,10 +195,22 @@ def main():
     # Replay: after a tenth of the probes about a tenth of the points exist (the part stays grey).
     probes = len(path_targets(os.path.join(folder, "path.csv")))
     early = os.path.join(args.work, "plate_early.png")
-    screenshot(chromium, page, early, args.work, "&probe=%d" % (probes // 10))
+    screenshot(chromium, page, early, args.work, extra="&probe=%d" % (probes // 10))
     full, part = blue_pixels(rows, plate), blue_pixels(read_png(early), plate)
     if not 0.03 * full < part < 0.25 * full:
         failures.append("replay at probe %d: %d blue pixels against %d for the whole scan" % (probes // 10, part, full))
+    # From below (screen up is -y) the image is the top view upside down; the grey plate hides the points
+    # on its far side.
+    below = os.path.join(args.work, "plate_below.png")
+    screenshot(chromium, page, below, args.work, view="bottom")
+    below_rows = read_png(below)
+    mirrored = (plate[0], HEIGHT - plate[3], plate[2], HEIGHT - plate[1])
+    grey = sum(1 for y in range(int(mirrored[1]) + 4, int(mirrored[3]) - 4)
+               for x in range(int(mirrored[0]) + 4, int(mirrored[2]) - 4) if max(below_rows[y][x]) - min(below_rows[y][x]) < 12
+               and below_rows[y][x][0] > 90)
+    hidden = blue_pixels(below_rows, mirrored)
+    if hidden > 0.01 * full or grey < 0.8 * (mirrored[2] - mirrored[0] - 8) * (mirrored[3] - mirrored[1] - 8):
+        failures.append("from below: %d blue pixels (points seen through the part), %d grey" % (hidden, grey))
     for f in failures:
         print("FAIL: " + f)
     if not failures:

@@ -1,7 +1,7 @@
 // The csfa scan viewer. Reads the scan embedded by `csfa view` (JSON in #scan-data: coordinates in mm,
 // flat x,y,z arrays; *_probe arrays give the probe index at which each element appears) and draws the
 // part, the discovered points coloured by one metric, the probe path and the boundary probes, with a
-// slider that replays the probes in order. URL hash options: view=top|iso|front, panel=0 hides the panel,
+// slider that replays the probes in order. URL hash options: view=top|bottom|iso|front, panel=0 hides the panel,
 // probe=N opens the replay after probe N (0-based).
 (function () {
   'use strict';
@@ -126,7 +126,7 @@
 
   // Orthographic frame that fits the bounding box, seen from the named view, with 10 % margin.
   function setView(name) {
-    const dirs = { top: [0, -1e-4, 1], front: [0, -1, 0], iso: [1, -1, 1.2] };
+    const dirs = { top: [0, -1e-4, 1], bottom: [0, -1e-4, -1], front: [0, -1, 0], iso: [1, -1, 1.2] };
     const d = dirs[name] || dirs.iso;
     const dir = new THREE.Vector3(d[0], d[1], d[2]).normalize();
     camera.position.copy(centre).addScaledVector(dir, radius * 4);
@@ -212,7 +212,7 @@
   document.getElementById('play').addEventListener('click', togglePlay);
   window.addEventListener('resize', () => { renderer.setSize(window.innerWidth, window.innerHeight); setView(currentView); });
   window.addEventListener('keydown', (e) => {
-    const views = { t: 'top', i: 'iso', f: 'front' };
+    const views = { t: 'top', b: 'bottom', i: 'iso', f: 'front' };
     if (views[e.key]) { currentView = views[e.key]; setView(currentView); }
   });
   let currentView = hash.get('view') || 'iso';
