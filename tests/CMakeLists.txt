@@ -36,13 +36,36 @@ add_test(NAME InstalledPackage.ConsumerBuildsAndRuns
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(InstalledPackage.ConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
 
+# Python-driven tests run on Debian's python3 (PYTHON= overrides it), standard library only.
+if(DEFINED ENV{PYTHON})
+  set(CSFA_PYTHON_DEFAULT $ENV{PYTHON})
+else()
+  set(CSFA_PYTHON_DEFAULT /usr/bin/python3)
+endif()
+set(CSFA_PYTHON ${CSFA_PYTHON_DEFAULT} CACHE FILEPATH "Python 3 that runs the script tests")
 # `csfa serve` against the shipped Python client (scripts/serve_client.py), over a pipe and over
-# loopback TCP; replay and serve byte-identical to the simulator; protocol errors. Debian's python3.
-set(CSFA_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the Python-driven tests (standard library only)")
+# loopback TCP; replay and serve byte-identical to the simulator; protocol errors.
 if(TARGET csfa_cli)
   foreach(case pipe tcp identical protocol)
     add_test(NAME Serve.PythonClient.${case}
       COMMAND ${CSFA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/serve/serve_test.py $<TARGET_FILE:csfa_cli> ${case})
     set_tests_properties(Serve.PythonClient.${case} PROPERTIES TIMEOUT 300)
   endforeach()
+endif()
+# `csfa view` in a real browser: headless Chromium renders a flat-plate page and the screenshot is checked
+# (tests/cli/view_browser_test.py). Skipped (exit 77) where Chromium is not installed; scripts/ci_view.sh
+# installs it and requires the test to run.
+if(TARGET csfa_cli)
+  add_test(NAME CliView.RendersInHeadlessChromium
+    COMMAND ${CSFA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/view_browser_test.py
+      --csfa $<TARGET_FILE:csfa_cli> --work ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
+  set_tests_properties(CliView.RendersInHeadlessChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+endif()
+# scripts/figure3d.py renders a flat-plate scan in the paper's colours, deterministically; skipped (exit 77)
+# without python3-vtk9 and xvfb.
+if(TARGET csfa_cli)
+  add_test(NAME Figure3d.RendersPlateInPaperColours
+    COMMAND ${CSFA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/figure3d_test.py
+      --csfa $<TARGET_FILE:csfa_cli> --work ${CMAKE_CURRENT_BINARY_DIR}/figure3d)
+  set_tests_properties(Figure3d.RendersPlateInPaperColours PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
