@@ -10,6 +10,7 @@
 
 #include "command.h"
 #include "csfa/error.h"
+#include "csfa/io/parse.h"
 #include "csfa/io/scan_files.h"
 #include "csfa/mesh/load.h"
 #include "csfa/meshes/test_pieces.h"
@@ -105,7 +106,7 @@ double scaleFromRun(const nlohmann::json& run) {
   const auto line = run.value("command_line", nlohmann::json::array());
   for (std::size_t i = 0; line.is_array() && i + 1 < line.size(); ++i)
     if (line[i] == "--scale" && line[i + 1].is_string())
-      return parseNumbers(line[i + 1].get<std::string>(), "run.json command line --scale", 1)[0];
+      return parseNumbers(line[i + 1].get<std::string>(), "run.json command line --scale", {1}, "a number")[0];
   return 1.0;
 }
 
@@ -115,6 +116,7 @@ std::optional<MeshSource> meshFromRun(const nlohmann::json& run, const fs::path&
   const auto it = run.find("mesh");
   if (it == run.end() || !it->is_string()) return std::nullopt;
   const std::string name = it->get<std::string>();
+  if (name.empty()) return std::nullopt;  // a replay or serve session without a mesh
   MeshSource source;
   if (name.rfind("piece:", 0) == 0) {
     source.piece = name.substr(6);
