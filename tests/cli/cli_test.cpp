@@ -198,4 +198,21 @@ TEST_F(Cli, MessagesNameTheOptionTheUserGave) {
   }
 }
 
+// The operator may hold the sensor at its stand-off instead of touching the part (regression: "--start
+// 30 mm from the surface: put it on the part"); an unreachable robot start says so on stderr.
+TEST_F(Cli, StartAtTheSensorsStandOffAndUnreachableRobotStart) {
+  const fs::path out = dir_ / "standoff";
+  const CliRun r = csfa("scan --piece flat_plate --step 6 --kappa 0 --start 10,10,30 --quiet --out " + out.string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto run = nlohmann::json::parse(slurp(out / "run.json"));
+  EXPECT_NEAR(run["configuration"]["start_point"][2].get<double>(), 0.0, 1e-9);  // the surface point below
+  const CliRun far = csfa("scan --piece flat_plate --step 6 --kappa 0 --start 10,10,60 --quiet --out " + out.string(), dir_);
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.err.find("--start: 60 mm from the surface"), std::string::npos) << far.err;
+  const CliRun robot = csfa("scan --piece flat_plate --step 6 --kappa 0 --robot ur10e --base 0,-3000,-300 --quiet --out " +
+                                (dir_ / "far").string(), dir_);
+  EXPECT_EQ(robot.code, 0) << robot.err;
+  EXPECT_NE(robot.err.find("out of the robot's reach"), std::string::npos) << robot.err;
+}
+
 }  // namespace csfa

@@ -23,7 +23,7 @@ struct TriangleMesh;
 constexpr double kOnlineRadiusPerStep = 0.70710678118654752;  // 1 / sqrt(2)
 
 struct PlannerSetup {
-  double step = 3.0;                         // d, mm; default 3; (0, 1000]
+  double step = CsfaOptions().step;          // d, mm; default 3 (CsfaOptions); (0, 1000]
   std::optional<double> kappa;               // max principal curvature for Eq. (3), 1/mm; >= 0, < 2/d
   std::optional<double> leafWidth;           // leaf width w, overrides Eq. (3), mm; [d/100, 100 d]
   bool autoLeaf = false;                     // Eq. (3) with the mesh's robust curvature maximum
@@ -35,10 +35,11 @@ struct PlannerSetup {
   std::optional<Aabb> reach;                 // workspace box, mm; default the mesh box grown by
                                              // reachMargin (a scan without a mesh must give it)
   double reachMargin = 50.0;                 // mm; default 50; [0, 1e5]
-  AliasRule rule = AliasRule::Consuming;     // consuming (default) or literal (see planner/csfa.h)
+  AliasRule rule = CsfaOptions().rule;       // consuming (default) or literal (see planner/csfa.h)
   std::optional<MemoryBackend> memory;       // default hash (same answers as the paper's octree);
                                              // proximity uses the leaf width as its ball radius
-  std::size_t probeBudget = 0;               // stop after this many probes; 0 = none (literal: 2e7)
+  std::size_t probeBudget = CsfaOptions().probeBudget;  // stop after this many probes; 0 = none
+                                                        // (default; literal: 2e7)
   bool recordDropped = false;                // keep aliased hypotheses (diagnostics, tests)
 };
 
