@@ -5,8 +5,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "arguments.h"
 #include "command.h"
 #include "csfa/error.h"
+#include "csfa/io/interrupt.h"
 
 namespace csfa::cli {
 
@@ -64,14 +66,27 @@ void progress(const std::string& line) {
 int main(int argc, char** argv) {
   using namespace csfa::cli;
   for (int i = 0; i < argc; ++i) gCommandLine.emplace_back(argv[i]);
+  csfa::installInterruptHandlers();
+  if (const auto bad = invalidUtf8Argument(gCommandLine)) {
+    std::cerr << "csfa: error: " << *bad << "\n";
+    return 2;
+  }
 
   CLI::App app{"csfa: Complete-Surface-Finding Algorithm toolkit (Poole et al., Sensors 2021)"};
   app.require_subcommand(1);
   std::function<void()> action;
+  std::string names;
+  bool known = argc < 2 || argv[1][0] == '-';
   for (auto& cmd : commandRegistry()) {
     CLI::App* sub = app.add_subcommand(cmd.name, cmd.description);
     auto run = cmd.setup(*sub);
     sub->callback([&action, run] { action = run; });
+    names += (names.empty() ? "" : ", ") + cmd.name;
+    known = known || cmd.name == argv[1];
+  }
+  if (!known) {
+    std::cerr << "csfa: error: unknown subcommand '" << argv[1] << "' (expected one of " << names << ")\n";
+    return 2;
   }
   try {
     app.parse(argc, argv);
@@ -85,6 +100,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (action) action();
+  } catch (const csfa::Interrupted& e) {
+    std::cerr << "csfa: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const csfa::InputError& e) {
     std::cerr << "csfa: error: " << e.what() << "\n";
     return 2;

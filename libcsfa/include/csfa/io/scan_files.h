@@ -1,12 +1,12 @@
 #pragma once
 // Files a scan writes. All text formats use fixed "%.6f"-style formatting so that the same scan gives
 // byte-identical files. PLY files are ASCII and open in MeshLab.
+#include <Eigen/Core>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "csfa/io/staged_folder.h"  // the folder these files go into
 #include "csfa/planner/csfa.h"
 
 namespace csfa {
@@ -26,23 +26,5 @@ void writePathPly(const std::filesystem::path& path, const ScanResult& scan);
 
 // Writes text to `path` (whole file at once).
 void writeText(const std::filesystem::path& path, const std::string& text);
-
-// An output folder written all-or-nothing: files go to a hidden staging folder beside `final` and are
-// moved into it on commit(); if the object dies uncommitted, the staging folder is removed and `final`
-// is untouched. `final` may be new, empty, or an earlier csfa output folder: then the files the earlier
-// run wrote (listed in its .csfa-files) are replaced and anything else in the folder is left alone.
-class StagedFolder {
- public:
-  explicit StagedFolder(std::filesystem::path final);
-  ~StagedFolder();
-  StagedFolder(const StagedFolder&) = delete;
-  StagedFolder& operator=(const StagedFolder&) = delete;
-  std::filesystem::path file(const std::string& name) const { return staging_ / name; }
-  void commit();
-
- private:
-  std::filesystem::path final_, staging_;
-  bool committed_ = false;
-};
 
 }  // namespace csfa
