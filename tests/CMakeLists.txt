@@ -29,9 +29,11 @@ if(TARGET test_robot)
 endif()
 
 # find_package(csfa) from an installed tree (STYLE.md 10): install into the build folder, then build
-# and run tests/consumer against it.
-add_test(NAME InstalledPackage.ConsumerBuildsAndRuns
-  COMMAND ${CMAKE_COMMAND}
-    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-set_tests_properties(InstalledPackage.ConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
+# and run tests/consumer against it. Not in a sanitized build: the consumer links without the runtime.
+if(NOT CSFA_SANITIZE)
+  add_test(NAME InstalledPackage.ConsumerBuildsAndRuns
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(InstalledPackage.ConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
+endif()

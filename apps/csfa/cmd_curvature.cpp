@@ -29,7 +29,8 @@ nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json
 
 void run(const CurvatureArgs& a) {
   if (a.quiet) setQuiet(true);
-  if (a.step && !(std::isfinite(*a.step) && *a.step > 0.0)) throw ParameterError("--step must be > 0 mm");
+  if (a.step && !(*a.step > 0.0 && *a.step <= 1000.0))
+    throw ParameterError("--step must be in (0, 1000] mm, got " + std::to_string(*a.step));
   if (a.radius && !(std::isfinite(*a.radius) && *a.radius > 0.0)) throw ParameterError("--radius must be > 0 mm");
   if (!(std::isfinite(a.radiusFactor) && a.radiusFactor > 0.0)) throw ParameterError("--radius-edges must be > 0");
   if (a.degree < 2 || a.degree > 4) throw ParameterError("--jet-degree must be in [2, 4]");
@@ -85,9 +86,15 @@ void run(const CurvatureArgs& a) {
       {"leaf_width_mm", s.leafWidth ? nlohmann::json(*s.leafWidth) : nlohmann::json()},
       {"leaf_over_step", s.leafWidth ? nlohmann::json(*s.leafWidth / *a.step) : nlohmann::json()},
   };
-  if (a.step && !s.leafWidth)
-    progress("curvature: warning: --step " + std::to_string(*a.step) + " mm >= 2 / kappa = " +
-             std::to_string(s.maxStep) + " mm: Eq. (3) has no positive leaf width");
+  // A step Eq. (3) has no leaf for is refused, as `csfa scan --kappa` refuses it.
+  if (a.step && !s.leafWidth) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "--step %g mm is too large for this mesh: Eq. (3) has a positive leaf width only "
+                  "for steps below 2 / kappa = %g mm (kappa %g 1/mm)",
+                  *a.step, s.maxStep, s.robustMax);
+    throw ParameterError(text);
+  }
   j["command_line"] = commandLine();
   j["versions"] = versionsJson();
   writeText(folder.file("curvature.json"), j.dump(2) + "\n");
@@ -109,7 +116,9 @@ const CommandRegistration kCurvature{
     [](CLI::App& sub) {
       auto a = std::make_shared<CurvatureArgs>();
       a->mesh.addOptions(sub);
-      sub.add_option("--step", a->step, "Step d, mm: report the Eq. 3 leaf width for it");
+      sub.add_option(
+          "--step", a->step,
+          "Step d, mm, in (0, 1000]: report the Eq. 3 leaf width for it (an error when d >= 2 / kappa)");
       sub.add_option("--radius", a->radius, "Geodesic neighbourhood radius of the fit, mm (default: --radius-edges)");
       sub.add_option("--radius-edges", a->radiusFactor, "Default radius in mean edge lengths")->default_val(3.0);
       sub.add_option("--jet-degree", a->degree, "Degree of the fitted jet, 2..4")->default_val(2);

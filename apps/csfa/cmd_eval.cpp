@@ -23,15 +23,22 @@ const CommandRegistration kEval{
       auto a = std::make_shared<EvalArgs>();
       a->mesh.addOptions(sub);
       sub.add_option("--points", a->points, "Point cloud (PLY with x y z), mm")->required();
-      sub.add_option("--step", a->step, "Coverage radius d, mm")->required();
-      sub.add_option("--rim-band", a->rimBand, "Exclude samples this close to boundary edges, mm (beam radius)")
+      sub.add_option("--step", a->step, "Coverage radius d, mm, in (0, 1000]")->required();
+      sub.add_option("--rim-band", a->rimBand,
+                     "Exclude samples this close to boundary edges, mm (the beam radius), in [0, 100]")
           ->default_val(5.0);
-      sub.add_option("--samples", a->samples, "Ground-truth samples (0: 4 per d^2)")->default_val(0);
-      sub.add_option("--gt-seed", a->seed, "Ground-truth sampling seed")->default_val(1);
+      sub.add_option("--samples", a->samples, "Ground-truth samples: 0 (4 per d^2) or in [1000, 2e7]")
+          ->default_val(0)
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--gt-seed", a->seed, "Ground-truth sampling seed, >= 0")
+          ->default_val(1)
+          ->check(CLI::NonNegativeNumber);
       return [a] {
+        const CoverageOptions options{a->step, a->rimBand, a->samples, a->seed};
+        validate(options);  // before the mesh and the points are read
         const TriangleMesh mesh = a->mesh.load();
         const auto cloud = readPointCloud(a->points);
-        const CoverageReport r = evaluateCoverage(mesh, cloud, {a->step, a->rimBand, a->samples, a->seed});
+        const CoverageReport r = evaluateCoverage(mesh, cloud, options);
         nlohmann::json j = toJson(r);
         j["step_mm"] = a->step;
         std::cout << j.dump(2) << "\n";

@@ -1,14 +1,14 @@
 // The csfa binary as a user runs it: files, exit codes, one-line errors, determinism.
 #include <gtest/gtest.h>
-
-#include <cmath>
-#include <algorithm>
-#include <cstdlib>
 #include <sys/wait.h>
-#include <fstream>
-#include <sstream>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "csfa/mesh/load.h"
 #include "support/fixtures.h"
@@ -160,6 +160,78 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
     EXPECT_FALSE(fs::exists(out)) << c.name;
     EXPECT_TRUE(r.out.empty()) << c.name;
   }
+}
+
+// ----- issue 12 -----
+
+TEST_F(Cli, Issue12_NonUtf8PathIsRefusedBeforeAnyWork) {
+  // Regression: "internal error" (exit 1) from the JSON writer, after the whole scan had run.
+  const fs::path plate = dir_ / "plate.stl";
+  writeStl(testing::gridPlane(50, 10), plate);
+  const std::string bad = "caf\xe9";  // Latin-1, not UTF-8
+  const fs::path badMesh = dir_ / (bad + ".stl");
+  writeStl(testing::gridPlane(50, 10), badMesh);
+  const std::vector<BadCase> cases = {
+      {"--mesh", "scan --mesh " + badMesh.string() + " --kappa 0 --out " + (dir_ / "out").string(),
+       "--mesh: not valid UTF-8 (byte 0xE9"},
+      {"--out", "scan --mesh " + plate.string() + " --kappa 0 --out " + (dir_ / bad).string(),
+       "--out: not valid UTF-8"},
+      {"--out=", "curvature --piece saddle --out=" + (dir_ / bad).string(), "--out: not valid UTF-8"},
+  };
+  for (const auto& c : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const CliRun r = csfa(c.args + " --quiet", dir_);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0) << c.name;
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / bad)) << c.name;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << c.name;
+  }
+}
+
+TEST_F(Cli, Issue12_UnknownSubcommandIsNamed) {
+  // Regression: "A subcommand is required".
+  const CliRun r = csfa("scna --piece bowl", dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("csfa: error: unknown subcommand 'scna' (expected one of ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("scan"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST_F(Cli, Issue12_EvalAndCurvatureRefuseWhatScanRefuses) {
+  // Regression: eval took --gt-seed -1, --step 1e9, --rim-band 1e9 (coverage 0, gap 0) and --samples 1
+  // (coverage 1); curvature --step 400 exited 0 with a null leaf.
+  const fs::path plate = dir_ / "plate.stl";
+  writeStl(testing::gridPlane(50, 10), plate);
+  const fs::path cloud = dir_ / "cloud.ply";
+  std::ofstream(cloud) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                          "property float z\nend_header\n0 0 0\n";
+  const std::string eval = "eval --mesh " + plate.string() + " --points " + cloud.string() + " --step 3";
+  const fs::path cap =
+      dir_ / "cap.stl";  // z = (x^2 + y^2) / 100: kappa about 0.02 / mm, 2 / kappa about 100 mm
+  writeStl(
+      testing::heightField(20, 20, 2.0, {-20, -20}, [](double x, double y) { return (x * x + y * y) / 100; }),
+      cap);
+  const std::vector<BadCase> cases = {
+      {"negative gt seed", eval + " --gt-seed -1", "--gt-seed"},
+      {"huge step", "eval --mesh " + plate.string() + " --points " + cloud.string() + " --step 1e9",
+       "--step"},
+      {"huge rim band", eval + " --rim-band 1e9", "--rim-band"},
+      {"one sample", eval + " --samples 1", "--samples"},
+      {"curvature step beyond 2/kappa",
+       "curvature --mesh " + cap.string() + " --step 400 --quiet --out " + (dir_ / "out").string(),
+       "--step 400 mm is too large"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = csfa(c.args, dir_);
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.name << ": " << r.out;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << c.name;
+  }
+  EXPECT_EQ(csfa(eval + " --samples 1000", dir_).code, 0);  // the least sample count allowed
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -260,9 +261,12 @@ TEST_F(MeshLoad, TruncatedBinaryStlIsAParseFailure) {
 }
 
 TEST_F(MeshLoad, TruncatedPlyIsAParseFailure) {
-  // assimp leaves the missing faces empty; triangulating them would abort the process.
-  expectLoadError(write("truncated.ply", plyHeader(4, 2) + "0 0 0\n1 0 0\n0 1 0\n"),
-                  {"cannot parse", "no vertex indices"});
+  // assimp leaves the missing faces empty and triangulating them would abort: caught before assimp.
+  // (Padded, so that the header's counts fit the file's size.)
+  expectLoadError(write("truncated.ply", plyHeader(4, 2) + "0 0 0\n1 0 0\n0 1 0\n" + std::string(16, ' ')),
+                  {"cannot parse", "truncated", "declares 6 records"});
+  expectLoadError(write("short.ply", plyHeader(4, 2) + "0 0 0\n1 0 0\n0 1 0\n"),
+                  {"cannot parse", "claims 4 vertex records", "can hold"});
 }
 
 TEST_F(MeshLoad, PlyIndexOutOfRangeIsAParseFailure) {
@@ -429,6 +433,64 @@ TEST(MeshValidate, Defects) {
   expectValidateError(
       {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{{0, 1, 2}}, {{1, 0, 3}}, {{0, 1, 4}}}},
       {"1 non-manifold edge", "(0, 0, 0)-(1, 0, 0)"});
+}
+
+// ----- issue 12: hostile files -----
+
+TEST_F(MeshLoad, Issue12_InflatedHeaderCountsFailAtOnce) {
+  // Regression: a 230-byte ASCII PLY claiming 2e8 vertices and faces ran past 120 s at 2.4 GB, an 83-byte
+  // OFF took 26 s and 5.5 GB, a binary PLY header 10 s and 2.4 GB.
+  const std::string claim = "200000000";
+  std::vector<fs::path> files = {
+      write("ascii.ply",
+            "ply\nformat ascii 1.0\ncomment a lying header\nelement vertex " + claim +
+                "\nproperty float x\nproperty float y\nproperty float z\nelement face " + claim +
+                "\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+      write("binary.ply", "ply\nformat binary_little_endian 1.0\nelement vertex " + claim +
+                              "\nproperty float x\nproperty float y\nproperty float z\nend_header\n" +
+                              std::string(36, '\0')),
+      write("counts.off", "OFF\n" + claim + " " + claim + " 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+  };
+  // Binary STL whose triangle count wraps around in 32-bit size arithmetic to the file's size.
+  std::string stl(80, 'x');
+  const std::uint32_t triangles = 85899346;  // 84 + 50 * 85899346 = 2^32 + 88
+  stl.append(reinterpret_cast<const char*>(&triangles), 4);
+  stl += std::string(4, '\0');  // 88 bytes
+  files.push_back(write("wrap.stl", stl));
+  for (const fs::path& path : files) {
+    const auto t0 = std::chrono::steady_clock::now();
+    expectLoadError(path, {"claims", "can hold"});
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5) << path;
+  }
+}
+
+TEST_F(MeshLoad, Issue12_OffFaceWithNegativeIndexIsNamed) {
+  // Regression: the face was dropped and the mesh reported as having a "degenerate" face.
+  expectLoadError(write("negative.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 -1 2\n"),
+                  {"face 1", "negative vertex index -1"});
+}
+
+TEST_F(MeshLoad, Issue12_MalformedFilesSayWhatIsWrong) {
+  // Regression: "vertex index out of range" for a bad vertex line, "Failed to determine STL storage
+  // representation" for truncated and compressed STL, and a 284-character line with '?' for newlines.
+  expectLoadError(write("word.obj", "v 0 0 0\nv 1 0 0\nv 1 2 abc\nf 1 2 3\n"),
+                  {"line 3: malformed vertex line 'v 1 2 abc'"});
+  const fs::path truncated = dir_ / "truncated.stl";
+  writeStl(grid(2, 2, 1.0), truncated);
+  fs::resize_file(truncated, 300);
+  expectLoadError(truncated, {"claims 8 triangles", "has 300 bytes", "truncated"});
+  expectLoadError(write("tiny.stl", "\x01\x02"), {"too short"});
+  expectLoadError(write("packed.stl", std::string("\x1f\x8b\x08\x00", 4) + std::string(200, 'z')),
+                  {"gzip-compressed"});
+  const fs::path ascii =
+      write("lines.stl", asciiStl({{"0 0 0", "1 0 0", "0 abc 0"}, {"1 1 1", "2 2 2", "3 3 3"}}));
+  try {
+    loadMesh(ascii);
+    FAIL();
+  } catch (const MeshError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message, ascii.string() + ": cannot parse: 'abc' is not a number");
+  }
 }
 
 }  // namespace

@@ -1,16 +1,17 @@
 #include "csfa/io/scan_files.h"
 
-#include <cstdint>
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
-#include <string_view>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <system_error>
 
 #include "csfa/error.h"
+#include "io/internal/ply_header.h"
 
 namespace csfa {
 
@@ -94,102 +95,125 @@ void writePointCloudPly(const std::filesystem::path& path, const std::vector<Eig
   out.close();
 }
 
-std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open point cloud");
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("ply", 0) != 0) throw InputError(path.string() + ": not a PLY file");
-  std::string format;
-  std::size_t count = 0;
-  std::vector<std::pair<std::string, std::string>> props;  // (type, name) of the vertex element
-  bool inVertex = false, sawVertex = false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+namespace {
+
+using io_internal::PlyElement;
+using io_internal::PlyFormat;
+
+struct XyzColumns {
+  int x = -1, y = -1, z = -1;
+};
+
+XyzColumns findXyz(const PlyElement& vertex, const std::string& what) {
+  XyzColumns c;
+  for (int i = 0; i < int(vertex.properties.size()); ++i) {
+    const io_internal::PlyProperty& p = vertex.properties[i];
+    if (p.list) throw InputError(what + ": list property in the vertex element");
+    if (p.name == "x") c.x = i;
+    if (p.name == "y") c.y = i;
+    if (p.name == "z") c.z = i;
+  }
+  if (c.x < 0 || c.y < 0 || c.z < 0) throw InputError(what + ": vertices lack x, y or z");
+  return c;
+}
+
+// One vertex per line with exactly one value per property; then as many further non-empty lines as
+// the later elements have records, no more, no fewer.
+std::vector<Eigen::Vector3d> readAsciiVertices(std::istream& in, const std::vector<PlyElement>& elements,
+                                               const std::string& what) {
+  const PlyElement& vertex = elements.front();
+  const XyzColumns c = findXyz(vertex, what);
+  std::vector<Eigen::Vector3d> pts(vertex.count);
+  std::vector<double> v(vertex.properties.size());
+  std::string line, token;
+  for (std::size_t i = 0; i < vertex.count; ++i) {
+    if (!std::getline(in, line)) throw InputError(what + ": truncated at vertex " + std::to_string(i));
     std::istringstream ls(line);
-    std::string key;
-    ls >> key;
-    if (key == "format") {
-      ls >> format;
-    } else if (key == "element") {
-      std::string name;
-      ls >> name;
-      inVertex = name == "vertex";
-      if (inVertex) {
-        if (!(ls >> count)) throw InputError(path.string() + ": malformed vertex element");
-        sawVertex = true;
-      } else if (!sawVertex) {
-        throw InputError(path.string() + ": the vertex element must come first");
-      }
-    } else if (key == "property" && inVertex) {
-      std::string type, name;
-      ls >> type;
-      if (type == "list") throw InputError(path.string() + ": list property in the vertex element");
-      ls >> name;
-      props.emplace_back(type, name);
-    } else if (key == "end_header") {
-      break;
+    std::size_t n = 0;
+    while (ls >> token) {
+      if (n == v.size())
+        throw InputError(what + ": vertex " + std::to_string(i) + " has more than the " +
+                         std::to_string(v.size()) + " values the header declares");
+      char* end = nullptr;
+      v[n] = std::strtod(token.c_str(), &end);
+      if (end != token.c_str() + token.size())
+        throw InputError(what + ": '" + token.substr(0, 40) + "' is not a number at vertex " +
+                         std::to_string(i));
+      ++n;
     }
+    if (n != v.size())
+      throw InputError(what + ": vertex " + std::to_string(i) + " has " + std::to_string(n) +
+                       " values, the header declares " + std::to_string(v.size()));
+    pts[i] = {v[c.x], v[c.y], v[c.z]};
   }
-  if (!sawVertex) throw InputError(path.string() + ": no vertex element");
-  int ix = -1, iy = -1, iz = -1;
-  for (int i = 0; i < int(props.size()); ++i) {
-    if (props[i].second == "x") ix = i;
-    if (props[i].second == "y") iy = i;
-    if (props[i].second == "z") iz = i;
+  std::uint64_t expected = 0;
+  for (std::size_t e = 1; e < elements.size(); ++e) expected += elements[e].count;
+  const std::uint64_t lines = io_internal::countDataLines(in);
+  if (lines != expected)
+    throw InputError(what + ": the header declares " + std::to_string(vertex.count) + " vertices and " +
+                     std::to_string(expected) + " further records, but " +
+                     std::to_string(vertex.count + lines) + " data lines follow it");
+  return pts;
+}
+
+std::vector<Eigen::Vector3d> readBinaryVertices(std::istream& in, const std::vector<PlyElement>& elements,
+                                                const std::string& what) {
+  const PlyElement& vertex = elements.front();
+  const XyzColumns c = findXyz(vertex, what);
+  std::vector<int> off(vertex.properties.size() + 1, 0);
+  for (std::size_t i = 0; i < vertex.properties.size(); ++i)
+    off[i + 1] = off[i] + io_internal::plyTypeSize(vertex.properties[i].type);
+  for (const int i : {c.x, c.y, c.z}) {
+    const std::string& t = vertex.properties[i].type;
+    if (t != "float" && t != "float32" && t != "double" && t != "float64")
+      throw InputError(what + ": coordinates must be float or double");
   }
-  if (ix < 0 || iy < 0 || iz < 0) throw InputError(path.string() + ": vertices lack x, y or z");
-  auto size = [&](const std::string& t) -> int {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
-    if (t == "double" || t == "float64") return 8;
-    throw InputError(path.string() + ": unknown PLY type '" + t + "'");
+  std::vector<char> rec(off.back());
+  auto get = [&](int i) -> double {
+    const char* p = rec.data() + off[i];
+    if (io_internal::plyTypeSize(vertex.properties[i].type) == 4) {
+      float f;
+      std::memcpy(&f, p, 4);
+      return f;
+    }
+    double d;
+    std::memcpy(&d, p, 8);
+    return d;
   };
-  // A header may claim any count: check it against what the file can hold before allocating.
-  {
-    const auto here = in.tellg();
-    in.seekg(0, std::ios::end);
-    const auto left = static_cast<std::uint64_t>(in.tellg() - here);
-    in.seekg(here);
-    if (count > left / 2 + 1)
-      throw InputError(path.string() + ": header claims " + std::to_string(count) + " vertices, more than the file holds");
+  std::vector<Eigen::Vector3d> pts(vertex.count);
+  for (std::size_t i = 0; i < vertex.count; ++i) {
+    if (!in.read(rec.data(), static_cast<std::streamsize>(rec.size())))
+      throw InputError(what + ": truncated at vertex " + std::to_string(i));
+    pts[i] = {get(c.x), get(c.y), get(c.z)};
   }
-  std::vector<Eigen::Vector3d> pts(count);
-  if (format == "ascii") {
-    std::vector<double> v(props.size());
-    std::string token;
-    for (std::size_t i = 0; i < count; ++i) {
-      for (auto& x : v) {
-        if (!(in >> token)) throw InputError(path.string() + ": truncated at vertex " + std::to_string(i));
-        char* end = nullptr;
-        x = std::strtod(token.c_str(), &end);
-        if (end != token.c_str() + token.size())
-          throw InputError(path.string() + ": '" + token + "' is not a number at vertex " + std::to_string(i));
-      }
-      pts[i] = {v[ix], v[iy], v[iz]};
-    }
-  } else if (format == "binary_little_endian") {
-    std::vector<int> off(props.size() + 1, 0);
-    for (std::size_t i = 0; i < props.size(); ++i) off[i + 1] = off[i] + size(props[i].first);
-    std::vector<char> rec(off.back());
-    auto get = [&](int i) -> double {
-      const std::string& t = props[i].first;
-      const char* p = rec.data() + off[i];
-      if (t == "float" || t == "float32") { float f; std::memcpy(&f, p, 4); return f; }
-      if (t == "double" || t == "float64") { double d; std::memcpy(&d, p, 8); return d; }
-      throw InputError(path.string() + ": coordinates must be float or double");
-    };
-    for (std::size_t i = 0; i < count; ++i) {
-      if (!in.read(rec.data(), static_cast<std::streamsize>(rec.size())))
-        throw InputError(path.string() + ": truncated at vertex " + std::to_string(i));
-      pts[i] = {get(ix), get(iy), get(iz)};
-    }
-  } else {
-    throw InputError(path.string() + ": unsupported PLY format '" + format + "'");
-  }
-  for (std::size_t i = 0; i < count; ++i)
-    if (!pts[i].allFinite()) throw InputError(path.string() + ": non-finite coordinate at vertex " + std::to_string(i));
+  if (elements.size() == 1 && in.peek() != std::char_traits<char>::eof())
+    throw InputError(what + ": data after the " + std::to_string(vertex.count) +
+                     " vertices the header declares (wrong vertex count?)");
+  return pts;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
+  const std::string what = path.string();
+  std::error_code ec;
+  const std::uint64_t bytes = std::filesystem::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  if (ec || !in) throw InputError(what + ": cannot open point cloud");
+  const io_internal::PlyHeader h = io_internal::readPlyHeader(in, bytes, what);
+  if (h.elements.empty() || h.elements.front().name != "vertex")
+    throw InputError(what +
+                     (h.elements.empty() ? ": no vertex element" : ": the vertex element must come first"));
+  std::vector<Eigen::Vector3d> pts;
+  if (h.format == PlyFormat::kAscii)
+    pts = readAsciiVertices(in, h.elements, what);
+  else if (h.format == PlyFormat::kBinaryLittleEndian)
+    pts = readBinaryVertices(in, h.elements, what);
+  else
+    throw InputError(what + ": unsupported PLY format 'binary_big_endian'");
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!pts[i].allFinite())
+      throw InputError(what + ": non-finite coordinate at vertex " + std::to_string(i));
   return pts;
 }
 
@@ -229,76 +253,6 @@ void writePathPly(const std::filesystem::path& path, const ScanResult& scan) {
     out.integer(i) << '\n';
   }
   out.close();
-}
-
-namespace {
-// Names of the files the previous run put in a folder, so that a rerun replaces exactly those.
-constexpr const char* kManifest = ".csfa-files";
-}  // namespace
-
-StagedFolder::StagedFolder(std::filesystem::path final) {
-  namespace fs = std::filesystem;
-  if (final.empty()) throw ParameterError("--out: no output folder given");
-  std::error_code ec;
-  // "out/", "." and "a/../b" all name a folder: normalise so that the staging folder is a sibling.
-  fs::path normal = fs::absolute(final).lexically_normal();
-  if (!normal.has_filename()) normal = normal.parent_path();  // "out/" -> "out"
-  final_ = fs::weakly_canonical(normal, ec);
-  if (ec) throw InputError("--out: cannot resolve " + final.string() + ": " + ec.message());
-  if (!final_.has_filename() || final_ == final_.root_path())
-    throw ParameterError("--out: " + final.string() + " is not a folder csfa can write into");
-  const fs::path parent = final_.parent_path();
-  fs::create_directories(parent, ec);
-  if (ec) throw InputError("--out: cannot create " + parent.string() + ": " + ec.message());
-  if (fs::exists(final_) && !fs::is_directory(final_))
-    throw InputError("--out: " + final.string() + " exists and is not a folder");
-  // Only an earlier csfa output (it has run.json) or an empty folder may be written into.
-  if (fs::is_directory(final_) && !fs::is_empty(final_) && !fs::exists(final_ / "run.json"))
-    throw InputError("--out: " + final.string() + " is a non-empty folder that is not a csfa output folder");
-  staging_ = parent / ("." + final_.filename().string() + ".partial");
-  fs::remove_all(staging_, ec);
-  fs::create_directories(staging_, ec);
-  if (ec) throw InputError("--out: cannot create " + staging_.string() + ": " + ec.message());
-}
-
-StagedFolder::~StagedFolder() {
-  if (!committed_) {
-    std::error_code ec;
-    std::filesystem::remove_all(staging_, ec);
-  }
-}
-
-void StagedFolder::commit() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(final_)) {
-    std::string manifest;
-    for (const auto& e : fs::directory_iterator(staging_)) manifest += e.path().filename().string() + "\n";
-    writeText(staging_ / kManifest, manifest);
-    fs::rename(staging_, final_, ec);
-    if (ec) throw InputError("--out: cannot move results into " + final_.string() + ": " + ec.message());
-    committed_ = true;
-    return;
-  }
-  // Rerun into an earlier output folder: remove what the earlier run wrote, move the new files in, and
-  // leave anything else the user put there alone.
-  {
-    std::ifstream in(final_ / kManifest);
-    std::string name;
-    while (std::getline(in, name))
-      if (!name.empty() && name.find('/') == std::string::npos) fs::remove(final_ / name, ec);
-  }
-  std::string manifest;
-  for (const auto& e : fs::directory_iterator(staging_)) {
-    const std::string name = e.path().filename().string();
-    fs::remove_all(final_ / name, ec);
-    fs::rename(e.path(), final_ / name, ec);
-    if (ec) throw InputError("--out: cannot move " + name + " into " + final_.string() + ": " + ec.message());
-    manifest += name + "\n";
-  }
-  writeText(final_ / kManifest, manifest);
-  fs::remove_all(staging_, ec);
-  committed_ = true;
 }
 
 }  // namespace csfa

@@ -20,6 +20,7 @@
 
 #include "csfa/error.h"
 #include "mesh/internal/assimp_import.h"
+#include "mesh/internal/file_checks.h"
 
 namespace csfa {
 
@@ -194,6 +195,7 @@ LoadResult loadMesh(const std::filesystem::path& path, const LoadOptions& option
     throw ParameterError(message.str());
   }
   checkFile(path);
+  mesh_internal::checkFileStructure(path);
   const std::string what = path.string();
   mesh_internal::ImportedSoup soup = mesh_internal::importWithAssimp(path);
   TriangleMesh& mesh = soup.mesh;

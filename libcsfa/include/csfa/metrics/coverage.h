@@ -12,12 +12,13 @@
 namespace csfa {
 
 struct CoverageOptions {
-  double step = 3.0;            // d: a sample is covered when a discovered point is within d, mm; > 0
+  double step = 3.0;            // d: a sample is covered when a discovered point is within d, mm;
+                                // in (0, 1000] (the planner's range)
   double rimBand = 5.0;         // samples closer than this to a boundary edge are excluded from
                                 // `coverage` (a sensor of beam radius r cannot centre on a rim), mm;
-                                // default 5 (the beam radius); >= 0
+                                // default 5 (the beam radius); in [0, 100] (the beam radius's range)
   std::size_t samples = 0;      // ground-truth sample count; 0 = 4 per d^2 of area, within [2e4, 4e6];
-                                // at most 2e7
+                                // else in [1000, 2e7] (fewer cannot resolve 0.1 % of coverage)
   std::uint64_t seed = 1;       // ground-truth sampling seed
 };
 void validate(const CoverageOptions& options);

@@ -148,7 +148,17 @@ std::string condenseMessage(const std::string& message) {
     space = false;
     out += ch;
   }
-  constexpr std::size_t kMaxLength = 240;
+  // assimp quotes the rest of the file after a bad token, control characters shown as '?': keep the
+  // token ("Cannot parse string \"abc?endloop?...\"" -> "abc").
+  if (const auto open = out.find('"'); open != std::string::npos) {
+    const auto close = out.find('"', open + 1);
+    const auto mark = out.find('?', open + 1);
+    if (mark != std::string::npos && (close == std::string::npos || mark < close))
+      out.erase(mark, close == std::string::npos ? std::string::npos : close - mark);
+  }
+  if (out.rfind("Cannot parse string \"", 0) == 0 && out.find("as a real number") != std::string::npos)
+    out = "'" + out.substr(21, out.find_first_of("\" ", 21) - 21) + "' is not a number";
+  constexpr std::size_t kMaxLength = 160;
   if (out.size() > kMaxLength) out = out.substr(0, kMaxLength) + "...";
   return out;
 }
