@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs csfa's Debian 12 packages (only those missing; safe to rerun) and builds into build/.
 # Environment: BUILD_DIR (default build), JOBS (default: all cores), CSFA_CMAKE_ARGS (extra cmake args).
+# --packages-only: install the packages, do not build (scripts/fuzz.sh builds its own way).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -23,6 +24,8 @@ if ((${#missing[@]})); then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
+
+if [ "${1:-}" = "--packages-only" ]; then exit 0; fi
 
 build="${BUILD_DIR:-build}"
 jobs="${JOBS:-$(nproc)}"

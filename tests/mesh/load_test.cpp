@@ -493,5 +493,29 @@ TEST_F(MeshLoad, Issue12_MalformedFilesSayWhatIsWrong) {
   }
 }
 
+TEST_F(MeshLoad, Issue12_OffCountsMustBeThreeIntegersAloneOnTheirLine) {
+  // Regression (found by fuzz_mesh_off): assimp read the rest of the counts line as the first vertex,
+  // clamped the bad face indices and crashed (SEGV) inside the importer.
+  expectLoadError(write("crash.off", std::string("OFF 1 1 0 0 0 1\xe0 2\n3 1  2 1 0 0 0  255 0 255\n"
+                                                 "0 1 0 0 0 0 1\xe0 2\n3 0 0 0 3\n")),
+                  {"malformed OFF counts"});
+  // assimp takes the next number as the edge count, here the first vertex's x.
+  expectLoadError(write("two.off", "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), {"malformed OFF counts"});
+  // assimp would read these lines as vertices (0, 0, 0) and drop the ten-vertex face.
+  expectLoadError(write("comment.off", "OFF\n3 1 0\n0 0 0\n# a comment\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                  {"line 4: blank or comment line"});
+  expectLoadError(write("ten.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n10 0 1 2 0 1 2 0 1 2 0\n"),
+                  {"face 0 has 10 vertices"});
+  // What assimp does read the same way still loads: header comments, counts on the keyword line,
+  // no keyword at all, colours after the coordinates.
+  for (const std::string& text :
+       {std::string("# made by hand\nOFF\n\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+        std::string("OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+        std::string("3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+        std::string("COFF\n3 1 0\n0 0 0 1 0 0 1\n1 0 0 0 1 0 1\n0 1 0 0 0 1 1\n3 0 1 2\n")}) {
+    EXPECT_EQ(loadMesh(write("good.off", text)).mesh.faces.size(), 1u) << text;
+  }
+}
+
 }  // namespace
 }  // namespace csfa

@@ -129,22 +129,47 @@ void checkPly(const std::filesystem::path& path, std::uint64_t size, const std::
 
 // --- OFF and OBJ: line by line --------------------------------------------------------------------
 
-// Lines without comments ('#' to the end) and blank lines, numbered from 1.
-class LineReader {
+// OFF lines as assimp's reader sees them. Before the counts, comment ('#') and blank lines are skipped
+// (as assimp does); in the vertex and face data assimp only skips empty lines and would read a comment
+// or a line of spaces as a vertex "0 0 0", stops at a NUL byte and cuts lines at 4096 bytes, so those
+// are refused here rather than read differently from assimp.
+class OffLines {
  public:
-  explicit LineReader(const std::filesystem::path& path) : in_(path, std::ios::binary) {}
-  bool next(std::string& line) {
-    while (std::getline(in_, line)) {
-      ++number_;
+  OffLines(const std::filesystem::path& path, const std::string& what)
+      : in_(path, std::ios::binary), what_(what) {}
+  bool nextHeaderLine(std::string& line) {
+    while (read(line)) {
       if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-      if (line.find_first_not_of(" \t\r\f\v") != std::string::npos) return true;
+      if (line.find_first_not_of(" \t\f\v") != std::string::npos) return true;
+    }
+    return false;
+  }
+  bool nextDataLine(std::string& line) {
+    while (read(line)) {
+      if (line.empty()) continue;
+      const auto first = line.find_first_not_of(" \t\f\v");
+      if (first == std::string::npos || line[first] == '#')
+        fail(what_,
+             "line " + std::to_string(number_) + ": blank or comment line inside the vertex and face data");
+      if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+      return true;
     }
     return false;
   }
   std::size_t number() const { return number_; }
 
  private:
+  bool read(std::string& line) {
+    if (!std::getline(in_, line)) return false;
+    ++number_;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find('\0') != std::string::npos)
+      fail(what_, "line " + std::to_string(number_) + ": NUL byte in an OFF file");
+    if (line.size() > 4000) fail(what_, "line " + std::to_string(number_) + ": longer than 4000 characters");
+    return true;
+  }
   std::ifstream in_;
+  std::string what_;
   std::size_t number_ = 0;
 };
 
@@ -152,34 +177,53 @@ struct OffCounts {
   std::int64_t vertices = 0, faces = 0;
 };
 
-// The header token ("OFF", also "COFF", "NOFF", "STOFF", ...) and the counts after it, on its line or
-// the next. Returns false for a file this check leaves to assimp (binary OFF, no OFF token).
-bool readOffCounts(LineReader& lines, const std::string& what, OffCounts& counts) {
+// "[ST][C][N][4]OFF" (texture, colour, normal, homogeneous variants), optional as in assimp.
+bool isOffKeyword(std::string_view t) {
+  if (t.rfind("ST", 0) == 0) t.remove_prefix(2);
+  for (const char c : {'C', 'N', '4'})
+    if (!t.empty() && t.front() == c) t.remove_prefix(1);
+  return t == "OFF";
+}
+
+// The optional header keyword and the counts line "VERTICES FACES EDGES": exactly three integers,
+// since assimp takes whatever number follows the face count as the edge count, even on the next line.
+OffCounts readOffCounts(OffLines& lines, const std::string& what) {
   std::string line;
-  if (!lines.next(line)) fail(what, "empty OFF file");
+  if (!lines.nextHeaderLine(line)) fail(what, "empty OFF file");
   std::vector<std::string_view> t = tokens(line);
-  if (t.empty() || t[0].size() < 3 || t[0].substr(t[0].size() - 3) != "OFF") return false;
-  if (std::find(t.begin(), t.end(), "BINARY") != t.end()) return false;
-  std::vector<std::string> rest(t.begin() + 1, t.end());
-  if (rest.empty()) {
-    if (!lines.next(line)) fail(what, "OFF file ends before the vertex and face counts");
-    for (const auto tok : tokens(line)) rest.emplace_back(tok);
+  std::int64_t ignored = 0;
+  if (!parseInteger(t[0], ignored)) {
+    if (t[0] == "nOFF" || (t[0].size() > 3 && t[0].substr(t[0].size() - 4) == "nOFF"))
+      fail(what, "OFF files with a dimension (nOFF) are not supported");
+    if (!isOffKeyword(t[0])) fail(what, "not an OFF file: '" + excerpt(t[0]) + "' is not an OFF header");
+    if (std::find(t.begin(), t.end(), "BINARY") != t.end()) fail(what, "binary OFF files are not supported");
+    t.erase(t.begin());
   }
-  if (rest.size() < 2 || !parseInteger(rest[0], counts.vertices) || !parseInteger(rest[1], counts.faces))
+  std::vector<std::string> counts(t.begin(), t.end());
+  if (counts.empty()) {
+    if (!lines.nextHeaderLine(line)) fail(what, "OFF file ends before the vertex and face counts");
+    for (const auto tok : tokens(line)) counts.emplace_back(tok);
+  }
+  OffCounts c;
+  std::int64_t edges = 0;
+  if (counts.size() != 3 || !parseInteger(counts[0], c.vertices) || !parseInteger(counts[1], c.faces) ||
+      !parseInteger(counts[2], edges))
     fail(what, "line " + std::to_string(lines.number()) +
-                   ": malformed OFF counts (expected 'VERTICES FACES EDGES')");
-  if (counts.vertices < 0 || counts.faces < 0)
-    fail(what,
-         "line " + std::to_string(lines.number()) + ": negative vertex or face count in the OFF header");
-  return true;
+                   ": malformed OFF counts (expected three integers 'VERTICES FACES EDGES')");
+  if (c.vertices < 0 || c.faces < 0 || edges < 0)
+    fail(what, "line " + std::to_string(lines.number()) + ": negative count in the OFF header");
+  return c;
 }
 
 void checkOffFace(std::string_view line, std::int64_t face, std::int64_t vertices, const std::string& what) {
   const std::vector<std::string_view> t = tokens(line);
   std::int64_t n = 0;
-  if (!parseInteger(t[0], n) || n < 0)
+  if (!parseInteger(t[0], n) || n < 1)
     fail(what,
          "face " + std::to_string(face) + ": '" + excerpt(line) + "' does not start with its vertex count");
+  if (n > 9)  // assimp drops such faces without a word
+    fail(what, "face " + std::to_string(face) + " has " + std::to_string(n) +
+                   " vertices; OFF faces of more than 9 vertices are not supported");
   if (std::int64_t(t.size()) - 1 < n)
     fail(what, "face " + std::to_string(face) + " lists fewer than the " + std::to_string(n) +
                    " vertex indices it announces");
@@ -198,9 +242,8 @@ void checkOffFace(std::string_view line, std::int64_t face, std::int64_t vertice
 }
 
 void checkOff(const std::filesystem::path& path, std::uint64_t size, const std::string& what) {
-  LineReader lines(path);
-  OffCounts c;
-  if (!readOffCounts(lines, what, c)) return;
+  OffLines lines(path, what);
+  const OffCounts c = readOffCounts(lines, what);
   // A vertex takes at least "0 0 0\n", a face at least "0\n".
   const std::uint64_t need =
       saturatingMulAdd(std::uint64_t(c.vertices), 6, saturatingMulAdd(std::uint64_t(c.faces), 2, 0));
@@ -210,7 +253,7 @@ void checkOff(const std::filesystem::path& path, std::uint64_t size, const std::
                    "-byte file can hold");
   std::string line;
   for (std::int64_t v = 0; v < c.vertices; ++v) {
-    if (!lines.next(line))
+    if (!lines.nextDataLine(line))
       fail(what, "truncated: the header's number of vertices is " + std::to_string(c.vertices) +
                      ", the file has " + std::to_string(v));
     const std::vector<std::string_view> t = tokens(line);
@@ -219,7 +262,7 @@ void checkOff(const std::filesystem::path& path, std::uint64_t size, const std::
                      "' (expected X Y Z)");
   }
   for (std::int64_t f = 0; f < c.faces; ++f) {
-    if (!lines.next(line))
+    if (!lines.nextDataLine(line))
       fail(what, "truncated: the header's number of faces is " + std::to_string(c.faces) + ", the file has " +
                      std::to_string(f));
     checkOffFace(line, f, c.vertices, what);
