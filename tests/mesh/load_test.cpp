@@ -504,6 +504,10 @@ TEST_F(MeshLoad, Issue12_OffCountsMustBeThreeIntegersAloneOnTheirLine) {
   // assimp would read these lines as vertices (0, 0, 0) and drop the ten-vertex face.
   expectLoadError(write("comment.off", "OFF\n3 1 0\n0 0 0\n# a comment\n1 0 0\n0 1 0\n3 0 1 2\n"),
                   {"line 4: blank or comment line"});
+  // Found by fuzz_mesh_off: lines of only '\r' or a comment after '\r' indexed an empty token list.
+  expectLoadError(write("returns.off", "\n#B\r\n\n#B\r\n\r#B\r\n\r\n"), {"empty OFF file"});
+  expectLoadError(write("return_line.off", "OFF\n3 1 0\n0 0 0\n\r\r\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                  {"line 4: blank or comment line"});
   expectLoadError(write("ten.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n10 0 1 2 0 1 2 0 1 2 0\n"),
                   {"face 0 has 10 vertices"});
   // What assimp does read the same way still loads: header comments, counts on the keyword line,

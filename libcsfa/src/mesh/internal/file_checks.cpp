@@ -140,18 +140,18 @@ class OffLines {
   bool nextHeaderLine(std::string& line) {
     while (read(line)) {
       if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-      if (line.find_first_not_of(" \t\f\v") != std::string::npos) return true;
+      if (!tokens(line).empty()) return true;
     }
     return false;
   }
   bool nextDataLine(std::string& line) {
     while (read(line)) {
       if (line.empty()) continue;
-      const auto first = line.find_first_not_of(" \t\f\v");
-      if (first == std::string::npos || line[first] == '#')
+      if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+      // Blank by std::isspace, which is what tokens() splits on ("\r" alone is blank too).
+      if (tokens(line).empty())
         fail(what_,
              "line " + std::to_string(number_) + ": blank or comment line inside the vertex and face data");
-      if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
       return true;
     }
     return false;
