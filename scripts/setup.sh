@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs csfa's Debian 12 packages (only those missing; safe to rerun) and builds into build/.
 # Environment: BUILD_DIR (default build), JOBS (default: all cores), CSFA_CMAKE_ARGS (extra cmake args).
-# --packages-only: install the packages, do not build (scripts/fuzz.sh builds its own way).
+# BUILD_TARGETS (default: all), e.g. "test_io test_mesh". --packages-only: install the packages, do not
+# build (scripts/fuzz.sh builds its own way).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -33,4 +34,7 @@ launcher=()
 if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 # shellcheck disable=SC2086
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" ${CSFA_CMAKE_ARGS:-} >&2
-cmake --build "$build" -j "$jobs" >&2
+targets=()
+# shellcheck disable=SC2206
+if [ -n "${BUILD_TARGETS:-}" ]; then targets=(--target ${BUILD_TARGETS}); fi
+cmake --build "$build" -j "$jobs" "${targets[@]}" >&2
