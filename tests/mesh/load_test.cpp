@@ -521,5 +521,20 @@ TEST_F(MeshLoad, Issue12_OffCountsMustBeThreeIntegersAloneOnTheirLine) {
   }
 }
 
+TEST_F(MeshLoad, Issue12_PlyWithControlCharactersFailsAtOnce) {
+  // Found by fuzz_mesh_ply: "end_header" followed by a vertical tab made assimp 5.2 read forever.
+  const std::string body = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
+  const std::string header = plyHeader(4, 2);
+  std::string vt = header;
+  vt.insert(vt.size() - 1, "\v");
+  const auto t0 = std::chrono::steady_clock::now();
+  expectLoadError(write("vt.ply", vt + body), {"control character in PLY header line 9"});
+  expectLoadError(
+      write("nul.ply", header + "0 0 0\n1 0 0\n" + std::string(1, '\0') + "1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n"),
+      {"control character"});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+  EXPECT_EQ(loadMesh(write("ok.ply", header + body)).mesh.faces.size(), 2u);
+}
+
 }  // namespace
 }  // namespace csfa

@@ -148,7 +148,7 @@ std::vector<Eigen::Vector3d> readAsciiVertices(std::istream& in, const std::vect
   }
   std::uint64_t expected = 0;
   for (std::size_t e = 1; e < elements.size(); ++e) expected += elements[e].count;
-  const std::uint64_t lines = io_internal::countDataLines(in);
+  const std::uint64_t lines = io_internal::countDataLines(in, what);
   if (lines != expected)
     throw InputError(what + ": the header declares " + std::to_string(vertex.count) + " vertices and " +
                      std::to_string(expected) + " further records, but " +

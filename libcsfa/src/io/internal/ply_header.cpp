@@ -16,6 +16,15 @@ std::uint64_t saturatingMul(std::uint64_t a, std::uint64_t b) {
   return b != 0 && a > kSaturated / b ? kSaturated : a * b;
 }
 
+// Any byte below 0x20 but the tab, or DEL.
+bool hasControlCharacter(const std::string& line) {
+  for (const char ch : line) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\t') || c == 0x7F) return true;
+  }
+  return false;
+}
+
 PlyFormat parseFormat(std::istringstream& ls, const std::string& what) {
   std::string name, version;
   ls >> name >> version;
@@ -72,8 +81,13 @@ PlyHeader readPlyHeader(std::istream& in, std::uint64_t fileBytes, const std::st
     throw InputError(what + ": not a PLY file");
   PlyHeader h;
   bool sawFormat = false, ended = false;
+  std::size_t number = 1;
   while (!ended && std::getline(in, line)) {
+    ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // assimp 5.2 reads past an "end_header" followed by a control character and never returns.
+    if (hasControlCharacter(line))
+      throw InputError(what + ": control character in PLY header line " + std::to_string(number));
     std::istringstream ls(line);
     std::string key;
     ls >> key;
@@ -109,11 +123,15 @@ PlyHeader readPlyHeader(std::istream& in, std::uint64_t fileBytes, const std::st
   return h;
 }
 
-std::uint64_t countDataLines(std::istream& in) {
+std::uint64_t countDataLines(std::istream& in, const std::string& what) {
   std::uint64_t lines = 0;
   std::string line;
-  while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (hasControlCharacter(line))
+      throw InputError(what + ": control character (NUL, vertical tab, ...) in the ASCII PLY data");
+    if (line.find_first_not_of(" \t") != std::string::npos) ++lines;
+  }
   return lines;
 }
 

@@ -41,7 +41,8 @@ PlyHeader readPlyHeader(std::istream& in, std::uint64_t fileBytes, const std::st
 // the scalar sizes, a list counting as its length field alone. Saturates at UINT64_MAX.
 std::uint64_t minimumBytes(const PlyElement& element, PlyFormat format);
 
-// Non-blank lines from `in`'s position to the end: in an ASCII PLY body, one per record.
-std::uint64_t countDataLines(std::istream& in);
+// Non-blank lines from `in`'s position to the end: in an ASCII PLY body, one per record. Throws
+// InputError("<what>: ...") on a control character (tab and line ends aside).
+std::uint64_t countDataLines(std::istream& in, const std::string& what);
 
 }  // namespace csfa::io_internal

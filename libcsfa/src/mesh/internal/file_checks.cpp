@@ -121,7 +121,12 @@ void checkPly(const std::filesystem::path& path, std::uint64_t size, const std::
   // ASCII: one record per line, so a truncated file is found before assimp "repairs" it.
   std::uint64_t records = 0;
   for (const io_internal::PlyElement& e : h.elements) records += e.count;
-  const std::uint64_t lines = io_internal::countDataLines(in);
+  std::uint64_t lines = 0;
+  try {
+    lines = io_internal::countDataLines(in, what);
+  } catch (const InputError& e) {
+    fail(what, std::string(e.what()).substr(what.size() + 2));
+  }
   if (lines < records)
     fail(what, "truncated: the header declares " + std::to_string(records) +
                    " records (one per line), the file has " + std::to_string(lines));
