@@ -133,5 +133,18 @@ TEST(StagedFolder, StagingLeftByAKilledRunIsRemovedByTheNextRun) {
   EXPECT_EQ(get(out / ".csfa-files"), "run.json");
 }
 
+TEST(StagedFolder, AnotherFoldersStagingIsNotTakenForStale) {
+  // ".scan.x.<pid>-0.partial" is the staging folder of a run into "scan.x", live or not.
+  const fs::path dir = testing::freshTempDir("staged_neighbour");
+  StagedFolder neighbour(dir / "scan.x");
+  put(neighbour.file("points.ply"), "still being written");
+  {
+    StagedFolder f(dir / "scan");
+    put(f.file("run.json"), "{}");
+    f.commit();
+  }
+  EXPECT_EQ(get(neighbour.file("points.ply")), "still being written");
+}
+
 }  // namespace
 }  // namespace csfa

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -56,14 +57,25 @@ bool sameFile(int fd, const fs::path& path) {
          a.st_ino == b.st_ino;
 }
 
-// Staging folders a killed run left for `name` in `parent`: ".NAME.*.partial" with csfa's marker.
+// "<pid>-<n>": the part of a staging folder's name createStaging() puts between ".NAME." and ".partial".
+bool isRunTag(std::string_view tag) {
+  const auto dash = tag.find('-');
+  auto digits = [](std::string_view t) {
+    return !t.empty() && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  return dash != std::string_view::npos && digits(tag.substr(0, dash)) && digits(tag.substr(dash + 1));
+}
+
+// Staging folders a killed run left for `name` in `parent`: ".NAME.<pid>-<n>.partial" with csfa's marker.
+// (The exact pattern: ".scan.x.1-0.partial" belongs to a run into "scan.x", not to one into "scan".)
 void removeStaleStaging(const fs::path& parent, const std::string& name) {
   const std::string prefix = hiddenName(parent / name, "."), suffix = ".partial";
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string n = e.path().filename().string();
     if (n.size() <= prefix.size() + suffix.size() || n.rfind(prefix, 0) != 0 ||
-        n.compare(n.size() - suffix.size(), suffix.size(), suffix) != 0)
+        n.compare(n.size() - suffix.size(), suffix.size(), suffix) != 0 ||
+        !isRunTag(std::string_view(n).substr(prefix.size(), n.size() - prefix.size() - suffix.size())))
       continue;
     std::error_code ignored;
     if (e.is_directory(ignored) && fs::is_regular_file(e.path() / kStagingMarker, ignored))
@@ -97,6 +109,12 @@ StagedFolder::StagedFolder(fs::path final) {
     removeStaleStaging(parent, final_.filename().string());
     createStaging();
   } catch (...) {
+    {
+      std::lock_guard guard(io_internal::pendingCleanupMutex());
+      std::error_code ignored;
+      if (!staging_.empty()) fs::remove_all(staging_, ignored);
+      io_internal::removePendingCleanup(cleanupId_);
+    }
     ::unlink(lockPath_.c_str());
     ::close(lockFd_);
     throw;
