@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "csfa/io/interrupt.h"
 #include "csfa/io/readings_csv.h"
 #include "csfa/scan/record_replay.h"
 #include "csfa/scan/simulated_scan.h"
@@ -41,7 +42,9 @@ void run(ReplayCommand& c) {
   const Hypothesis start{first.origin + c.replay.standoff * axis, -axis, -1};
   const std::size_t logged = log.size();
   ReplaySensor sensor(std::move(log), c.replay);
+  o.cancel = &interruptRequested();  // Ctrl-C / SIGTERM: the drive loop stops before the next probe
   SimulatedScan s = scanWith(sensor, start, o, resolved);
+  if (s.cancelled) throwIfInterrupted();  // unwinds: nothing is published
   if (sensor.used() < logged)
     progress("replay: warning: the planner finished after " + std::to_string(sensor.used()) + " of the log's " +
              std::to_string(logged) + " readings");

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "csfa/io/interrupt.h"
 #include "csfa/io/scan_files.h"
 #include "csfa/scan/simulated_scan.h"
 #include "mesh_source.h"
@@ -29,7 +30,9 @@ void run(ScanCommand& c) {
   StagedFolder folder(c.out);  // checks --out before the work starts
   const TriangleMesh mesh = c.mesh.load();
   progress("scan: " + c.mesh.describe() + ": " + std::to_string(mesh.faces.size()) + " faces");
+  o.cancel = &interruptRequested();  // Ctrl-C / SIGTERM: the drive loop stops before the next probe
   const SimulatedScan s = simulateScan(mesh, o);
+  if (s.cancelled) throwIfInterrupted();  // unwinds: nothing is published
 
   const nlohmann::json metrics = writeScanFiles(folder, s, o.step, o.evaluate, o.record);
   nlohmann::json run = runJson(o, s, c.mesh.describe());

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "csfa/io/interrupt.h"
 #include "csfa/scan/serve_session.h"
 #include "csfa/scan/simulated_scan.h"
 #include "option_binding.h"
@@ -29,7 +30,9 @@ void serve(ServeCommand& c, LineChannel& channel, StagedFolder& folder) {
   if (o.robot.enabled()) robot = std::make_unique<ServeRobot>(ur10eOptions(o.robot), o.robot.motion.home, session);
   const ResolvedPlanner resolved = resolvePlanner(o, nullptr);
   const Hypothesis start{*o.start, o.startNormal->normalized(), -1};
+  o.cancel = &interruptRequested();  // Ctrl-C / SIGTERM: the drive loop stops before the next probe
   SimulatedScan s = scanWith(session, start, o, resolved, robot.get());
+  if (s.cancelled) throwIfInterrupted();  // unwinds: nothing is published
   const nlohmann::json metrics = writeScanFiles(folder, s, o.step, false, true);
   writeText(folder.file("run.json"), runJson(o, s, std::string()).dump(2) + "\n");
   folder.commit();
