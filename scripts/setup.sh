@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
   liborocos-kdl-dev
   python3-numpy python3-matplotlib
+  pybind11-dev python3-pybind11 python3-pytest python3-dev
 )
 
 missing=()

@@ -36,13 +36,7 @@ add_test(NAME InstalledPackage.ConsumerBuildsAndRuns
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(InstalledPackage.ConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
 
-# Python-driven tests run on Debian's python3 (PYTHON= overrides it), standard library only.
-if(DEFINED ENV{PYTHON})
-  set(CSFA_PYTHON_DEFAULT $ENV{PYTHON})
-else()
-  set(CSFA_PYTHON_DEFAULT /usr/bin/python3)
-endif()
-set(CSFA_PYTHON ${CSFA_PYTHON_DEFAULT} CACHE FILEPATH "Python 3 that runs the script tests")
+# Python-driven tests run on CSFA_PYTHON (top-level CMakeLists.txt), standard library only.
 # `csfa serve` against the shipped Python client (scripts/serve_client.py), over a pipe and over
 # loopback TCP; replay and serve byte-identical to the simulator; protocol errors.
 if(TARGET csfa_cli)

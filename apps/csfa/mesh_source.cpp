@@ -10,7 +10,8 @@ namespace csfa::cli {
 
 void MeshSource::addOptions(CLI::App& sub) {
   auto* m = sub.add_option("--mesh", file, "Mesh file (STL, OBJ, PLY, OFF), mm unless --scale");
-  auto* p = sub.add_option("--piece", piece, "A built-in test piece instead of a file (see `csfa mesh --list`)");
+  auto* p =
+      sub.add_option("--piece", piece, "A built-in test piece instead of a file (see `csfa mesh --list`)");
   m->excludes(p);
   sub.add_option("--scale", scale, "Factor from file units to mm (STL has no units)")->default_val(1.0);
 }
@@ -23,28 +24,14 @@ TriangleMesh MeshSource::load() const {
   if (file.empty()) throw ParameterError("give --mesh FILE or --piece NAME");
   LoadResult r = loadMesh(file, {scale});
   if (r.droppedDegenerateFaces > 0)
-    progress("warning: " + file + ": dropped " + std::to_string(r.droppedDegenerateFaces) + " degenerate faces");
+    progress("warning: " + file + ": dropped " + std::to_string(r.droppedDegenerateFaces) +
+             " degenerate faces");
   return std::move(r.mesh);
 }
 
 std::string MeshSource::describe() const { return piece.empty() ? file : "piece:" + piece; }
 
 nlohmann::json toJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-
-nlohmann::json toJson(const CoverageReport& r) {
-  return {
-      {"coverage", r.coverage},
-      {"coverage_raw", r.rawCoverage},
-      {"coverage_raster", r.rasterCoverage},
-      {"largest_gap_mm", r.largestGap},
-      {"largest_gap_raw_mm", r.largestGapRaw},
-      {"ground_truth_samples", r.samples},
-      {"rim_samples_excluded", r.rimSamples},
-      {"area_mm2", r.area},
-      {"points", r.points},
-      {"over_sampling", r.overSampling},
-  };
-}
 
 nlohmann::json versionsJson() {
   nlohmann::json j = nlohmann::json::object();

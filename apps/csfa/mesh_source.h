@@ -1,14 +1,14 @@
 #pragma once
 // Where a subcommand's mesh comes from: a file (--mesh FILE [--scale F]) or a built-in test piece
 // (--piece NAME). Also the JSON shapes shared by `scan` and `eval`.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include "csfa/mesh/triangle_mesh.h"
 #include "csfa/metrics/coverage.h"
+#include "scan_metrics.h"
 
 namespace csfa::cli {
 
@@ -23,7 +23,6 @@ struct MeshSource {
   std::string describe() const;  // "file.stl" or "piece:bowl"
 };
 
-nlohmann::json toJson(const CoverageReport& report);
 nlohmann::json toJson(const Eigen::Vector3d& v);
 nlohmann::json versionsJson();
 

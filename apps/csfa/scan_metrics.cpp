@@ -1,0 +1,81 @@
+#include "scan_metrics.h"
+
+#include "csfa/planner/online_curvature.h"
+
+namespace csfa::cli {
+
+nlohmann::json toJson(const CoverageReport& r) {
+  return {
+      {"coverage", r.coverage},
+      {"coverage_raw", r.rawCoverage},
+      {"coverage_raster", r.rasterCoverage},
+      {"largest_gap_mm", r.largestGap},
+      {"largest_gap_raw_mm", r.largestGapRaw},
+      {"ground_truth_samples", r.samples},
+      {"rim_samples_excluded", r.rimSamples},
+      {"area_mm2", r.area},
+      {"points", r.points},
+      {"over_sampling", r.overSampling},
+  };
+}
+
+namespace {
+
+nlohmann::json robotMetrics(const SimulatedScan& s) {
+  const RobotScanReport& rr = *s.robot;
+  std::vector<double> travel(rr.travel.data(), rr.travel.data() + 6);
+  return {
+      {"start_reachable", rr.startReachable},
+      {"reachable", rr.reachable},
+      {"unreachable", rr.unreachable.size()},
+      {"unreachable_area_mm2", s.unreachableArea},
+      {"unreachable_samples", s.unreachableSamples},
+      {"push_backs", rr.pushBacks},
+      {"push_back_picks", rr.pushBackPicks},
+      {"transits", rr.transits},
+      {"transits_without_safe_point", rr.transitsWithoutSafePoint},
+      {"unwinds", rr.unwinds},
+      {"joint_travel_rad", travel},
+      {"joint_travel_total_rad", rr.travel.sum()},
+      {"motion_time_s", rr.motionSeconds},
+      {"dwell_time_s", rr.dwellSeconds},
+      {"scan_time_s", rr.totalSeconds()},
+  };
+}
+
+}  // namespace
+
+nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth) {
+  nlohmann::json metrics =
+      groundTruth ? toJson(s.coverage) : nlohmann::json{{"points", s.scan.points.size()}};
+  metrics["step_mm"] = step;
+  metrics["leaf_width_mm"] = s.leafWidth;
+  metrics["probes"] = s.path.probes;
+  metrics["boundary_probes"] = s.path.boundaryProbes;
+  metrics["hypotheses"] = s.scan.hypotheses;
+  metrics["aliased"] = s.scan.aliased;
+  metrics["outside_workspace"] = s.scan.outsideWorkspace;
+  metrics["occupied_leaves"] = s.scan.occupiedLeaves;
+  metrics["budget_exhausted"] = s.scan.budgetExhausted;
+  const OnlineCurvatureSummary measured = summarize(s.scan.stepCurvature);
+  metrics["measured_curvature_per_mm"] = {
+      {"max_abs", measured.maxAbs}, {"q99_abs", measured.q99Abs}, {"median_abs", measured.medianAbs}};
+  metrics["path_length_mm"] = s.path.pathLength;
+  metrics["rearrangements"] = s.path.rearrangements;
+  metrics["rearrangement_length_mm"] = s.path.rearrangementLength;
+  if (s.robot) metrics["robot"] = robotMetrics(s);
+  const auto stats = [](const ErrorStats& e) {
+    return nlohmann::json{{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"count", e.count}};
+  };
+  if (groundTruth && s.accuracy) {
+    metrics["point_error_mm"] = stats(s.accuracy->pointErrorMm);
+    metrics["normal_error_deg"] = stats(s.accuracy->normalErrorDeg);
+  }
+  metrics["sensor"] = {{"readings_rejected", s.rejectedReadings},
+                       {"readings_remeasured", s.remeasuredReadings},
+                       {"extra_moves", s.sensorMoves},
+                       {"extra_moves_mm", s.sensorMovesLength}};
+  return metrics;
+}
+
+}  // namespace csfa::cli

@@ -1,0 +1,265 @@
+// The Python module `csfa` (README, "Python"): the test pieces, mesh loading, the simulated scan with
+// the CLI's options and metrics.json as a dict, and coverage evaluation. Scan options come from the
+// describeFields lists through the CLI's own OptionBinder (python/scan_options.h), so a keyword argument
+// accepts what the flag accepts and fails with the same message.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+#include <type_traits>
+
+#include "csfa/error.h"
+#include "csfa/mesh/load.h"
+#include "csfa/meshes/test_pieces.h"
+#include "csfa/metrics/coverage.h"
+#include "csfa/scan/simulated_scan.h"
+#include "scan_metrics.h"
+#include "scan_options.h"
+
+namespace py = pybind11;
+
+namespace csfa::python {
+namespace {
+
+// A scan and what its metrics need; the NumPy arrays of a result are views into `scan`.
+struct ScanHandle {
+  SimulatedScan scan;
+  double step = 0.0;
+  bool evaluate = true;
+};
+
+// A read-only view of `rows` x `cols` values of T at `data`, rows `rowStride` bytes apart (a field of a
+// struct array), kept alive by `owner`. cols == 0 gives a vector.
+template <class T>
+py::array view(const T* data, std::size_t rows, std::size_t cols, std::size_t rowStride, py::handle owner) {
+  std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(rows)},
+      strides{static_cast<py::ssize_t>(rowStride)};
+  if (cols > 0) {
+    shape.push_back(static_cast<py::ssize_t>(cols));
+    strides.push_back(sizeof(T));
+  }
+  static const T empty{};
+  py::array a(py::dtype::of<T>(), shape, strides, rows > 0 ? data : &empty, owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+py::array rows3(const std::vector<Eigen::Vector3d>& v, py::handle owner) {
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
+  return view(v.empty() ? nullptr : v.front().data(), v.size(), 3, sizeof(Eigen::Vector3d), owner);
+}
+
+// A field of every probe record, as a view with the record's stride.
+template <class Field>
+py::array probeField(const std::vector<ProbeRecord>& probes, Field field, std::size_t cols,
+                     py::handle owner) {
+  using T = std::remove_cv_t<std::remove_pointer_t<decltype(field(probes.front()))>>;
+  const T* first = probes.empty() ? nullptr : field(probes.front());
+  return view(first, probes.size(), cols, sizeof(ProbeRecord), owner);
+}
+
+py::object jsonToPython(const nlohmann::json& j) {
+  // Through the text, so that the dict equals json.load() of the file the CLI writes (NaN as None).
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+std::vector<Eigen::Vector3d> pointsFrom(const py::handle& points) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(points);
+  if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InputError("points: expected an N x 3 array of numbers");
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(a.shape(0)));
+  const double* p = a.data();
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+  return out;
+}
+
+TriangleMesh meshFrom(const py::handle& vertices, const py::handle& faces) {
+  TriangleMesh mesh;
+  mesh.vertices = pointsFrom(vertices);
+  const auto f = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
+  if (!f || f.ndim() != 2 || f.shape(1) != 3)
+    throw InputError("faces: expected an F x 3 array of vertex indices");
+  mesh.faces.resize(static_cast<std::size_t>(f.shape(0)));
+  for (std::size_t i = 0; i < mesh.faces.size(); ++i)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::int64_t index = f.data()[3 * i + k];
+      if (index < 0 || static_cast<std::size_t>(index) >= mesh.vertices.size())
+        throw InputError("faces: vertex index " + std::to_string(index) + " out of range");
+      mesh.faces[i][k] = static_cast<std::uint32_t>(index);
+    }
+  return validateMesh(std::move(mesh), "mesh").mesh;
+}
+
+std::unique_ptr<ScanHandle> scan(const TriangleMesh& mesh, const py::object& step, bool evaluate,
+                                 const py::kwargs& kwargs) {
+  py::dict options(kwargs);
+  if (!step.is_none()) options["step"] = step;
+  auto handle = std::make_unique<ScanHandle>();
+  SimulatedScanOptions o = scanOptions(options, "scan");
+  o.evaluate = evaluate;
+  {
+    py::gil_scoped_release release;
+    handle->scan = simulateScan(mesh, o);
+  }
+  handle->step = o.step;
+  handle->evaluate = evaluate;
+  return handle;
+}
+
+py::dict evaluate(const TriangleMesh& mesh, const py::handle& points, double step, double rimBand,
+                  std::size_t samples, std::uint64_t seed) {
+  const std::vector<Eigen::Vector3d> cloud = pointsFrom(points);
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    j = cli::toJson(evaluateCoverage(mesh, cloud, {step, rimBand, samples, seed}));
+  }
+  j["step_mm"] = step;
+  return jsonToPython(j);
+}
+
+py::dict pieceInfo(const std::string& name) {
+  const meshes::PieceInfo& p = meshes::pieceInfo(name);
+  py::dict d;
+  d["name"] = p.name;
+  d["description"] = p.description;
+  d["kappa_max"] = p.kappaMax;
+  d["default_step"] = p.defaultStep;
+  return d;
+}
+
+}  // namespace
+
+void bindMesh(py::module_& m) {
+  py::class_<TriangleMesh>(m, "Mesh", "A validated triangle mesh, mm; vertices and faces are read-only views")
+      .def(py::init(&meshFrom), py::arg("vertices"), py::arg("faces"))
+      .def_property_readonly(
+          "vertices", [](py::object self) { return rows3(self.cast<const TriangleMesh&>().vertices, self); })
+      .def_property_readonly("faces",
+                             [](py::object self) {
+                               const auto& f = self.cast<const TriangleMesh&>().faces;
+                               static_assert(sizeof(f.front()) == 3 * sizeof(std::uint32_t));
+                               return view(f.empty() ? nullptr : f.front().data(), f.size(), 3,
+                                           sizeof(f.front()), self);
+                             })
+      .def_property_readonly(
+          "area", [](const TriangleMesh& mesh) { return surfaceArea(mesh); }, "mm^2")
+      .def("__repr__", [](const TriangleMesh& mesh) {
+        return "<csfa.Mesh " + std::to_string(mesh.vertices.size()) + " vertices, " +
+               std::to_string(mesh.faces.size()) + " faces>";
+      });
+}
+
+void bindScanResult(py::module_& m) {
+  py::class_<ScanHandle>(m, "ScanResult", "A simulated scan; the arrays are read-only views of its memory")
+      .def_property_readonly(
+          "points",
+          [](py::object self) { return rows3(self.cast<const ScanHandle&>().scan.scan.points, self); })
+      .def_property_readonly(
+          "normals",
+          [](py::object self) { return rows3(self.cast<const ScanHandle&>().scan.scan.normals, self); })
+      .def_property_readonly("probe_targets",
+                             [](py::object self) {
+                               return probeField(
+                                   self.cast<const ScanHandle&>().scan.scan.probes,
+                                   [](const ProbeRecord& p) { return p.target.data(); }, 3, self);
+                             })
+      .def_property_readonly("probe_measured",
+                             [](py::object self) {
+                               return probeField(
+                                   self.cast<const ScanHandle&>().scan.scan.probes,
+                                   [](const ProbeRecord& p) { return p.measured.data(); }, 3, self);
+                             })
+      .def_property_readonly("probe_origins",
+                             [](py::object self) {
+                               return probeField(
+                                   self.cast<const ScanHandle&>().scan.scan.probes,
+                                   [](const ProbeRecord& p) { return p.pose.origin.data(); }, 3, self);
+                             })
+      .def_property_readonly("probe_axes",
+                             [](py::object self) {
+                               return probeField(
+                                   self.cast<const ScanHandle&>().scan.scan.probes,
+                                   [](const ProbeRecord& p) { return p.pose.axis.data(); }, 3, self);
+                             })
+      .def_property_readonly(
+          "probe_outcomes",
+          [](py::object self) {
+            static_assert(sizeof(ProbeOutcome) == sizeof(std::int32_t));
+            return probeField(
+                self.cast<const ScanHandle&>().scan.scan.probes,
+                [](const ProbeRecord& p) { return reinterpret_cast<const std::int32_t*>(&p.outcome); }, 0,
+                self);
+          },
+          "csfa.SURFACE or csfa.BOUNDARY per probe")
+      .def_property_readonly(
+          "robot_joints",
+          [](py::object self) -> py::object {
+            const auto& s = self.cast<const ScanHandle&>().scan;
+            if (!s.robot) return py::none();
+            const auto& moves = s.robot->moves;
+            return view(moves.empty() ? nullptr : moves.front().q.data(), moves.size(), 6, sizeof(RobotMove),
+                        self);
+          },
+          "M x 6 joint configurations in execution order, rad (None without a robot)")
+      .def_property_readonly(
+          "metrics",
+          [](const ScanHandle& h) { return jsonToPython(cli::metricsJson(h.scan, h.step, h.evaluate)); },
+          "metrics.json of `csfa scan` as a dict")
+      .def_property_readonly("leaf_width", [](const ScanHandle& h) { return h.scan.leafWidth; })
+      .def_property_readonly("leaf_source", [](const ScanHandle& h) { return h.scan.leafSource; })
+      .def_property_readonly("kappa", [](const ScanHandle& h) { return h.scan.kappa; })
+      .def_property_readonly("start_point",
+                             [](const ScanHandle& h) {
+                               return std::vector<double>(h.scan.start.point.data(),
+                                                          h.scan.start.point.data() + 3);
+                             })
+      .def_property_readonly("start_normal",
+                             [](const ScanHandle& h) {
+                               return std::vector<double>(h.scan.start.normal.data(),
+                                                          h.scan.start.normal.data() + 3);
+                             })
+      .def_property_readonly("scan_seconds", [](const ScanHandle& h) { return h.scan.scanSeconds; });
+}
+
+}  // namespace csfa::python
+
+PYBIND11_MODULE(csfa, m) {
+  using namespace csfa;
+  using namespace csfa::python;
+  m.doc() = "Complete-Surface-Finding Algorithm (Poole et al., Sensors 2021): simulated scans of meshes";
+  bindErrors(m);
+  bindMesh(m);
+  bindScanResult(m);
+  m.attr("SURFACE") = static_cast<int>(ProbeOutcome::Surface);
+  m.attr("BOUNDARY") = static_cast<int>(ProbeOutcome::Boundary);
+
+  m.def(
+      "pieces",
+      [] {
+        std::vector<std::string> names;
+        for (const meshes::PieceInfo& p : meshes::pieces()) names.push_back(p.name);
+        return names;
+      },
+      "Names of the built-in test pieces");
+  m.def("piece_info", &pieceInfo, py::arg("name"), "name, description, kappa_max (1/mm), default_step (mm)");
+  m.def("make_piece", &meshes::makePiece, py::arg("name"), "A built-in test piece as a Mesh");
+  m.def(
+      "load_mesh",
+      [](const std::string& path, double scale) {
+        LoadResult r = loadMesh(path, {scale});
+        if (r.droppedDegenerateFaces > 0)
+          PyErr_WarnEx(
+              PyExc_UserWarning,
+              (path + ": dropped " + std::to_string(r.droppedDegenerateFaces) + " degenerate faces").c_str(),
+              1);
+        return std::move(r.mesh);
+      },
+      py::arg("path"), py::arg("scale") = 1.0, "Loads STL/PLY/OBJ/...; scale converts file units to mm");
+  m.def("scan", &csfa::python::scan, py::arg("mesh"), py::arg("step") = py::none(), py::kw_only(),
+        py::arg("evaluate") = true, scanDoc().c_str());
+  m.def("evaluate", &csfa::python::evaluate, py::arg("mesh"), py::arg("points"), py::arg("step") = 3.0,
+        py::arg("rim_band") = 5.0, py::arg("samples") = 0, py::arg("gt_seed") = 1,
+        "Coverage, largest gap and over-sampling of N x 3 points against a mesh, as `csfa eval` prints them");
+}
