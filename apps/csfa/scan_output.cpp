@@ -46,8 +46,7 @@ nlohmann::json runJson(SimulatedScanOptions o, const SimulatedScan& s, const std
   return run;
 }
 
-nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step,
-                              bool groundTruth, bool readings) {
+nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step, bool groundTruth, bool readings) {
   writePointCloudPly(folder.file("points.ply"), s.scan.points, s.scan.normals);
   writePathCsv(folder.file("path.csv"), s.scan);
   writePathPly(folder.file("path.ply"), s.scan);
@@ -64,13 +63,12 @@ nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s
 void reportScan(const SimulatedScan& s, bool groundTruth) {
   char line[256];
   if (groundTruth)
-    std::snprintf(line, sizeof line,
-                  "points %zu  coverage %.4f%%  gap %.2f mm  over-sampling %.2f  probes %zu  %.2f s",
-                  s.scan.points.size(), 100.0 * s.coverage.coverage, s.coverage.largestGap,
-                  s.coverage.overSampling, s.path.probes, s.scanSeconds);
+    std::snprintf(line, sizeof line, "points %zu  coverage %.4f%%  gap %.2f mm  over-sampling %.2f  probes %zu  %.2f s",
+                  s.scan.points.size(), 100.0 * s.coverage.coverage, s.coverage.largestGap, s.coverage.overSampling,
+                  s.path.probes, s.scanSeconds);
   else
-    std::snprintf(line, sizeof line, "points %zu  probes %zu  boundary probes %zu  %.2f s",
-                  s.scan.points.size(), s.path.probes, s.path.boundaryProbes, s.scanSeconds);
+    std::snprintf(line, sizeof line, "points %zu  probes %zu  boundary probes %zu  %.2f s", s.scan.points.size(),
+                  s.path.probes, s.path.boundaryProbes, s.scanSeconds);
   progress(std::string("scan: ") + line);
 }
 

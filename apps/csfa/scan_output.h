@@ -2,8 +2,9 @@
 // The output folder of a scan, the same for `csfa scan`, `csfa replay` and `csfa serve`: points.ply,
 // path.csv, path.ply, metrics.json, run.json, and readings.csv when recorded; joints.csv and
 // path_robodk.csv with a robot. metrics.json holds the ground-truth figures only when a mesh was given.
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "csfa/io/scan_files.h"
 #include "csfa/scan/simulated_scan.h"
@@ -16,8 +17,8 @@ namespace csfa::cli {
 nlohmann::json runJson(SimulatedScanOptions options, const SimulatedScan& s, const std::string& mesh);
 
 // Writes every data file of `s` into the folder (not run.json); returns metrics.json's content.
-nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step,
-                              bool groundTruth, bool readings);
+nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step, bool groundTruth,
+                              bool readings);
 
 // The one-line summary on stderr.
 void reportScan(const SimulatedScan& s, bool groundTruth);
