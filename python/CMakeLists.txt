@@ -9,7 +9,7 @@ target_include_directories(csfa_python PRIVATE ${PROJECT_SOURCE_DIR}/apps/csfa)
 target_link_libraries(csfa_python PRIVATE csfa::csfa csfa::meshes CLI11::CLI11 nlohmann_json::nlohmann_json)
 csfa_set_warnings(csfa_python)
 
-set(CSFA_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE PATH
+set(CSFA_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE PATH
   "Where `cmake --install` puts the module, relative to the prefix")
 install(TARGETS csfa_python LIBRARY DESTINATION ${CSFA_PYTHON_INSTALL_DIR})
 

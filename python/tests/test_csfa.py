@@ -196,8 +196,8 @@ def test_scan_releases_the_gil():
         time.sleep(0.001)
     worker.join()
     # Holding the GIL would stop this loop for the whole scan.
-    assert max(np.diff(ticks)) < alone / 2
     assert len(ticks) > 20
+    assert max(np.diff(ticks)) < alone / 2
 
 
 def test_arrays_are_views_of_the_result(plate_scan):
