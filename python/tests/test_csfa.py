@@ -222,3 +222,21 @@ def test_views_keep_the_result_alive(plate):
     gc.collect()
     csfa.scan(plate, 4, kappa=0, evaluate=False)  # reuses freed memory if the first result were gone
     assert np.array_equal(points, expected)
+
+
+def test_parallel_scans_equal_serial_ones():
+    pieces = [("bowl", 2), ("torus", 3), ("saddle", 3)]
+    meshes = {name: csfa.make_piece(name) for name, _ in pieces}
+    serial = [csfa.scan(meshes[name], step, online=True, evaluate=False) for name, step in pieces]
+    results = [None] * len(pieces)
+
+    def run(i, name, step):
+        results[i] = csfa.scan(meshes[name], step, online=True, evaluate=False)
+
+    threads = [threading.Thread(target=run, args=(i, *p)) for i, p in enumerate(pieces)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(serial, results):
+        assert np.array_equal(a.points, b.points) and np.array_equal(a.probe_outcomes, b.probe_outcomes)
