@@ -220,7 +220,11 @@ void bindScanResult(py::module_& m) {
                                return std::vector<double>(h.scan.start.normal.data(),
                                                           h.scan.start.normal.data() + 3);
                              })
-      .def_property_readonly("scan_seconds", [](const ScanHandle& h) { return h.scan.scanSeconds; });
+      .def_property_readonly("scan_seconds", [](const ScanHandle& h) { return h.scan.scanSeconds; })
+      .def("__repr__", [](const ScanHandle& h) {
+        return "<csfa.ScanResult " + std::to_string(h.scan.scan.points.size()) + " points, " +
+               std::to_string(h.scan.scan.probes.size()) + " probes>";
+      });
 }
 
 }  // namespace csfa::python

@@ -59,8 +59,8 @@ std::string optionText(const std::string& key, const py::handle& v) {
 }
 
 std::string flagText(const std::string& key, const py::handle& v) {
-  if (!py::isinstance<py::bool_>(v) &&
-      py::str(py::type::of(v).attr("__name__")).cast<std::string>() != "bool_")
+  static const py::handle numpyBool = py::object(py::module_::import("numpy").attr("bool_")).release();
+  if (!py::isinstance<py::bool_>(v) && !py::isinstance(v, numpyBool))
     throw ParameterError(key, "expected True or False");
   return v.cast<bool>() ? "true" : "false";
 }

@@ -170,6 +170,7 @@ def test_wrong_python_types_are_refused(plate):
         csfa.scan(plate, kappa=0, online="yes")
     with pytest.raises(csfa.ParameterError, match="^step: "):
         csfa.scan(plate, kappa=0, step={"d": 3})
+    assert csfa.scan(plate, 6, online=np.bool_(True), evaluate=False).leaf_source.startswith("online")
     with pytest.raises(csfa.Error):
         csfa.make_piece("no_such_piece")
 
