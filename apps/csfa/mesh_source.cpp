@@ -31,21 +31,6 @@ std::string MeshSource::describe() const { return piece.empty() ? file : "piece:
 
 nlohmann::json toJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
-nlohmann::json toJson(const CoverageReport& r) {
-  return {
-      {"coverage", r.coverage},
-      {"coverage_raw", r.rawCoverage},
-      {"coverage_raster", r.rasterCoverage},
-      {"largest_gap_mm", r.largestGap},
-      {"largest_gap_raw_mm", r.largestGapRaw},
-      {"ground_truth_samples", r.samples},
-      {"rim_samples_excluded", r.rimSamples},
-      {"area_mm2", r.area},
-      {"points", r.points},
-      {"over_sampling", r.overSampling},
-  };
-}
-
 nlohmann::json versionsJson() {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [name, version] : libraryVersions()) j[name] = version;

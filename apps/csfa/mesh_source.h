@@ -9,6 +9,7 @@
 
 #include "csfa/mesh/triangle_mesh.h"
 #include "csfa/metrics/coverage.h"
+#include "scan_metrics.h"
 
 namespace csfa::cli {
 
@@ -23,7 +24,6 @@ struct MeshSource {
   std::string describe() const;  // "file.stl" or "piece:bowl"
 };
 
-nlohmann::json toJson(const CoverageReport& report);
 nlohmann::json toJson(const Eigen::Vector3d& v);
 nlohmann::json versionsJson();
 

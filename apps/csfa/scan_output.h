@@ -8,10 +8,9 @@
 
 #include "csfa/io/scan_files.h"
 #include "csfa/scan/simulated_scan.h"
+#include "scan_metrics.h"
 
 namespace csfa::cli {
-
-nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth);
 
 // run.json's common part: command line, the options as given (all fields, by key), what they resolved
 // to, the library versions and the wall times.
