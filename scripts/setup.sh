@@ -8,7 +8,7 @@ packages=(
   cmake ninja-build g++ pkg-config ccache
   libpcl-dev libcgal-dev libeigen3-dev libembree-dev libassimp-dev libboost-all-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
-  liborocos-kdl-dev
+  liborocos-kdl-dev parallel
   python3-numpy python3-matplotlib
 )
 

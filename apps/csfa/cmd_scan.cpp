@@ -1,5 +1,6 @@
 // csfa scan: one simulated CSFA scan of a mesh, written to an output folder (DESIGN.md "Data flow").
-// Every scan option is a field of SimulatedScanOptions or RobotSetup, bound through describeFields.
+// Every scan option is a field of SimulatedScanOptions, RobotSetup or ScanFileOptions, bound through
+// describeFields.
 #include <iostream>
 
 #include "command.h"
@@ -14,6 +15,7 @@ namespace {
 
 struct ScanCommand {
   SimulatedScanOptions options;
+  ScanFileOptions files;
   MeshSource mesh;
   std::string out;
   bool quiet = false;
@@ -31,8 +33,9 @@ void run(ScanCommand& c) {
   progress("scan: " + c.mesh.describe() + ": " + std::to_string(mesh.faces.size()) + " faces");
   const SimulatedScan s = simulateScan(mesh, o);
 
-  const nlohmann::json metrics = writeScanFiles(folder, s, o.step, o.evaluate, o.record);
+  const nlohmann::json metrics = writeScanFiles(folder, s, o.step, o.evaluate, o.record, c.files.format);
   nlohmann::json run = runJson(o, s, c.mesh.describe());
+  describeFields(c.files, OptionsJson(run["options"]));
   run["mesh_faces"] = mesh.faces.size();
   writeText(folder.file("run.json"), run.dump(2) + "\n");
   folder.commit();
@@ -48,8 +51,10 @@ const CommandRegistration kScan{
       c->mesh.addOptions(sub);
       describeFields(c->options, *binder);
       describeFields(c->options.robot, *binder);
-      sub.add_flag("--record", c->options.record,
-                   "Also write readings.csv: every sensor reading (pose, result, point, normal), for csfa replay");
+      describeFields(c->files, *binder);
+      sub.add_flag(
+          "--record", c->options.record,
+          "Also write readings.csv: every sensor reading (pose, result, point, normal), for csfa replay");
       sub.add_option("--out", c->out, "Output folder")->required();
       sub.add_flag("--quiet", c->quiet, "No progress on stderr");
       return [c, binder] {

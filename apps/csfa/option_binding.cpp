@@ -16,7 +16,9 @@ std::set<std::string>& boundKeys() {
   return keys;
 }
 
-double number(const std::string& text, const std::string& key) { return parseNumbers(text, key, {1}, "a number")[0]; }
+double number(const std::string& text, const std::string& key) {
+  return parseNumbers(text, key, {1}, "a number")[0];
+}
 
 std::uint64_t wholeNumber(const std::string& text, const std::string& key) {
   std::uint64_t v = 0;
@@ -51,49 +53,110 @@ void OptionBinder::apply() const {
     if (p.option->count() > 0) p.convert(*p.text);
 }
 
+void convertOption(const std::string& key, double& v, const std::string& s) { v = number(s, key); }
+void convertOption(const std::string& key, std::optional<double>& v, const std::string& s) {
+  v = number(s, key);
+}
+void convertOption(const std::string& key, std::size_t& v, const std::string& s) { v = wholeNumber(s, key); }
+void convertOption(const std::string&, std::string& v, const std::string& s) { v = s; }
+void convertOption(const std::string& key, std::optional<Eigen::Vector3d>& v, const std::string& s) {
+  v = parseVec3(s, key);
+}
+void convertOption(const std::string& key, std::optional<Aabb>& v, const std::string& s) {
+  v = parseBox(s, key);
+}
+void convertOption(const std::string& key, std::optional<Eigen::Isometry3d>& v, const std::string& s) {
+  v = parsePose(s, key);
+}
+void convertOption(const std::string& key, JointVector& v, const std::string& s) {
+  const std::vector<double> n = parseNumbers(s, key, {1, 6}, "one number for every joint, or six");
+  v = n.size() == 1 ? JointVector::Constant(n[0]) : JointVector(Eigen::Map<const JointVector>(n.data()));
+}
+void convertOption(const std::string&, AliasRule& v, const std::string& s) { v = parseAliasRule(s); }
+void convertOption(const std::string&, std::optional<MemoryBackend>& v, const std::string& s) {
+  v = parseMemoryBackend(s);
+}
+void convertOption(const std::string&, SensorSpec& v, const std::string& s) { v = parseSensorSpec(s); }
+void convertOption(const std::string&, PlyFormat& v, const std::string& s) { v = parsePlyFormat(s); }
+
+namespace {
+// Binds "--key" to the field through convertOption.
+template <class T>
+std::function<void(const std::string&)> converter(const std::string& key, T& v) {
+  return [&v, key](const std::string& s) { convertOption(key, v, s); };
+}
+}  // namespace
+
 void OptionBinder::operator()(const std::string& key, double& v, const std::string& help) {
-  bind(key, help, shown(v), [&v, key](const std::string& s) { v = number(s, key); });
+  bind(key, help, shown(v), converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, std::optional<double>& v, const std::string& help) {
-  bind(key, help, v ? shown(*v) : "", [&v, key](const std::string& s) { v = number(s, key); });
+  bind(key, help, v ? shown(*v) : "", converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, bool& v, const std::string& help) {
   sub_.add_flag(flagFor(key), v, help);
   boundKeys().insert(key);
 }
 void OptionBinder::operator()(const std::string& key, std::size_t& v, const std::string& help) {
-  bind(key, help, std::to_string(v), [&v, key](const std::string& s) { v = wholeNumber(s, key); });
+  bind(key, help, std::to_string(v), converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, std::string& v, const std::string& help) {
-  bind(key, help, v, [&v](const std::string& s) { v = s; });
+  bind(key, help, v, converter(key, v));
 }
-void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Vector3d>& v, const std::string& help) {
-  bind(key, help, "", [&v, key](const std::string& s) { v = parseVec3(s, key); });
+void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Vector3d>& v,
+                              const std::string& help) {
+  bind(key, help, "", converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, std::optional<Aabb>& v, const std::string& help) {
-  bind(key, help, "", [&v, key](const std::string& s) { v = parseBox(s, key); });
+  bind(key, help, "", converter(key, v));
 }
-void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Isometry3d>& v, const std::string& help) {
-  bind(key, help, "", [&v, key](const std::string& s) { v = parsePose(s, key); });
+void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Isometry3d>& v,
+                              const std::string& help) {
+  bind(key, help, "", converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, JointVector& v, const std::string& help) {
-  bind(key, help, formatNumbers(v.data(), 6), [&v, key](const std::string& s) {
-    const std::vector<double> n = parseNumbers(s, key, {1, 6}, "one number for every joint, or six");
-    v = n.size() == 1 ? JointVector::Constant(n[0]) : JointVector(Eigen::Map<const JointVector>(n.data()));
-  });
+  bind(key, help, formatNumbers(v.data(), 6), converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, AliasRule& v, const std::string& help) {
-  bind(key, help, toString(v), [&v](const std::string& s) { v = parseAliasRule(s); });
+  bind(key, help, toString(v), converter(key, v));
 }
-void OptionBinder::operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help) {
-  bind(key, help, v ? toString(*v) : "", [&v](const std::string& s) { v = parseMemoryBackend(s); });
+void OptionBinder::operator()(const std::string& key, std::optional<MemoryBackend>& v,
+                              const std::string& help) {
+  bind(key, help, v ? toString(*v) : "", converter(key, v));
 }
-
 void OptionBinder::operator()(const std::string& key, SensorSpec& v, const std::string& help) {
-  bind(key, help, toString(v), [&v](const std::string& s) { v = parseSensorSpec(s); });
+  bind(key, help, toString(v), converter(key, v));
+}
+void OptionBinder::operator()(const std::string& key, PlyFormat& v, const std::string& help) {
+  bind(key, help, toString(v), converter(key, v));
 }
 
-nlohmann::json OptionsJson::toJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+void OptionAssigner::operator()(const std::string& key, bool& v, const std::string&) {
+  if (key != key_) return;
+  found_ = isFlag_ = true;
+  if (!value_.is_boolean()) throw ParameterError(key, "a flag takes true or false, not " + value_.dump());
+  // A command line can only switch a flag on, so an assigned false must be the default.
+  if (v && !value_.get<bool>()) throw ParameterError(key, "is on by default and cannot be switched off");
+  v = value_.get<bool>();
+}
+
+std::string OptionAssigner::commandLineText(const std::string& key, const nlohmann::ordered_json& value) {
+  if (value.is_string()) return value.get<std::string>();
+  if (value.is_number()) return value.dump();
+  if (value.is_array() && !value.empty()) {
+    std::string text;
+    for (const auto& x : value) {
+      if (!x.is_number()) throw ParameterError(key, "a list value holds numbers only, not " + x.dump());
+      text += (text.empty() ? "" : ",") + x.dump();
+    }
+    return text;
+  }
+  throw ParameterError(key, "takes a string, a number or a list of numbers, not " + value.dump());
+}
+
+nlohmann::json OptionsJson::toJson(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 nlohmann::json OptionsJson::toJson(const Aabb& v) {
   return nlohmann::json::array({v.min.x(), v.min.y(), v.min.z(), v.max.x(), v.max.y(), v.max.z()});
 }

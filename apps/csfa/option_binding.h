@@ -4,17 +4,17 @@
 // defaults in-struct. OptionBinder turns each field into a flag ("--key", '_' as '-') whose help shows
 // the struct's default, and after parsing converts what was given with the library's one strict parser
 // (io/parse.h). OptionsJson writes the same fields into run.json. Neither knows any option by name.
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include "csfa/geometry/aabb.h"
+#include "csfa/io/ply_format.h"
 #include "csfa/memory/visited_memory.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/robot/ur10e.h"
@@ -28,6 +28,21 @@ static_assert(std::is_same_v<std::size_t, std::uint64_t>);
 std::string flagFor(const std::string& key);  // "auto_leaf" -> "--auto-leaf"
 // Keys bound on the command line being run, so that an error naming one can be shown as its flag.
 bool isBoundKey(const std::string& key);
+
+// The conversions behind "--key TEXT", callable on any text (a sweep SPEC's values use them too);
+// each throws ParameterError naming the key.
+void convertOption(const std::string& key, double& v, const std::string& text);
+void convertOption(const std::string& key, std::optional<double>& v, const std::string& text);
+void convertOption(const std::string& key, std::size_t& v, const std::string& text);
+void convertOption(const std::string& key, std::string& v, const std::string& text);
+void convertOption(const std::string& key, std::optional<Eigen::Vector3d>& v, const std::string& text);
+void convertOption(const std::string& key, std::optional<Aabb>& v, const std::string& text);
+void convertOption(const std::string& key, std::optional<Eigen::Isometry3d>& v, const std::string& text);
+void convertOption(const std::string& key, JointVector& v, const std::string& text);
+void convertOption(const std::string& key, AliasRule& v, const std::string& text);
+void convertOption(const std::string& key, std::optional<MemoryBackend>& v, const std::string& text);
+void convertOption(const std::string& key, SensorSpec& v, const std::string& text);
+void convertOption(const std::string& key, PlyFormat& v, const std::string& text);
 
 class OptionBinder {
  public:
@@ -44,6 +59,7 @@ class OptionBinder {
   void operator()(const std::string& key, AliasRule& v, const std::string& help);
   void operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help);
   void operator()(const std::string& key, SensorSpec& v, const std::string& help);
+  void operator()(const std::string& key, PlyFormat& v, const std::string& help);
   // Converts every given value into its field; throws ParameterError naming the key.
   void apply() const;
 
@@ -86,7 +102,34 @@ class OptionsJson {
   static nlohmann::json toJson(AliasRule v);
   static nlohmann::json toJson(MemoryBackend v);
   static nlohmann::json toJson(const SensorSpec& v) { return toString(v); }
+  static nlohmann::json toJson(PlyFormat v) { return toString(v); }
   nlohmann::json& out_;
+};
+
+// Sets the field named `key` from a JSON value exactly as "--key TEXT" would (the text is
+// commandLineText(value)); a flag takes true or false. Visit the fields with describeFields, then
+// found() tells whether `key` named one.
+class OptionAssigner {
+ public:
+  OptionAssigner(std::string key, nlohmann::ordered_json value)
+      : key_(std::move(key)), value_(std::move(value)) {}
+  template <class T>
+  void operator()(const std::string& key, T& v, const std::string&) {
+    if (key != key_) return;
+    found_ = true;
+    convertOption(key, v, commandLineText(key, value_));
+  }
+  void operator()(const std::string& key, bool& v, const std::string&);
+  bool found() const { return found_; }
+  bool isFlag() const { return isFlag_; }
+  // A string as it is, a number in shortest round-trip digits, a list of numbers comma-separated.
+  // Throws ParameterError naming the key for anything else.
+  static std::string commandLineText(const std::string& key, const nlohmann::ordered_json& value);
+
+ private:
+  std::string key_;
+  nlohmann::ordered_json value_;
+  bool found_ = false, isFlag_ = false;
 };
 
 }  // namespace csfa::cli

@@ -38,7 +38,8 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
 }  // namespace
 
 nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth) {
-  nlohmann::json metrics = groundTruth ? toJson(s.coverage) : nlohmann::json{{"points", s.scan.points.size()}};
+  nlohmann::json metrics =
+      groundTruth ? toJson(s.coverage) : nlohmann::json{{"points", s.scan.points.size()}};
   metrics["step_mm"] = step;
   metrics["leaf_width_mm"] = s.leafWidth;
   metrics["probes"] = s.path.probes;
@@ -104,10 +105,11 @@ nlohmann::json runJson(SimulatedScanOptions o, const SimulatedScan& s, const std
   return run;
 }
 
-nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step, bool groundTruth, bool readings) {
-  writePointCloudPly(folder.file("points.ply"), s.scan.points, s.scan.normals);
+nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step,
+                              bool groundTruth, bool readings, PlyFormat format) {
+  writePointCloudPly(folder.file("points.ply"), s.scan.points, s.scan.normals, format);
   writePathCsv(folder.file("path.csv"), s.scan);
-  writePathPly(folder.file("path.ply"), s.scan);
+  writePathPly(folder.file("path.ply"), s.scan, format);
   if (readings) writeReadingsCsv(folder.file("readings.csv"), s.readings);
   if (s.robot) {
     writeJointsCsv(folder.file("joints.csv"), *s.robot);
@@ -121,12 +123,13 @@ nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s
 void reportScan(const SimulatedScan& s, bool groundTruth) {
   char line[256];
   if (groundTruth)
-    std::snprintf(line, sizeof line, "points %zu  coverage %.4f%%  gap %.2f mm  over-sampling %.2f  probes %zu  %.2f s",
-                  s.scan.points.size(), 100.0 * s.coverage.coverage, s.coverage.largestGap, s.coverage.overSampling,
-                  s.path.probes, s.scanSeconds);
+    std::snprintf(line, sizeof line,
+                  "points %zu  coverage %.4f%%  gap %.2f mm  over-sampling %.2f  probes %zu  %.2f s",
+                  s.scan.points.size(), 100.0 * s.coverage.coverage, s.coverage.largestGap,
+                  s.coverage.overSampling, s.path.probes, s.scanSeconds);
   else
-    std::snprintf(line, sizeof line, "points %zu  probes %zu  boundary probes %zu  %.2f s", s.scan.points.size(),
-                  s.path.probes, s.path.boundaryProbes, s.scanSeconds);
+    std::snprintf(line, sizeof line, "points %zu  probes %zu  boundary probes %zu  %.2f s",
+                  s.scan.points.size(), s.path.probes, s.path.boundaryProbes, s.scanSeconds);
   progress(std::string("scan: ") + line);
 }
 

@@ -2,10 +2,10 @@
 // The output folder of a scan, the same for `csfa scan`, `csfa replay` and `csfa serve`: points.ply,
 // path.csv, path.ply, metrics.json, run.json, and readings.csv when recorded; joints.csv and
 // path_robodk.csv with a robot. metrics.json holds the ground-truth figures only when a mesh was given.
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "csfa/io/ply_format.h"
 #include "csfa/io/scan_files.h"
 #include "csfa/scan/simulated_scan.h"
 
@@ -17,9 +17,10 @@ nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth
 // to, the library versions and the wall times.
 nlohmann::json runJson(SimulatedScanOptions options, const SimulatedScan& s, const std::string& mesh);
 
-// Writes every data file of `s` into the folder (not run.json); returns metrics.json's content.
-nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step, bool groundTruth,
-                              bool readings);
+// Writes every data file of `s` into the folder (not run.json), the PLY files in `format`; returns
+// metrics.json's content.
+nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step,
+                              bool groundTruth, bool readings, PlyFormat format = PlyFormat::Ascii);
 
 // The one-line summary on stderr.
 void reportScan(const SimulatedScan& s, bool groundTruth);
