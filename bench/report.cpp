@@ -5,7 +5,10 @@
 //                cells, hash vs PCL octree;
 //   ground_truth nearest-distance queries per GT point at 1e5..1e7 samples, nanoflann (the library)
 //                vs PCL KdTreeFLANN (the previous implementation), one thread and all threads.
-//   sweep        a meshes x steps x leaf widths sweep, serial vs all cores (results must be identical).
+//   curvature    jet-fitted principal curvatures (CGAL) per 1e5 mesh vertices vs the normal-based
+//                estimator (curvature/normal_curvatures.h) on the same vertices, normals and radius;
+//   sweep        a meshes x steps x leaf widths sweep, serial vs all cores and vs two threads (results
+//                must be identical).
 // Usage: csfa-bench-report [--quick]   (--quick: smaller sizes, for a smoke run)
 //        csfa-bench-report --scale-run FOLDER [SIDE_MM STEP_MM]   (the 10^7-point plate, see scaleRun)
 #include <pcl/kdtree/kdtree_flann.h>
@@ -17,10 +20,11 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-
+#include "csfa/curvature/normal_curvatures.h"
+#include "csfa/curvature/principal_curvatures.h"
 #include "csfa/io/scan_files.h"
 #include "csfa/mesh/sample.h"
 #include "csfa/metrics/coverage.h"
@@ -115,7 +119,8 @@ nlohmann::json fill(MemoryBackend backend, std::size_t cells) {
   std::size_t n = 0;
   const double t0 = now();
   for (std::size_t j = 0; j < side && n < cells; ++j)
-    for (std::size_t i = 0; i < side && n < cells; ++i, ++n) memory->occupy({(i + 0.5) * w, (j + 0.5) * w, 5.5 * w});
+    for (std::size_t i = 0; i < side && n < cells; ++i, ++n)
+      memory->occupy({(i + 0.5) * w, (j + 0.5) * w, 5.5 * w});
   const double insertSeconds = now() - t0;
   const std::size_t rss1 = residentBytes();
   std::size_t found = 0;
@@ -141,35 +146,38 @@ nlohmann::json memorySection(const std::vector<ScanRun>& runs, bool quick) {
     const MemoryBackend backends[2] = {MemoryBackend::Octree, MemoryBackend::Hash};
     for (int b = 0; b < 2; ++b) {
       ns[b] = 1e9 / double(steps) * best(2, [&] {
-        auto memory = makeVisitedMemory({run.options.leafWidth, run.options.workspace, backends[b]});
-        replay(*memory, calls);
-        bytes[b] = memory->bytes() / std::max<std::size_t>(1, memory->occupiedLeaves());
-      });
+                auto memory = makeVisitedMemory({run.options.leafWidth, run.options.workspace, backends[b]});
+                replay(*memory, calls);
+                bytes[b] = memory->bytes() / std::max<std::size_t>(1, memory->occupiedLeaves());
+              });
     }
     out["trace"][run.name] = {{"steps", steps},
-                                {"calls", calls.size()},
-                                {"octree_ns_per_step", ns[0]},
-                                {"hash_ns_per_step", ns[1]},
-                                {"speedup_vs_octree", ns[0] / ns[1]},
-                                {"octree_bytes_per_cell", bytes[0]},
-                                {"hash_bytes_per_cell", bytes[1]}};
+                              {"calls", calls.size()},
+                              {"octree_ns_per_step", ns[0]},
+                              {"hash_ns_per_step", ns[1]},
+                              {"speedup_vs_octree", ns[0] / ns[1]},
+                              {"octree_bytes_per_cell", bytes[0]},
+                              {"hash_bytes_per_cell", bytes[1]}};
   }
-  for (std::size_t cells : quick ? std::vector<std::size_t>{100'000} : std::vector<std::size_t>{1'000'000, 10'000'000}) {
+  for (std::size_t cells :
+       quick ? std::vector<std::size_t>{100'000} : std::vector<std::size_t>{1'000'000, 10'000'000}) {
     const std::string key = std::to_string(cells);
     nlohmann::json octree = fill(MemoryBackend::Octree, cells);
     nlohmann::json hash = fill(MemoryBackend::Hash, cells);
-    out["fill"][key] = {{"octree", octree},
-                        {"hash", hash},
-                        {"bytes_ratio_octree_over_hash",
-                         octree["bytes_per_cell"].get<double>() / hash["bytes_per_cell"].get<double>()},
-                        {"insert_speedup", octree["insert_ns"].get<double>() / hash["insert_ns"].get<double>()},
-                        {"lookup_speedup", octree["lookup_ns"].get<double>() / hash["lookup_ns"].get<double>()}};
+    out["fill"][key] = {
+        {"octree", octree},
+        {"hash", hash},
+        {"bytes_ratio_octree_over_hash",
+         octree["bytes_per_cell"].get<double>() / hash["bytes_per_cell"].get<double>()},
+        {"insert_speedup", octree["insert_ns"].get<double>() / hash["insert_ns"].get<double>()},
+        {"lookup_speedup", octree["lookup_ns"].get<double>() / hash["lookup_ns"].get<double>()}};
   }
   return out;
 }
 
 // The previous nearestDistances (PCL KdTreeFLANN on float, re-centred), kept here as the baseline.
-std::vector<double> pclNearest(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& queries) {
+std::vector<double> pclNearest(const std::vector<Eigen::Vector3d>& points,
+                               const std::vector<Eigen::Vector3d>& queries) {
   std::vector<double> out(queries.size());
   const Eigen::Vector3d origin = points.front();
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
@@ -203,14 +211,16 @@ nlohmann::json groundTruthSection(const Part& part, const ScanRun& run, bool qui
     std::vector<double> mine, theirs;
     {
       tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-      row["nearest_ns_per_point_1thread"] = 1e9 / double(n) * best(1, [&] { mine = nearestDistances(points, truth.points); });
+      row["nearest_ns_per_point_1thread"] =
+          1e9 / double(n) * best(1, [&] { mine = nearestDistances(points, truth.points); });
       row["rim_ns_per_point_1thread"] =
           1e9 / double(n) * best(1, [&] { distancesToBoundary(part.mesh, truth.points, 1.0); });
       CoverageOptions c;
       c.step = part.step;
       c.rimBand = 5.0;
       c.samples = n;
-      if (n <= 1'000'000) row["evaluate_coverage_s_1thread"] = best(1, [&] { evaluateCoverage(part.mesh, points, c); });
+      if (n <= 1'000'000)
+        row["evaluate_coverage_s_1thread"] = best(1, [&] { evaluateCoverage(part.mesh, points, c); });
     }
     {
       CoverageOptions c;
@@ -221,15 +231,16 @@ nlohmann::json groundTruthSection(const Part& part, const ScanRun& run, bool qui
     }
     row["nearest_ns_per_point"] = 1e9 / double(n) * best(1, [&] { nearestDistances(points, truth.points); });
     if (n <= 1'000'000) {  // PCL takes ~80 s at 1e7
-      row["pcl_nearest_ns_per_point_1thread"] = 1e9 / double(n) * best(1, [&] { theirs = pclNearest(points, truth.points); });
+      row["pcl_nearest_ns_per_point_1thread"] =
+          1e9 / double(n) * best(1, [&] { theirs = pclNearest(points, truth.points); });
       double worst = 0.0;
       std::size_t differ = 0;
       for (std::size_t i = 0; i < n; ++i) {
         worst = std::max(worst, std::abs(mine[i] - theirs[i]));
         differ += mine[i] != theirs[i];
       }
-      row["speedup_vs_pcl_1thread"] =
-          row["pcl_nearest_ns_per_point_1thread"].get<double>() / row["nearest_ns_per_point_1thread"].get<double>();
+      row["speedup_vs_pcl_1thread"] = row["pcl_nearest_ns_per_point_1thread"].get<double>() /
+                                      row["nearest_ns_per_point_1thread"].get<double>();
       row["max_abs_difference_vs_pcl_mm"] = worst;
       row["points_differing_from_pcl"] = differ;
     }
@@ -240,7 +251,38 @@ nlohmann::json groundTruthSection(const Part& part, const ScanRun& run, bool qui
   return out;
 }
 
-// Meshes x steps x leaf widths, serial then on all cores; identical results are required.
+// The saddle split until it has at least 1e5 vertices (quick: 1e4).
+nlohmann::json curvatureSection(bool quick) {
+  TriangleMesh mesh = meshes::saddle();
+  while (mesh.vertices.size() < (quick ? 10000u : 100000u)) mesh = subdivide(mesh);
+  PrincipalCurvatures jet;
+  const double jetSeconds = best(1, [&] { jet = principalCurvatures(mesh); });
+  NormalCurvatureOptions no;
+  no.radius = jet.radius;
+  NormalCurvatures fromNormals;
+  const double normalsSeconds =
+      best(1, [&] { fromNormals = curvaturesFromNormals(mesh.vertices, jet.normals, no); });
+  const double per = 1e5 / static_cast<double>(mesh.vertices.size());
+  return {{"mesh", "saddle"},
+          {"vertices", mesh.vertices.size()},
+          {"radius_mm", jet.radius},
+          {"seconds_per_1e5_vertices", jetSeconds * per},
+          {"normals_seconds_per_1e5_vertices", normalsSeconds * per},
+          {"jet_over_normals", jetSeconds / normalsSeconds},
+          {"robust_max_jet_per_mm", summarizeCurvature(jet).robustMax},
+          {"q995_normals_per_mm", normalCurvatureQuantile(fromNormals, 0.995)}};
+}
+
+bool sameResults(const std::vector<SimulatedScan>& a, const std::vector<SimulatedScan>& b) {
+  bool same = a.size() == b.size();
+  for (std::size_t i = 0; same && i < a.size(); ++i)
+    same = a[i].scan.points == b[i].scan.points && a[i].scan.normals == b[i].scan.normals &&
+           a[i].coverage.coverage == b[i].coverage.coverage && a[i].path.pathLength == b[i].path.pathLength;
+  return same;
+}
+
+// Meshes x steps x leaf widths, serial, then on two threads (what `csfa sweep` gets on a 2-core machine)
+// and on all cores; identical results are required.
 nlohmann::json sweepSection(bool quick) {
   std::vector<TriangleMesh> meshes = {meshes::saddle(), meshes::torus()};
   if (quick) meshes.resize(1);
@@ -254,19 +296,28 @@ nlohmann::json sweepSection(bool quick) {
         c.options.coverage.samples = 100000;
         cases.push_back(c);
       }
-  std::vector<SimulatedScan> serial, parallel;
+  std::vector<SimulatedScan> serial, two, parallel;
   const double serialSeconds = best(1, [&] { serial = sweep(cases, {false}); });
-  const double parallelSeconds = best(1, [&] { parallel = sweep(cases, {true}); });
-  bool identical = true;
-  std::size_t probes = 0;
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    identical = identical && serial[i].scan.points == parallel[i].scan.points &&
-                serial[i].coverage.coverage == parallel[i].coverage.coverage;
-    probes += serial[i].scan.probes.size();
+  double twoSeconds = 0.0;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    twoSeconds = best(1, [&] { two = sweep(cases, {true}); });
   }
-  return {{"runs", cases.size()},       {"probes", probes},
-          {"serial_s", serialSeconds},  {"parallel_s", parallelSeconds},
-          {"speedup", serialSeconds / parallelSeconds}, {"identical", identical}};
+  double parallelSeconds = twoSeconds;
+  if (std::thread::hardware_concurrency() > 2)
+    parallelSeconds = best(1, [&] { parallel = sweep(cases, {true}); });
+  else
+    parallel = two;
+  std::size_t probes = 0;
+  for (const SimulatedScan& s : serial) probes += s.scan.probes.size();
+  return {{"runs", cases.size()},
+          {"probes", probes},
+          {"serial_s", serialSeconds},
+          {"two_cores_s", twoSeconds},
+          {"parallel_s", parallelSeconds},
+          {"speedup", serialSeconds / parallelSeconds},
+          {"local_speedup_2_cores", serialSeconds / twoSeconds},
+          {"identical", sameResults(serial, parallel) && sameResults(serial, two)}};
 }
 
 // The scale target: a 3.2 m x 3.2 m plate scanned at a 1 mm step (about 10^7 points), evaluated and
@@ -280,7 +331,7 @@ nlohmann::json scaleRun(const std::string& folder, double side, double step) {
   o.leafWidth = leafWidthFlat(step);
   o.start = Eigen::Vector3d(0, 0, 0);
   const SimulatedScan s = simulateScan(plate, o);
-    out["scan_s"] = s.scanSeconds;
+  out["scan_s"] = s.scanSeconds;
   out["evaluate_s"] = s.evalSeconds;
   out["simulate_total_s"] = now() - t;
   t = now();
@@ -310,7 +361,8 @@ int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   if (argc > 2 && std::strcmp(argv[1], "--scale-run") == 0) {
     const double t = now();
-    nlohmann::json r = scaleRun(argv[2], argc > 3 ? std::atof(argv[3]) : 3200.0, argc > 4 ? std::atof(argv[4]) : 1.0);
+    nlohmann::json r =
+        scaleRun(argv[2], argc > 3 ? std::atof(argv[3]) : 3200.0, argc > 4 ? std::atof(argv[4]) : 1.0);
     r["total_s"] = now() - t;
     r["cores"] = std::thread::hardware_concurrency();
     std::cout << r.dump() << "\n";
@@ -326,6 +378,7 @@ int main(int argc, char** argv) {
   report["scan"] = scanSection(all, runs);
   report["memory"] = memorySection(runs, quick);
   report["ground_truth"] = groundTruthSection(all[1], runs[1], quick);
+  report["curvature"] = curvatureSection(quick);
   report["sweep"] = sweepSection(quick);
   {
     std::ifstream load("/proc/loadavg");
