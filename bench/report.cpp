@@ -25,6 +25,7 @@
 
 #include "csfa/curvature/normal_curvatures.h"
 #include "csfa/curvature/principal_curvatures.h"
+#include "csfa/io/ply_format.h"
 #include "csfa/io/scan_files.h"
 #include "csfa/mesh/sample.h"
 #include "csfa/metrics/coverage.h"
@@ -342,6 +343,23 @@ nlohmann::json scaleRun(const std::string& folder, double side, double step) {
   writePathCsv(std::filesystem::path(folder) / "path.csv", s.scan);
   writePathPly(std::filesystem::path(folder) / "path.ply", s.scan);
   out["write_path_s"] = now() - t;
+  // The same files as little-endian binary PLY (csfa scan --format binary).
+  const std::filesystem::path dir(folder);
+  t = now();
+  writePointCloudPly(dir / "points_binary.ply", s.scan.points, s.scan.normals, PlyFormat::Binary);
+  out["write_points_binary_s"] = now() - t;
+  t = now();
+  writePathPly(dir / "path_binary.ply", s.scan, PlyFormat::Binary);
+  out["write_path_ply_binary_s"] = now() - t;
+  t = now();
+  const std::size_t readBack = readPointCloud(dir / "points_binary.ply").size();
+  out["read_points_binary_s"] = now() - t;
+  t = now();
+  if (readPointCloud(dir / "points.ply").size() != readBack)
+    throw std::runtime_error("binary and ASCII PLY differ");
+  out["read_points_ascii_s"] = now() - t;
+  for (const char* f : {"points.ply", "points_binary.ply", "path.ply", "path_binary.ply"})
+    out[std::string("bytes_") + f] = std::filesystem::file_size(dir / f);
   out["points"] = s.scan.points.size();
   out["probes"] = s.scan.probes.size();
   out["coverage"] = s.coverage.coverage;
