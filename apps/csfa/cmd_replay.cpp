@@ -16,6 +16,7 @@ namespace csfa::cli {
 namespace {
 
 struct ReplayCommand {
+  ScanFileOptions files;
   SimulatedScanOptions options;  // the planner's and the robot's fields are bound
   ReplayOptions replay;
   MeshSource mesh;
@@ -47,8 +48,9 @@ void run(ReplayCommand& c) {
              std::to_string(logged) + " readings");
   if (mesh) evaluateScan(*mesh, o, s);
 
-  const nlohmann::json metrics = writeScanFiles(folder, s, o.step, withMesh, true);
+  const nlohmann::json metrics = writeScanFiles(folder, s, o.step, withMesh, true, c.files.format);
   nlohmann::json run = runJson(o, s, withMesh ? c.mesh.describe() : std::string());
+  describeFields(c.files, OptionsJson(run["options"]));
   run["readings"] = c.readings;
   writeText(folder.file("run.json"), run.dump(2) + "\n");
   folder.commit();
@@ -65,6 +67,7 @@ const CommandRegistration kReplay{
       c->mesh.addOptions(sub);
       describeFields(static_cast<PlannerSetup&>(c->options), *binder);
       describeFields(c->options.robot, *binder);
+      describeFields(c->files, *binder);
       (*binder)("standoff", c->replay.standoff, "Stand-off of the sensor the log was recorded with, mm");
       sub.add_option("--out", c->out, "Output folder")->required();
       sub.add_flag("--quiet", c->quiet, "No progress on stderr");

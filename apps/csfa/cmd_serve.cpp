@@ -16,6 +16,7 @@ namespace csfa::cli {
 namespace {
 
 struct ServeCommand {
+  ScanFileOptions files;
   SimulatedScanOptions options;  // the planner's and the robot's fields, and the start
   ReplayOptions sensor;          // the controller's sensor stand-off
   std::string listen, out;
@@ -30,8 +31,10 @@ void serve(ServeCommand& c, LineChannel& channel, StagedFolder& folder) {
   const ResolvedPlanner resolved = resolvePlanner(o, nullptr);
   const Hypothesis start{*o.start, o.startNormal->normalized(), -1};
   SimulatedScan s = scanWith(session, start, o, resolved, robot.get());
-  const nlohmann::json metrics = writeScanFiles(folder, s, o.step, false, true);
-  writeText(folder.file("run.json"), runJson(o, s, std::string()).dump(2) + "\n");
+  const nlohmann::json metrics = writeScanFiles(folder, s, o.step, false, true, c.files.format);
+  nlohmann::json run = runJson(o, s, std::string());
+  describeFields(c.files, OptionsJson(run["options"]));
+  writeText(folder.file("run.json"), run.dump(2) + "\n");
   folder.commit();
   reportScan(s, false);
   nlohmann::json summary = metrics;
@@ -70,6 +73,7 @@ const CommandRegistration kServe{
       (*binder)("start", c->options.start, "X,Y,Z: the first placement on the part, mm (required)");
       (*binder)("start_normal", c->options.startNormal, "NX,NY,NZ: the sensor side at the start (required)");
       describeFields(c->options.robot, *binder);
+      describeFields(c->files, *binder);
       (*binder)("standoff", c->sensor.standoff, "The sensor's stand-off: targets are this far from the surface, mm");
       (*binder)("listen", c->listen, "HOST:PORT: serve one TCP connection instead of stdin/stdout (port 0: any)");
       sub.add_option("--out", c->out, "Output folder")->required();
