@@ -133,7 +133,7 @@ void OptionBinder::operator()(const std::string& key, PlyFormat& v, const std::s
 
 void OptionAssigner::operator()(const std::string& key, bool& v, const std::string&) {
   if (key != key_) return;
-  found_ = isFlag_ = true;
+  found_ = true;
   if (!value_.is_boolean()) throw ParameterError(key, "a flag takes true or false, not " + value_.dump());
   // A command line can only switch a flag on, so an assigned false must be the default.
   if (v && !value_.get<bool>()) throw ParameterError(key, "is on by default and cannot be switched off");

@@ -121,7 +121,6 @@ class OptionAssigner {
   }
   void operator()(const std::string& key, bool& v, const std::string&);
   bool found() const { return found_; }
-  bool isFlag() const { return isFlag_; }
   // A string as it is, a number in shortest round-trip digits, a list of numbers comma-separated.
   // Throws ParameterError naming the key for anything else.
   static std::string commandLineText(const std::string& key, const nlohmann::ordered_json& value);
@@ -129,7 +128,7 @@ class OptionAssigner {
  private:
   std::string key_;
   nlohmann::ordered_json value_;
-  bool found_ = false, isFlag_ = false;
+  bool found_ = false;
 };
 
 }  // namespace csfa::cli

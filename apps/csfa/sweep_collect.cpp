@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "csfa/error.h"
 #include "csfa/io/scan_files.h"
@@ -36,6 +37,11 @@ std::string csvCell(const std::string& s) {
   return q + "\"";
 }
 
+void addCell(std::string& line, const std::string& value) {
+  line += ',';
+  line += csvCell(value);
+}
+
 std::string settingText(const SweepSetting& s) {
   return s.value.is_string() ? s.value.get<std::string>() : s.value.dump();
 }
@@ -48,26 +54,27 @@ struct Found {
 
 std::string sweepCsv(const SweepPlan& plan, const std::vector<Found>& found) {
   std::vector<std::string> columns;
-  std::map<std::string, bool> seen;
+  std::set<std::string> seen;
   std::vector<std::map<std::string, std::string>> rows;
   for (const Found& f : found) {
     std::vector<std::pair<std::string, std::string>> cells;
     flatten(f.metrics, "", cells);
     rows.emplace_back(cells.begin(), cells.end());
     for (const auto& [k, v] : cells)
-      if (!seen[k]) seen[k] = true, columns.push_back(k);
+      if (seen.insert(k).second) columns.push_back(k);
   }
   std::string csv = "case,folder,part";
-  for (const std::string& k : plan.optionKeys) csv += "," + csvCell(k);
-  for (const std::string& k : columns) csv += "," + csvCell(k);
-  csv += "\n";
+  for (const std::string& k : plan.optionKeys) addCell(csv, k);
+  for (const std::string& k : columns) addCell(csv, k);
+  csv += '\n';
   for (std::size_t r = 0; r < found.size(); ++r) {
     const SpecCase& c = *found[r].c;
-    csv += std::to_string(c.index) + "," + csvCell(found[r].folder) + "," + csvCell(c.mesh.describe());
-    for (const SweepSetting& s : c.settings) csv += "," + csvCell(settingText(s));
-    for (const std::string& k : columns)
-      csv += "," + (rows[r].count(k) ? csvCell(rows[r][k]) : std::string());
-    csv += "\n";
+    csv += std::to_string(c.index);
+    addCell(csv, found[r].folder);
+    addCell(csv, c.mesh.describe());
+    for (const SweepSetting& s : c.settings) addCell(csv, settingText(s));
+    for (const std::string& k : columns) addCell(csv, rows[r].count(k) ? rows[r][k] : std::string());
+    csv += '\n';
   }
   return csv;
 }
