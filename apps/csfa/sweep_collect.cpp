@@ -1,5 +1,6 @@
 #include "sweep_collect.h"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>

@@ -1,5 +1,6 @@
 #include "sweep_spec.h"
 
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <set>
