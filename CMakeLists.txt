@@ -22,6 +22,8 @@ find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# OpenCASCADE: the B-spline basis and surfaces of the spline-surface baseline planner (private).
+find_package(OpenCASCADE REQUIRED COMPONENTS FoundationClasses ModelingData)
 
 add_subdirectory(libcsfa)
 add_subdirectory(meshes)

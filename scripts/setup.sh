@@ -9,6 +9,7 @@ packages=(
   libpcl-dev libcgal-dev libeigen3-dev libembree-dev libassimp-dev libboost-all-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
   liborocos-kdl-dev
+  libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   python3-numpy python3-matplotlib
 )
 

@@ -4,20 +4,21 @@
 // defaults in-struct. OptionBinder turns each field into a flag ("--key", '_' as '-') whose help shows
 // the struct's default, and after parsing converts what was given with the library's one strict parser
 // (io/parse.h). OptionsJson writes the same fields into run.json. Neither knows any option by name.
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include "csfa/geometry/aabb.h"
 #include "csfa/memory/visited_memory.h"
 #include "csfa/planner/csfa.h"
+#include "csfa/planner/spline_planner.h"
 #include "csfa/robot/ur10e.h"
+#include "csfa/scan/planner_setup.h"
 #include "csfa/sensor/sensor_model.h"
 
 namespace csfa::cli {
@@ -43,6 +44,9 @@ class OptionBinder {
   void operator()(const std::string& key, JointVector& v, const std::string& help);
   void operator()(const std::string& key, AliasRule& v, const std::string& help);
   void operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help);
+  void operator()(const std::string& key, std::optional<Eigen::Vector4d>& v, const std::string& help);
+  void operator()(const std::string& key, PlannerKind& v, const std::string& help);
+  void operator()(const std::string& key, SplineForm& v, const std::string& help);
   void operator()(const std::string& key, SensorSpec& v, const std::string& help);
   // Converts every given value into its field; throws ParameterError naming the key.
   void apply() const;
@@ -85,6 +89,11 @@ class OptionsJson {
   static nlohmann::json toJson(const JointVector& v);
   static nlohmann::json toJson(AliasRule v);
   static nlohmann::json toJson(MemoryBackend v);
+  static nlohmann::json toJson(const Eigen::Vector4d& v) {
+    return nlohmann::json::array({v(0), v(1), v(2), v(3)});
+  }
+  static nlohmann::json toJson(PlannerKind v) { return toString(v); }
+  static nlohmann::json toJson(SplineForm v) { return toString(v); }
   static nlohmann::json toJson(const SensorSpec& v) { return toString(v); }
   nlohmann::json& out_;
 };

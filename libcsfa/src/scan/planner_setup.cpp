@@ -22,9 +22,10 @@ double leafFromCurvature(const PlannerSetup& o, double kappa, const std::string&
     throw ParameterError(key, e.detail());
   }
   if (w < 0.01 * o.step)
-    throw ParameterError(key, "Eq. (3) gives a leaf width of " + formatNumber(w) + " mm for step " + formatNumber(o.step) +
-                                  " mm and curvature " + formatNumber(kappa) +
-                                  " 1/mm, less than a hundredth of the step: the step is too large for the part");
+    throw ParameterError(
+        key, "Eq. (3) gives a leaf width of " + formatNumber(w) + " mm for step " + formatNumber(o.step) +
+                 " mm and curvature " + formatNumber(kappa) +
+                 " 1/mm, less than a hundredth of the step: the step is too large for the part");
   return w;
 }
 
@@ -40,12 +41,14 @@ void resolveCell(const PlannerSetup& o, const TriangleMesh* mesh, ResolvedPlanne
     r.cellSource = "Eq. (3) with --kappa";
     r.kappa = o.kappa;
   } else if (o.autoLeaf) {
-    if (!mesh) throw ParameterError("auto_leaf", "needs the mesh's curvature: give a mesh, or kappa or leaf instead");
+    if (!mesh)
+      throw ParameterError("auto_leaf", "needs the mesh's curvature: give a mesh, or kappa or leaf instead");
     const CurvatureSummary c = summarizeCurvature(principalCurvatures(*mesh));
     r.kappa = c.robustMax;
     r.cell = leafFromCurvature(o, c.robustMax, "auto_leaf");
     char text[160];
-    std::snprintf(text, sizeof text, "auto: Eq. (3) with the %.1f%% area quantile of max(|k1|,|k2|) = %.6g 1/mm",
+    std::snprintf(text, sizeof text,
+                  "auto: Eq. (3) with the %.1f%% area quantile of max(|k1|,|k2|) = %.6g 1/mm",
                   100.0 * c.robustQuantile, c.robustMax);
     r.cellSource = text;
   }
@@ -55,26 +58,75 @@ void resolveCell(const PlannerSetup& o, const TriangleMesh* mesh, ResolvedPlanne
 
 }  // namespace
 
+PlannerKind parsePlannerKind(const std::string& name) {
+  if (name == "csfa") return PlannerKind::Csfa;
+  if (name == "spline") return PlannerKind::Spline;
+  throw ParameterError("planner", "must be csfa or spline, got '" + name + "'");
+}
+
+std::string toString(PlannerKind kind) { return kind == PlannerKind::Csfa ? "csfa" : "spline"; }
+
+namespace {
+
+void validateSpline(const PlannerSetup& o) {
+  if (o.online || o.leafWidth || o.kappa || o.autoLeaf || o.memory)
+    throw ParameterError("planner",
+                         "spline keeps no leaf memory: give none of kappa, leaf, auto_leaf, online, memory");
+  SplineOptions s;
+  s.step = o.step;
+  s.workspace = Aabb{Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()};  // checked in resolvePlanner
+  s.domain = o.domain;
+  s.knotSpan = o.splineKnotSpan;
+  s.smoothing = o.splineSmoothing;
+  s.refitEvery = o.splineRefitEvery;
+  validate(s);
+}
+
+}  // namespace
+
 void validate(const PlannerSetup& o) {
   if (!(o.step > 0.0 && o.step <= 1000.0))
     throw ParameterError("step", "must be in (0, 1000] mm, got " + formatNumber(o.step));
+  if (!(o.reachMargin >= 0.0 && o.reachMargin <= 1e5))
+    throw ParameterError("reach_margin", "must be in [0, 1e5] mm, got " + formatNumber(o.reachMargin));
+  if (o.reach && (o.reach->empty() || !o.reach->min.allFinite() || !o.reach->max.allFinite()))
+    throw ParameterError("reach", "the workspace box is empty or not finite");
+  if (o.planner == PlannerKind::Spline) return validateSpline(o);
+  if (o.domain) throw ParameterError("domain", "applies to planner spline only");
   if (o.autoLeaf && o.kappa) throw ParameterError("auto_leaf", "excludes kappa: give one of them");
   if (o.online && (o.leafWidth || o.kappa || o.autoLeaf))
     throw ParameterError("online", "needs neither kappa, auto_leaf nor leaf: give none of them");
   if (o.online && o.memory)
     throw ParameterError("memory", "does not apply to online, which always uses the proximity memory");
   if (!o.online && !o.leafWidth && !o.kappa && !o.autoLeaf)
-    throw ParameterError("kappa",
-                         "give kappa (max principal curvature, 1/mm), auto_leaf, leaf (leaf width, mm) or online");
-  if (!(o.reachMargin >= 0.0 && o.reachMargin <= 1e5))
-    throw ParameterError("reach_margin", "must be in [0, 1e5] mm, got " + formatNumber(o.reachMargin));
-  if (o.reach && (o.reach->empty() || !o.reach->min.allFinite() || !o.reach->max.allFinite()))
-    throw ParameterError("reach", "the workspace box is empty or not finite");
+    throw ParameterError(
+        "kappa", "give kappa (max principal curvature, 1/mm), auto_leaf, leaf (leaf width, mm) or online");
 }
 
 ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) {
   validate(o);
   ResolvedPlanner r;
+  r.kind = o.planner;
+  if (o.planner == PlannerKind::Spline) {
+    if (!o.reach && !mesh)
+      throw ParameterError("reach", "is required without a mesh (the workspace box, mm)");
+    SplineOptions& s = r.spline;
+    s.step = o.step;
+    s.workspace = o.reach ? *o.reach : boundingBox(*mesh).grown(o.reachMargin);
+    s.domain = o.domain;
+    s.form = o.splineForm;
+    s.knotSpan = o.splineKnotSpan;
+    s.smoothing = o.splineSmoothing;
+    s.refitEvery = o.splineRefitEvery;
+    s.probeBudget = o.probeBudget;
+    validate(s);
+    r.options.step = o.step;
+    r.options.workspace = s.workspace;
+    r.options.probeBudget = o.probeBudget;
+    r.cell = o.step;
+    r.cellSource = "spline: " + toString(s.form) + " B-spline raster at pitch d (no leaf memory)";
+    return r;
+  }
   resolveCell(o, mesh, r);
   if (!o.reach && !mesh) throw ParameterError("reach", "is required without a mesh (the workspace box, mm)");
   CsfaOptions& c = r.options;
@@ -91,10 +143,16 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
     // The cell is the user's only when it came from --leaf; name the option it came from.
     const bool cellError = e.option() == "leaf" || e.option() == "exclusion_radius";
     const std::string from = o.online ? "online" : o.leafWidth ? "leaf" : o.kappa ? "kappa" : "auto_leaf";
-    if (cellError) throw ParameterError(from, o.leafWidth ? e.detail() : e.detail() + " (" + r.cellSource + ")");
+    if (cellError)
+      throw ParameterError(from, o.leafWidth ? e.detail() : e.detail() + " (" + r.cellSource + ")");
     throw;
   }
   return r;
+}
+
+std::unique_ptr<Planner> makePlanner(const ResolvedPlanner& r) {
+  if (r.kind == PlannerKind::Spline) return std::make_unique<SplinePlanner>(r.spline);
+  return std::make_unique<CsfaPlanner>(r.options);
 }
 
 }  // namespace csfa

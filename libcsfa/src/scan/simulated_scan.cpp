@@ -46,13 +46,15 @@ void checkSize(const TriangleMesh& mesh, const SimulatedScanOptions& o, double c
   const double side = std::min(o.step, cell);
   const double expected = area / (side * side);
   if (o.probeBudget == 0 && expected > 5e7)
-    throw ParameterError("step", "step " + formatNumber(o.step) + " mm with a memory cell of " + formatNumber(cell) +
-                                     " mm would need about " + formatNumber(expected) + " probes on this " +
-                                     formatNumber(area) + " mm^2 part; use a larger step or give a probe budget");
+    throw ParameterError("step", "step " + formatNumber(o.step) + " mm with a memory cell of " +
+                                     formatNumber(cell) + " mm would need about " + formatNumber(expected) +
+                                     " probes on this " + formatNumber(area) +
+                                     " mm^2 part; use a larger step or give a probe budget");
 }
 
 // Ground-truth samples lost to the robot's reach (SimulatedScan::unreachableSamples).
-std::size_t unreachableSamples(const TriangleMesh& mesh, const SimulatedScanOptions& o, const SimulatedScan& s) {
+std::size_t unreachableSamples(const TriangleMesh& mesh, const SimulatedScanOptions& o,
+                               const SimulatedScan& s) {
   const SurfaceSamples truth = sampleSurface(mesh, {s.coverage.samples, o.coverage.seed});
   std::vector<Eigen::Vector3d> reached;
   for (const RobotMove& m : s.robot->moves)
@@ -89,7 +91,8 @@ Hypothesis resolveStart(const TriangleMesh& mesh, const SimulatedScanOptions& o)
   // The operator puts the sensor on the part or holds it within the sensor's range of it.
   const double within = std::max(10.0, o.sensor.beams.maxRange);
   if (o.start && cp.distance > within)
-    throw ParameterError("start", formatNumber(cp.distance) + " mm from the surface: put it on the part, or within " +
+    throw ParameterError("start", formatNumber(cp.distance) +
+                                      " mm from the surface: put it on the part, or within " +
                                       formatNumber(within) + " mm of it (the sensor's range)");
   Eigen::Vector3d n = cp.normal;
   if (o.startNormal) {
@@ -120,9 +123,9 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
     }
     loop.emplace(RobotInLoop{*robot, o.robot.motion, out.workspace});
   }
-  CsfaPlanner planner(resolved.options);
+  const std::unique_ptr<Planner> planner = makePlanner(resolved);
   const auto t0 = std::chrono::steady_clock::now();
-  DriveResult r = drive(planner, probe, start, {o.progress, 100000, o.cancel}, loop ? &*loop : nullptr);
+  DriveResult r = drive(*planner, probe, start, {o.progress, 100000, o.cancel}, loop ? &*loop : nullptr);
   out.scanSeconds = seconds(t0);
   out.scan = std::move(r.scan);
   out.robot = std::move(r.robot);

@@ -3,11 +3,13 @@
 // how they resolve into CsfaOptions: the memory cell from --kappa (Eq. 3), --leaf, --auto-leaf (the
 // mesh's curvature) or --online (the proximity memory), and the workspace from --reach or the mesh.
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "csfa/geometry/aabb.h"
 #include "csfa/planner/csfa.h"
+#include "csfa/planner/spline_planner.h"
 
 namespace csfa {
 
@@ -22,24 +24,39 @@ struct TriangleMesh;
 // reported (planner/online_curvature.h) so the operator can see whether the step suits the part.
 constexpr double kOnlineRadiusPerStep = 0.70710678118654752;  // 1 / sqrt(2)
 
+enum class PlannerKind {
+  Csfa,    // the paper's Algorithm 2 (planner/csfa.h)
+  Spline,  // the global spline-surface raster baseline (planner/spline_planner.h)
+};
+PlannerKind parsePlannerKind(const std::string& name);  // "csfa" | "spline"; throws ParameterError
+std::string toString(PlannerKind kind);
+
 struct PlannerSetup {
-  double step = 3.0;                         // d, mm; default 3; (0, 1000]
-  std::optional<double> kappa;               // max principal curvature for Eq. (3), 1/mm; >= 0, < 2/d
-  std::optional<double> leafWidth;           // leaf width w, overrides Eq. (3), mm; [d/100, 100 d]
-  bool autoLeaf = false;                     // Eq. (3) with the mesh's robust curvature maximum
-                                             // (area-weighted 99.5% quantile of max |k|); needs a mesh;
-                                             // excludes kappa; default off
-  bool online = false;                       // no curvature input: proximity memory with exclusion
-                                             // radius d / sqrt(2); excludes kappa, leaf, auto-leaf and
-                                             // memory; default off
-  std::optional<Aabb> reach;                 // workspace box, mm; default the mesh box grown by
-                                             // reachMargin (a scan without a mesh must give it)
-  double reachMargin = 50.0;                 // mm; default 50; [0, 1e5]
-  AliasRule rule = AliasRule::Consuming;     // consuming (default) or literal (see planner/csfa.h)
-  std::optional<MemoryBackend> memory;       // default hash (same answers as the paper's octree);
-                                             // proximity uses the leaf width as its ball radius
-  std::size_t probeBudget = 0;               // stop after this many probes; 0 = none (literal: 2e7)
-  bool recordDropped = false;                // keep aliased hypotheses (diagnostics, tests)
+  PlannerKind planner = PlannerKind::Csfa;  // csfa (default) or spline
+  double step = 3.0;                        // d, mm; default 3; (0, 1000]
+  std::optional<double> kappa;              // max principal curvature for Eq. (3), 1/mm; >= 0, < 2/d
+  std::optional<double> leafWidth;          // leaf width w, overrides Eq. (3), mm; [d/100, 100 d]
+  bool autoLeaf = false;                    // Eq. (3) with the mesh's robust curvature maximum
+                                            // (area-weighted 99.5% quantile of max |k|); needs a mesh;
+                                            // excludes kappa; default off
+  bool online = false;                      // no curvature input: proximity memory with exclusion
+                                            // radius d / sqrt(2); excludes kappa, leaf, auto-leaf and
+                                            // memory; default off
+  std::optional<Aabb> reach;                // workspace box, mm; default the mesh box grown by
+                                            // reachMargin (a scan without a mesh must give it)
+  double reachMargin = 50.0;                // mm; default 50; [0, 1e5]
+  AliasRule rule = AliasRule::Consuming;    // consuming (default) or literal (see planner/csfa.h)
+  std::optional<MemoryBackend> memory;      // default hash (same answers as the paper's octree);
+                                            // proximity uses the leaf width as its ball radius
+  std::size_t probeBudget = 0;              // stop after this many probes; 0 = none (literal: 2e7)
+  bool recordDropped = false;               // keep aliased hypotheses (diagnostics, tests)
+  // The spline baseline only (SplineOptions in planner/spline_planner.h has the meaning and ranges).
+  std::optional<Eigen::Vector4d> domain;       // U0,V0,U1,V1 in the start's tangent plane, mm; default the
+                                               // workspace's footprint
+  SplineForm splineForm = SplineForm::Height;  // height (default) or parametric
+  double splineKnotSpan = SplineOptions{}.knotSpan;    // knot spacing, steps; default 3; [1, 50]
+  double splineSmoothing = SplineOptions{}.smoothing;  // thin-plate weight / d^2; default 0.01; [0, 1e6]
+  std::size_t splineRefitEvery = SplineOptions{}.refitEvery;  // new points per refit; default 3
 };
 
 // The fields a user sets, by key (flag "--key" with '_' as '-', run.json "options"), with a help text.
@@ -50,25 +67,44 @@ void describeFields(PlannerSetup& o, Fields&& f) {
   f("step", o.step, "Step d between neighbouring positions, mm; (0, 1000]");
   f("kappa", o.kappa, "Maximum principal curvature of the part, 1/mm (sets the leaf by Eq. 3)");
   f("leaf", o.leafWidth, "Octree leaf width w, mm (overrides --kappa); [d/100, 100 d]");
-  f("auto_leaf", o.autoLeaf, "Leaf by Eq. 3 from the mesh's curvature (99.5% area quantile of max |k|, CGAL jet fitting)");
-  f("online", o.online, "No curvature input: proximity memory with exclusion radius d/sqrt(2) instead of octree leaves");
-  f("reach", o.reach, "MINX,MINY,MINZ,MAXX,MAXY,MAXZ workspace box, mm (default: the mesh box grown by --reach-margin)");
+  f("auto_leaf", o.autoLeaf,
+    "Leaf by Eq. 3 from the mesh's curvature (99.5% area quantile of max |k|, CGAL jet fitting)");
+  f("online", o.online,
+    "No curvature input: proximity memory with exclusion radius d/sqrt(2) instead of octree leaves");
+  f("reach", o.reach,
+    "MINX,MINY,MINZ,MAXX,MAXY,MAXZ workspace box, mm (default: the mesh box grown by --reach-margin)");
   f("reach_margin", o.reachMargin, "Default workspace: mesh box grown by this, mm; [0, 1e5]");
   f("alias_rule", o.rule, "consuming (terminates by construction) or literal (Algorithm 2 as printed)");
-  f("memory", o.memory, "Visited-memory backend: hash (default, fast), octree (PCL, the paper's; same answers) or proximity");
+  f("memory", o.memory,
+    "Visited-memory backend: hash (default, fast), octree (PCL, the paper's; same answers) or proximity");
   f("probe_budget", o.probeBudget, "Stop after this many probes (0: none; literal: 2e7)");
+  f("planner", o.planner, "csfa (the paper's flood fill) or spline (global B-spline raster baseline)");
+  f("domain", o.domain,
+    "Spline: U0,V0,U1,V1 scan rectangle in the start's tangent plane, mm (default: the workspace's "
+    "footprint)");
+  f("spline_form", o.splineForm,
+    "Spline: height (h over the start's tangent plane) or parametric (S(u,v) from raster indices)");
+  f("spline_knot_span", o.splineKnotSpan, "Spline: knot spacing in steps; [1, 50]");
+  f("spline_smoothing", o.splineSmoothing, "Spline: thin-plate smoothing weight, times d^2; [0, 1e6]");
+  f("spline_refit_every", o.splineRefitEvery,
+    "Spline: refit after this many new points (and at every row end); >= 1");
 }
 
 struct ResolvedPlanner {
-  CsfaOptions options;           // what the planner runs with
-  double cell = 0.0;             // the leaf width, or the exclusion radius of the proximity memory, mm
-  std::string cellSource;        // "--leaf", "Eq. (3) with --kappa", "auto: ...", "online: ..."
-  std::optional<double> kappa;   // curvature Eq. (3) was given (kappa or auto-leaf), 1/mm
+  CsfaOptions options;          // what the planner runs with
+  double cell = 0.0;            // the leaf width, or the exclusion radius of the proximity memory, mm
+  std::string cellSource;       // "--leaf", "Eq. (3) with --kappa", "auto: ...", "online: ..."
+  std::optional<double> kappa;  // curvature Eq. (3) was given (kappa or auto-leaf), 1/mm
+  PlannerKind kind = PlannerKind::Csfa;
+  SplineOptions spline;  // the spline planner's options (kind == Spline); options.workspace and
+                         // options.step hold the same workspace and step
 };
 
 // Checks the combination (one validate for the struct) and resolves it. `mesh` may be null (replay,
 // serve): auto-leaf and a default reach then are errors naming the option. Throws ParameterError.
 void validate(const PlannerSetup& setup);
 ResolvedPlanner resolvePlanner(const PlannerSetup& setup, const TriangleMesh* mesh);
+// The planner `resolved` chose, ready for begin().
+std::unique_ptr<Planner> makePlanner(const ResolvedPlanner& resolved);
 
 }  // namespace csfa
