@@ -21,6 +21,10 @@ foreach(area IN LISTS CSFA_TEST_AREAS)
     endif()
   endif()
 endforeach()
+# The spline planner's tests reach its private B-spline fit (libcsfa/src/planner/internal).
+if(TARGET test_planner)
+  target_include_directories(test_planner PRIVATE ${PROJECT_SOURCE_DIR}/libcsfa/src)
+endif()
 # The robot tests check the UR10e kinematics against orocos-KDL (Debian liborocos-kdl-dev).
 if(TARGET test_robot)
   find_package(orocos_kdl REQUIRED)

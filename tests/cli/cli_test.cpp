@@ -150,6 +150,15 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
       {"leaf below the noise", "scan --mesh " + plate.string() + " --kappa 0 --leaf 0.001", "--leaf"},
       {"step far too small", "scan --piece bowl --kappa 0 --step 0.02", "--step"},
       {"--memory with --online", "scan --mesh " + plate.string() + " --online --memory octree", "--memory"},
+      {"empty --domain", "scan --mesh " + plate.string() + " --planner spline --domain -5,-5,-5,5", "--domain"},
+      {"inverted --domain", "scan --mesh " + plate.string() + " --planner spline --domain 5,-5,-5,5", "--domain"},
+      {"--domain beyond the reach", "scan --mesh " + plate.string() + " --planner spline --domain -500,-5,5,5",
+       "--domain"},
+      {"step larger than --domain", "scan --mesh " + plate.string() + " --planner spline --domain -1,-5,1,5",
+       "--step"},
+      {"three numbers for --domain", "scan --mesh " + plate.string() + " --planner spline --domain 1,2,3", "--domain"},
+      {"--domain without spline", "scan --mesh " + plate.string() + " --kappa 0 --domain -5,-5,5,5", "--domain"},
+      {"unknown --planner", "scan --mesh " + plate.string() + " --planner bspline", "--planner"},
       {"absurd beam radius", "scan --mesh " + plate.string() + " --kappa 0 --beam-radius 0", "--beam-radius"},
   };
   for (const auto& c : cases) {

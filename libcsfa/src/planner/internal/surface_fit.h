@@ -21,7 +21,8 @@ struct SurfaceFitOptions {
   int spansU = 4, spansV = 4;                     // uniform knot spans per direction; [1, 200]
   int degree = 3;                                 // polynomial degree in u and v; [1, 5]
   double lambda = 0.0;                            // thin-plate weight (units of value^2 / energy); >= 0
-  double ridge = 1e-12;                           // diagonal shift keeping an unpinned system solvable
+  double ridge = 0.0;  // diagonal shift, times the largest diagonal entry, for a system the data do not pin;
+                       // it biases the fit towards 0 (a plane extrapolated bends), so off by default
 };
 
 struct SurfaceSample {
