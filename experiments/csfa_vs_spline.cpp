@@ -16,6 +16,10 @@
 //
 // Command (from the build folder; several minutes on two cores):
 //   ./experiments/csfa_vs_spline --out ../notebooks-exports/csfa-vs-spline
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -23,10 +27,6 @@
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/scan/simulated_scan.h"
@@ -54,9 +54,11 @@ struct Row {
 
 void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir) {
   std::ofstream csv(dir / "table.csv"), md(dir / "table.md");
-  csv << "piece,planner,coverage,raster_coverage,largest_gap_mm,over_sampling,probes,no_data_probes,path_length_mm,"
+  csv << "piece,planner,coverage,raster_coverage,largest_gap_mm,over_sampling,probes,no_data_probes,path_"
+         "length_mm,"
          "rearrangements,point_error_p99_mm,normal_error_p99_deg,seconds\n";
-  md << "| piece | planner | coverage | raster cov. | gap mm | over-samp. | probes | no-data | path m | rearr. | "
+  md << "| piece | planner | coverage | raster cov. | gap mm | over-samp. | probes | no-data | path m | "
+        "rearr. | "
         "pt err p99 mm | n err p99 deg | s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     if (!r.error.empty()) {
@@ -68,15 +70,17 @@ void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir)
     const double pe = s.accuracy ? s.accuracy->pointErrorMm.p99 : 0.0;
     const double ne = s.accuracy ? s.accuracy->normalErrorDeg.p99 : 0.0;
     char line[512];
-    std::snprintf(line, sizeof line, "%s,%s,%.4f,%.4f,%.2f,%.3f,%zu,%zu,%.0f,%zu,%.4f,%.3f,%.1f", r.piece.c_str(),
-                  r.planner.c_str(), s.coverage.coverage, s.coverage.rasterCoverage, s.coverage.largestGap,
-                  s.coverage.overSampling, s.path.probes, s.path.boundaryProbes, s.path.pathLength,
-                  s.path.rearrangements, pe, ne, s.scanSeconds + s.evalSeconds);
-    csv << line << '\n';
-    std::snprintf(line, sizeof line, "| %s | %s | %.1f%% | %.1f%% | %.1f | %.2f | %zu | %zu | %.1f | %zu | %.3f | %.2f | %.0f |",
-                  r.piece.c_str(), r.planner.c_str(), 100 * s.coverage.coverage, 100 * s.coverage.rasterCoverage,
+    std::snprintf(line, sizeof line, "%s,%s,%.4f,%.4f,%.2f,%.3f,%zu,%zu,%.0f,%zu,%.4f,%.3f,%.1f",
+                  r.piece.c_str(), r.planner.c_str(), s.coverage.coverage, s.coverage.rasterCoverage,
                   s.coverage.largestGap, s.coverage.overSampling, s.path.probes, s.path.boundaryProbes,
-                  s.path.pathLength / 1000.0, s.path.rearrangements, pe, ne, s.scanSeconds + s.evalSeconds);
+                  s.path.pathLength, s.path.rearrangements, pe, ne, s.scanSeconds + s.evalSeconds);
+    csv << line << '\n';
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %.1f%% | %.1f%% | %.1f | %.2f | %zu | %zu | %.1f | %zu | %.3f | %.2f | %.0f |",
+                  r.piece.c_str(), r.planner.c_str(), 100 * s.coverage.coverage,
+                  100 * s.coverage.rasterCoverage, s.coverage.largestGap, s.coverage.overSampling,
+                  s.path.probes, s.path.boundaryProbes, s.path.pathLength / 1000.0, s.path.rearrangements, pe,
+                  ne, s.scanSeconds + s.evalSeconds);
     md << line << '\n';
   }
 }
@@ -102,7 +106,8 @@ int main(int argc, char** argv) {
   tbb::parallel_for(std::size_t{0}, rows.size(), [&](std::size_t i) {
     Row& r = rows[i];
     try {
-      r.scan = csfa::simulateScan(csfa::meshes::makePiece(r.piece), optionsFor(r.piece, static_cast<int>(i % 4), step));
+      r.scan = csfa::simulateScan(csfa::meshes::makePiece(r.piece),
+                                  optionsFor(r.piece, static_cast<int>(i % 4), step));
     } catch (const std::exception& e) {
       r.error = e.what();
     }

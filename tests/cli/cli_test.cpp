@@ -111,6 +111,18 @@ TEST_F(Cli, SameSeedGivesIdenticalFiles) {
   EXPECT_NE(slurp(dir_ / "a" / "points.ply"), slurp(dir_ / "c" / "points.ply"));
 }
 
+TEST_F(Cli, SplinePlannerReplaysByteForByte) {
+  // The spline baseline goes through the same drive loop: its run recorded and replayed is the same scan.
+  const std::string planner = " --planner spline --spline-form parametric --step 10 --quiet --out ";
+  ASSERT_EQ(csfa("scan --piece aerofoil --record" + planner + (dir_ / "rec").string(), dir_).code, 0);
+  const std::string replay = "replay --readings " + (dir_ / "rec" / "readings.csv").string() + " --piece aerofoil";
+  ASSERT_EQ(csfa(replay + planner + (dir_ / "rep").string(), dir_).code, 0);
+  for (const char* f : {"points.ply", "path.csv"}) EXPECT_EQ(slurp(dir_ / "rec" / f), slurp(dir_ / "rep" / f)) << f;
+  const nlohmann::json run = nlohmann::json::parse(slurp(dir_ / "rec" / "run.json"));
+  EXPECT_EQ(run["options"]["planner"], "spline");
+  EXPECT_EQ(run["options"]["spline_form"], "parametric");
+}
+
 // Each bad input: exit 2, one line on stderr naming the problem, no output folder.
 struct BadCase {
   std::string name, args, expect;
