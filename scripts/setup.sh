@@ -11,6 +11,7 @@ packages=(
   libpcl-dev libcgal-dev libeigen3-dev libembree-dev libassimp-dev libboost-all-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
   liborocos-kdl-dev parallel
+  libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   python3-numpy python3-matplotlib
   pybind11-dev python3-pybind11 python3-pytest python3-dev
 )

@@ -78,6 +78,12 @@ void convertOption(const std::string&, std::optional<MemoryBackend>& v, const st
 }
 void convertOption(const std::string&, SensorSpec& v, const std::string& s) { v = parseSensorSpec(s); }
 void convertOption(const std::string&, PlyFormat& v, const std::string& s) { v = parsePlyFormat(s); }
+void convertOption(const std::string& key, std::optional<Eigen::Vector4d>& v, const std::string& s) {
+  const std::vector<double> n = parseNumbers(s, key, {4}, "U0,V0,U1,V1");
+  v = Eigen::Vector4d(n[0], n[1], n[2], n[3]);
+}
+void convertOption(const std::string&, PlannerKind& v, const std::string& s) { v = parsePlannerKind(s); }
+void convertOption(const std::string&, SplineForm& v, const std::string& s) { v = parseSplineForm(s); }
 
 namespace {
 // Binds "--key" to the field through convertOption.
@@ -123,6 +129,16 @@ void OptionBinder::operator()(const std::string& key, AliasRule& v, const std::s
 void OptionBinder::operator()(const std::string& key, std::optional<MemoryBackend>& v,
                               const std::string& help) {
   bind(key, help, v ? toString(*v) : "", converter(key, v));
+}
+void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Vector4d>& v,
+                              const std::string& help) {
+  bind(key, help, "", converter(key, v));
+}
+void OptionBinder::operator()(const std::string& key, PlannerKind& v, const std::string& help) {
+  bind(key, help, toString(v), converter(key, v));
+}
+void OptionBinder::operator()(const std::string& key, SplineForm& v, const std::string& help) {
+  bind(key, help, toString(v), converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, SensorSpec& v, const std::string& help) {
   bind(key, help, toString(v), converter(key, v));

@@ -17,7 +17,9 @@
 #include "csfa/io/ply_format.h"
 #include "csfa/memory/visited_memory.h"
 #include "csfa/planner/csfa.h"
+#include "csfa/planner/spline_planner.h"
 #include "csfa/robot/ur10e.h"
+#include "csfa/scan/planner_setup.h"
 #include "csfa/sensor/sensor_model.h"
 
 namespace csfa::cli {
@@ -43,6 +45,9 @@ void convertOption(const std::string& key, AliasRule& v, const std::string& text
 void convertOption(const std::string& key, std::optional<MemoryBackend>& v, const std::string& text);
 void convertOption(const std::string& key, SensorSpec& v, const std::string& text);
 void convertOption(const std::string& key, PlyFormat& v, const std::string& text);
+void convertOption(const std::string& key, std::optional<Eigen::Vector4d>& v, const std::string& text);
+void convertOption(const std::string& key, PlannerKind& v, const std::string& text);
+void convertOption(const std::string& key, SplineForm& v, const std::string& text);
 
 class OptionBinder {
  public:
@@ -58,6 +63,9 @@ class OptionBinder {
   void operator()(const std::string& key, JointVector& v, const std::string& help);
   void operator()(const std::string& key, AliasRule& v, const std::string& help);
   void operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help);
+  void operator()(const std::string& key, std::optional<Eigen::Vector4d>& v, const std::string& help);
+  void operator()(const std::string& key, PlannerKind& v, const std::string& help);
+  void operator()(const std::string& key, SplineForm& v, const std::string& help);
   void operator()(const std::string& key, SensorSpec& v, const std::string& help);
   void operator()(const std::string& key, PlyFormat& v, const std::string& help);
   // Converts every given value into its field; throws ParameterError naming the key.
@@ -101,6 +109,11 @@ class OptionsJson {
   static nlohmann::json toJson(const JointVector& v);
   static nlohmann::json toJson(AliasRule v);
   static nlohmann::json toJson(MemoryBackend v);
+  static nlohmann::json toJson(const Eigen::Vector4d& v) {
+    return nlohmann::json::array({v(0), v(1), v(2), v(3)});
+  }
+  static nlohmann::json toJson(PlannerKind v) { return toString(v); }
+  static nlohmann::json toJson(SplineForm v) { return toString(v); }
   static nlohmann::json toJson(const SensorSpec& v) { return toString(v); }
   static nlohmann::json toJson(PlyFormat v) { return toString(v); }
   nlohmann::json& out_;
