@@ -16,7 +16,9 @@ std::set<std::string>& boundKeys() {
   return keys;
 }
 
-double number(const std::string& text, const std::string& key) { return parseNumbers(text, key, {1}, "a number")[0]; }
+double number(const std::string& text, const std::string& key) {
+  return parseNumbers(text, key, {1}, "a number")[0];
+}
 
 std::uint64_t wholeNumber(const std::string& text, const std::string& key) {
   std::uint64_t v = 0;
@@ -67,13 +69,15 @@ void OptionBinder::operator()(const std::string& key, std::size_t& v, const std:
 void OptionBinder::operator()(const std::string& key, std::string& v, const std::string& help) {
   bind(key, help, v, [&v](const std::string& s) { v = s; });
 }
-void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Vector3d>& v, const std::string& help) {
+void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Vector3d>& v,
+                              const std::string& help) {
   bind(key, help, "", [&v, key](const std::string& s) { v = parseVec3(s, key); });
 }
 void OptionBinder::operator()(const std::string& key, std::optional<Aabb>& v, const std::string& help) {
   bind(key, help, "", [&v, key](const std::string& s) { v = parseBox(s, key); });
 }
-void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Isometry3d>& v, const std::string& help) {
+void OptionBinder::operator()(const std::string& key, std::optional<Eigen::Isometry3d>& v,
+                              const std::string& help) {
   bind(key, help, "", [&v, key](const std::string& s) { v = parsePose(s, key); });
 }
 void OptionBinder::operator()(const std::string& key, JointVector& v, const std::string& help) {
@@ -85,7 +89,11 @@ void OptionBinder::operator()(const std::string& key, JointVector& v, const std:
 void OptionBinder::operator()(const std::string& key, AliasRule& v, const std::string& help) {
   bind(key, help, toString(v), [&v](const std::string& s) { v = parseAliasRule(s); });
 }
-void OptionBinder::operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help) {
+void OptionBinder::operator()(const std::string& key, ProbeOrder& v, const std::string& help) {
+  bind(key, help, toString(v), [&v](const std::string& s) { v = parseProbeOrder(s); });
+}
+void OptionBinder::operator()(const std::string& key, std::optional<MemoryBackend>& v,
+                              const std::string& help) {
   bind(key, help, v ? toString(*v) : "", [&v](const std::string& s) { v = parseMemoryBackend(s); });
 }
 
@@ -93,7 +101,9 @@ void OptionBinder::operator()(const std::string& key, SensorSpec& v, const std::
   bind(key, help, toString(v), [&v](const std::string& s) { v = parseSensorSpec(s); });
 }
 
-nlohmann::json OptionsJson::toJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json OptionsJson::toJson(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 nlohmann::json OptionsJson::toJson(const Aabb& v) {
   return nlohmann::json::array({v.min.x(), v.min.y(), v.min.z(), v.max.x(), v.max.y(), v.max.z()});
 }
@@ -107,6 +117,7 @@ nlohmann::json OptionsJson::toJson(const JointVector& v) {
   return nlohmann::json(std::vector<double>(v.data(), v.data() + 6));
 }
 nlohmann::json OptionsJson::toJson(AliasRule v) { return toString(v); }
+nlohmann::json OptionsJson::toJson(ProbeOrder v) { return toString(v); }
 nlohmann::json OptionsJson::toJson(MemoryBackend v) { return toString(v); }
 
 }  // namespace csfa::cli

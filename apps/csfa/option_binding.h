@@ -4,15 +4,14 @@
 // defaults in-struct. OptionBinder turns each field into a flag ("--key", '_' as '-') whose help shows
 // the struct's default, and after parsing converts what was given with the library's one strict parser
 // (io/parse.h). OptionsJson writes the same fields into run.json. Neither knows any option by name.
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "csfa/geometry/aabb.h"
 #include "csfa/memory/visited_memory.h"
@@ -42,6 +41,7 @@ class OptionBinder {
   void operator()(const std::string& key, std::optional<Eigen::Isometry3d>& v, const std::string& help);
   void operator()(const std::string& key, JointVector& v, const std::string& help);
   void operator()(const std::string& key, AliasRule& v, const std::string& help);
+  void operator()(const std::string& key, ProbeOrder& v, const std::string& help);
   void operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help);
   void operator()(const std::string& key, SensorSpec& v, const std::string& help);
   // Converts every given value into its field; throws ParameterError naming the key.
@@ -84,6 +84,7 @@ class OptionsJson {
   static nlohmann::json toJson(const Eigen::Isometry3d& v);  // [x, y, z, rx, ry, rz]
   static nlohmann::json toJson(const JointVector& v);
   static nlohmann::json toJson(AliasRule v);
+  static nlohmann::json toJson(ProbeOrder v);
   static nlohmann::json toJson(MemoryBackend v);
   static nlohmann::json toJson(const SensorSpec& v) { return toString(v); }
   nlohmann::json& out_;

@@ -1,13 +1,14 @@
 #include "csfa/planner/csfa.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "csfa/error.h"
-#include "csfa/planner/online_curvature.h"
 #include "csfa/geometry/tangent_frame.h"
+#include "csfa/planner/online_curvature.h"
 #include "memory/internal/address_space.h"
 
 namespace csfa {
@@ -20,6 +21,24 @@ AliasRule parseAliasRule(const std::string& name) {
 
 std::string toString(AliasRule rule) { return rule == AliasRule::Literal ? "literal" : "consuming"; }
 
+ProbeOrder parseProbeOrder(const std::string& name) {
+  if (name == "lifo") return ProbeOrder::Lifo;
+  if (name == "scanline") return ProbeOrder::Scanline;
+  if (name == "shortest") return ProbeOrder::Shortest;
+  throw ParameterError("order", "unknown order '" + name + "' (expected lifo, scanline or shortest)");
+}
+
+std::string toString(ProbeOrder order) {
+  switch (order) {
+    case ProbeOrder::Scanline:
+      return "scanline";
+    case ProbeOrder::Shortest:
+      return "shortest";
+    default:
+      return "lifo";
+  }
+}
+
 namespace {
 // A cell size (leaf width or exclusion radius) named `key`: positive, finite, and within a factor 100
 // of the step either way.
@@ -27,11 +46,11 @@ void checkCell(const std::string& key, const std::string& what, double cell, dou
   if (!(cell > 0.0) || !std::isfinite(cell))
     throw ParameterError(key, what + " must be a positive number of mm, got " + formatNumber(cell));
   if (cell < 0.01 * step)
-    throw ParameterError(key, what + " " + formatNumber(cell) + " mm is absurd for step " + formatNumber(step) +
-                                  " mm (less than a hundredth of a step)");
+    throw ParameterError(key, what + " " + formatNumber(cell) + " mm is absurd for step " +
+                                  formatNumber(step) + " mm (less than a hundredth of a step)");
   if (cell > 100.0 * step)
-    throw ParameterError(key, what + " " + formatNumber(cell) + " mm is absurd for step " + formatNumber(step) +
-                                  " mm (more than 100 steps)");
+    throw ParameterError(key, what + " " + formatNumber(cell) + " mm is absurd for step " +
+                                  formatNumber(step) + " mm (more than 100 steps)");
 }
 }  // namespace
 
@@ -44,6 +63,10 @@ void validate(const CsfaOptions& o) {
     checkCell("leaf", "the leaf width", o.leafWidth, o.step);
   if (o.workspace.empty() || !o.workspace.min.allFinite() || !o.workspace.max.allFinite())
     throw ParameterError("reach", "the workspace box is empty or not finite");
+  if (o.prefer && o.order == ProbeOrder::Lifo)
+    throw ParameterError("prefer", "applies to --order scanline or shortest, not lifo");
+  if (o.prefer && (!o.prefer->allFinite() || !(o.prefer->norm() > 0.0)))
+    throw ParameterError("prefer", "must be a finite non-zero direction");
 }
 
 namespace {
@@ -65,7 +88,54 @@ Aabb memoryBox(const Aabb& workspace, double w) {
   box.max += phase * w;
   return box;
 }
+}  // namespace
+
+namespace {
+// The scanline orders' row directions at a point: t along the row (the direction of travel) and
+// c = +-(n x t) across it, towards the rows still to come.
+struct RowFrame {
+  Eigen::Vector3d t, c;
+};
+
+// `v` in the plane normal to unit `n`, unit; nothing when it is (nearly) along n.
+std::optional<Eigen::Vector3d> inPlane(const Eigen::Vector3d& v, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d u = v - v.dot(n) * n;
+  if (!(u.norm() > 1e-6 * v.norm())) return std::nullopt;
+  return u.normalized();
 }
+
+// The row frame of a new point with unit normal n and Gram-Schmidt frame f, kept consistent with the
+// parent's row frame rather than with f, whose x and y swap or flip where the basis vector with the
+// smallest normal component changes. `ref` holds the travel and cross directions the point inherits:
+// the parent's after a step along the row, the travel reversed after a row change (boustrophedon).
+// The row axis is --prefer projected into the tangent plane when given, otherwise the frame axis
+// nearest the inherited travel, so that the four neighbours are exactly lifo's.
+RowFrame rowFrame(const Eigen::Vector3d& n, const TangentFrame& f, const RowFrame& ref,
+                  const std::optional<Eigen::Vector3d>& prefer) {
+  std::optional<Eigen::Vector3d> axis = prefer ? inPlane(*prefer, n) : std::nullopt;
+  if (!axis) {
+    const std::optional<Eigen::Vector3d> t = inPlane(ref.t, n);
+    const Eigen::Vector3d a = t.value_or(f.x);
+    axis = std::abs(a.dot(f.x)) >= std::abs(a.dot(f.y)) ? f.x : f.y;
+  }
+  RowFrame r;
+  r.t = axis->dot(ref.t) < 0.0 ? Eigen::Vector3d(-*axis) : *axis;
+  r.c = n.cross(r.t);
+  if (r.c.dot(ref.c) < 0.0) r.c = -r.c;
+  return r;
+}
+
+// What a point hypothesised from a parent with row frame `p` by the step `move` inherits, and whether
+// that step changed rows.
+RowFrame inherit(const RowFrame& p, const Eigen::Vector3d& move, bool& rowChange) {
+  rowChange = std::abs(move.dot(p.c)) > std::abs(move.dot(p.t));
+  if (rowChange) return {-p.t, move.dot(p.c) < 0.0 ? Eigen::Vector3d(-p.c) : p.c};
+  return {move.dot(p.t) < 0.0 ? Eigen::Vector3d(-p.t) : p.t, p.c};
+}
+
+// A move the path metrics do not count as a re-arrangement (2 d, with 1 % for chords on curved parts).
+constexpr double kShortMovePerStep = 2.02;
+}  // namespace
 
 struct CsfaPlanner::State {
   CsfaOptions options;
@@ -73,12 +143,81 @@ struct CsfaPlanner::State {
   std::vector<Hypothesis> open;
   ScanResult result;
   std::size_t budget = 0;
+  std::vector<RowFrame> rows;                      // per point, scanline and shortest only
+  Eigen::Vector3d last = Eigen::Vector3d::Zero();  // target of the last probe (shortest)
+  bool haveLast = false;
 
   void drop(const Eigen::Vector3d& p) {
     ++result.aliased;
     if (options.recordDropped) result.dropped.push_back(p);
   }
+  void nearestToTop();
+  void pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n);
 };
+
+// Shortest order: moves the free open hypothesis nearest to the last probe to the top of the stack
+// (the topmost of equally near ones) and drops the taken ones met on the way, keeping the others' order.
+void CsfaPlanner::State::nearestToTop() {
+  std::vector<char> taken(open.size(), 0);
+  std::size_t best = open.size();
+  double bestDistance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = open.size(); i-- > 0;) {
+    const double distance = (open[i].point - last).norm();
+    if (!(distance < bestDistance)) continue;
+    if (options.rule == AliasRule::Consuming && memory->occupied(open[i].point)) {
+      taken[i] = 1;
+      continue;
+    }
+    best = i;
+    bestDistance = distance;
+  }
+  std::vector<Hypothesis> kept;
+  kept.reserve(open.size());
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    if (taken[i])
+      drop(open[i].point);
+    else if (i != best)
+      kept.push_back(open[i]);
+  }
+  if (best < open.size()) kept.push_back(open[best]);
+  open.swap(kept);
+}
+
+// Lines 17-23. Lifo pushes the paper's UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y. The scanline orders push
+// -c, +c, -t, +t so that the row goes on first, then the next row, then (at the end) the rows behind;
+// after a row change the step back along the new row (beyond the previous row's end) goes first, so a
+// row that reaches further than the previous one is not left behind.
+void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p,
+                                        const Eigen::Vector3d& n) {
+  const auto parent = static_cast<std::int64_t>(result.points.size()) - 1;
+  const TangentFrame f = tangentFrame(n);
+  Eigen::Vector3d directions[4] = {-f.x, f.x, -f.y, f.y};
+  if (options.order != ProbeOrder::Lifo) {
+    bool rowChange = false;
+    RowFrame ref{f.x, n.cross(f.x)};
+    if (h.parent >= 0) ref = inherit(rows[h.parent], h.point - result.points[h.parent], rowChange);
+    const RowFrame r = rowFrame(n, f, ref, options.prefer);
+    rows.push_back(r);
+    directions[0] = -r.c;
+    directions[1] = r.c;
+    directions[2] = rowChange ? r.t : Eigen::Vector3d(-r.t);
+    directions[3] = rowChange ? Eigen::Vector3d(-r.t) : r.t;
+  }
+  const double d = options.step;
+  for (const Eigen::Vector3d& dir : directions) {
+    const Eigen::Vector3d q = p + d * dir;
+    if (!options.workspace.contains(q)) {
+      ++result.outsideWorkspace;
+      continue;
+    }
+    if (memory->occupied(q)) {
+      drop(q);
+      continue;
+    }
+    open.push_back({q, n, parent});
+    ++result.hypotheses;
+  }
+}
 
 CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<State>()) {
   validate(options);
@@ -92,7 +231,8 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   s.budget = options.probeBudget;
   if (options.rule == AliasRule::Literal && s.budget == 0) s.budget = kLiteralDefaultBudget;
   const double leaves = (options.workspace.extent() / cell).array().ceil().prod();
-  std::size_t reserve = leaves < double(kReservedProbes) ? static_cast<std::size_t>(leaves) + 1 : kReservedProbes;
+  std::size_t reserve =
+      leaves < double(kReservedProbes) ? static_cast<std::size_t>(leaves) + 1 : kReservedProbes;
   if (s.budget != 0) reserve = std::min(reserve, s.budget + 1);
   internal::reserveAddressSpace(s.result.probes, reserve);
   internal::reserveAddressSpace(s.result.points, reserve);
@@ -122,6 +262,10 @@ std::optional<Hypothesis> CsfaPlanner::next() {
       s.result.budgetExhausted = true;
       return std::nullopt;
     }
+    if (s.options.order == ProbeOrder::Shortest && s.haveLast &&
+        (s.open.back().point - s.last).norm() > kShortMovePerStep * s.options.step)
+      s.nearestToTop();
+    if (s.open.empty()) break;
     Hypothesis h = s.open.back();  // Algorithm 2, line 8: the open list is a stack
     s.open.pop_back();
     if (s.options.rule == AliasRule::Consuming && s.memory->occupied(h.point)) {
@@ -138,10 +282,13 @@ void CsfaPlanner::putBack(const std::vector<Hypothesis>& aside) {
   for (auto it = aside.rbegin(); it != aside.rend(); ++it) open.push_back(*it);
 }
 
-void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) {
+void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
+                         const std::optional<Measurement>& reading) {
   State& s = *state_;
   const bool consuming = s.options.rule == AliasRule::Consuming;
   if (consuming) s.memory->occupy(h.point);
+  s.last = h.point;
+  s.haveLast = true;
 
   // A reading whose point falls outside the reach is treated like no data: the robot cannot go there.
   const bool surface = reading && s.options.workspace.contains(reading->point);
@@ -156,30 +303,13 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose, const std:
   const Eigen::Vector3d& p = reading->point;
   const Eigen::Vector3d& n = reading->normal;
   s.memory->occupy(p);  // Algorithm 2, line 16
-  const auto parent = static_cast<std::int64_t>(s.result.points.size());
   s.result.points.push_back(p);
   s.result.normals.push_back(n);
   s.result.stepCurvature.push_back(
       h.parent >= 0 ? chordNormalCurvature(s.result.points[h.parent], s.result.normals[h.parent], p, n)
                     : std::numeric_limits<double>::quiet_NaN());
 
-  // Lines 17-23, in the paper's order UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y.
-  const TangentFrame f = tangentFrame(n);
-  const double d = s.options.step;
-  const Eigen::Vector3d directions[4] = {-f.x, f.x, -f.y, f.y};
-  for (const Eigen::Vector3d& dir : directions) {
-    const Eigen::Vector3d q = p + d * dir;
-    if (!s.options.workspace.contains(q)) {
-      ++s.result.outsideWorkspace;
-      continue;
-    }
-    if (s.memory->occupied(q)) {
-      s.drop(q);
-      continue;
-    }
-    s.open.push_back({q, n, parent});
-    ++s.result.hypotheses;
-  }
+  s.pushNeighbours(h, p, n);
 }
 
 std::size_t CsfaPlanner::openTargets() const { return state_->open.size(); }

@@ -22,9 +22,10 @@ double leafFromCurvature(const PlannerSetup& o, double kappa, const std::string&
     throw ParameterError(key, e.detail());
   }
   if (w < 0.01 * o.step)
-    throw ParameterError(key, "Eq. (3) gives a leaf width of " + formatNumber(w) + " mm for step " + formatNumber(o.step) +
-                                  " mm and curvature " + formatNumber(kappa) +
-                                  " 1/mm, less than a hundredth of the step: the step is too large for the part");
+    throw ParameterError(
+        key, "Eq. (3) gives a leaf width of " + formatNumber(w) + " mm for step " + formatNumber(o.step) +
+                 " mm and curvature " + formatNumber(kappa) +
+                 " 1/mm, less than a hundredth of the step: the step is too large for the part");
   return w;
 }
 
@@ -40,12 +41,14 @@ void resolveCell(const PlannerSetup& o, const TriangleMesh* mesh, ResolvedPlanne
     r.cellSource = "Eq. (3) with --kappa";
     r.kappa = o.kappa;
   } else if (o.autoLeaf) {
-    if (!mesh) throw ParameterError("auto_leaf", "needs the mesh's curvature: give a mesh, or kappa or leaf instead");
+    if (!mesh)
+      throw ParameterError("auto_leaf", "needs the mesh's curvature: give a mesh, or kappa or leaf instead");
     const CurvatureSummary c = summarizeCurvature(principalCurvatures(*mesh));
     r.kappa = c.robustMax;
     r.cell = leafFromCurvature(o, c.robustMax, "auto_leaf");
     char text[160];
-    std::snprintf(text, sizeof text, "auto: Eq. (3) with the %.1f%% area quantile of max(|k1|,|k2|) = %.6g 1/mm",
+    std::snprintf(text, sizeof text,
+                  "auto: Eq. (3) with the %.1f%% area quantile of max(|k1|,|k2|) = %.6g 1/mm",
                   100.0 * c.robustQuantile, c.robustMax);
     r.cellSource = text;
   }
@@ -64,8 +67,8 @@ void validate(const PlannerSetup& o) {
   if (o.online && o.memory)
     throw ParameterError("memory", "does not apply to online, which always uses the proximity memory");
   if (!o.online && !o.leafWidth && !o.kappa && !o.autoLeaf)
-    throw ParameterError("kappa",
-                         "give kappa (max principal curvature, 1/mm), auto_leaf, leaf (leaf width, mm) or online");
+    throw ParameterError(
+        "kappa", "give kappa (max principal curvature, 1/mm), auto_leaf, leaf (leaf width, mm) or online");
   if (!(o.reachMargin >= 0.0 && o.reachMargin <= 1e5))
     throw ParameterError("reach_margin", "must be in [0, 1e5] mm, got " + formatNumber(o.reachMargin));
   if (o.reach && (o.reach->empty() || !o.reach->min.allFinite() || !o.reach->max.allFinite()))
@@ -85,13 +88,16 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.rule = o.rule;
   c.probeBudget = o.probeBudget;
   c.recordDropped = o.recordDropped;
+  c.order = o.order;
+  c.prefer = o.prefer;
   try {
     validate(c);
   } catch (const ParameterError& e) {
     // The cell is the user's only when it came from --leaf; name the option it came from.
     const bool cellError = e.option() == "leaf" || e.option() == "exclusion_radius";
     const std::string from = o.online ? "online" : o.leafWidth ? "leaf" : o.kappa ? "kappa" : "auto_leaf";
-    if (cellError) throw ParameterError(from, o.leafWidth ? e.detail() : e.detail() + " (" + r.cellSource + ")");
+    if (cellError)
+      throw ParameterError(from, o.leafWidth ? e.detail() : e.detail() + " (" + r.cellSource + ")");
     throw;
   }
   return r;

@@ -12,14 +12,13 @@
 //     nothing.
 // Every probe therefore consumes a leaf that was free, so probes <= leaves in the workspace: termination
 // by construction. AliasRule::Literal keeps the printed behaviour, bounded by a probe budget.
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "csfa/geometry/aabb.h"
 #include "csfa/memory/visited_memory.h"
@@ -34,17 +33,35 @@ enum class AliasRule {
 AliasRule parseAliasRule(const std::string& name);  // "consuming" | "literal"; throws ParameterError
 std::string toString(AliasRule rule);
 
+// Which open hypothesis is probed next. All orders push the same four neighbours per point (rotated
+// into the --prefer direction when one is given) and consume a free leaf per probe, so the termination
+// bound and the coverage do not depend on the order; only the path does.
+enum class ProbeOrder {
+  Lifo,      // Algorithm 2: the open list is a stack, pushed -x, +x, -y, +y (default)
+  Scanline,  // the paper's scanline variant: rows along a travel direction kept from the parent's (or
+             // --prefer), boustrophedon row changes
+  Shortest,  // scanline pushes; when the top of the stack is more than 2 d away, the nearest free open
+             // hypothesis instead
+};
+ProbeOrder parseProbeOrder(
+    const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError
+std::string toString(ProbeOrder order);
+
 struct CsfaOptions {
-  double step = 3.0;               // step d between neighbouring hypotheses, mm; default 3; (0, 1000]
-  double leafWidth = 0.0;          // leaf width w of the octree/hash memory, mm; required for those,
-                                   // > 0 and within [step / 100, 100 step] (see leaf_width.h)
-  double exclusionRadius = 0.0;    // ball radius of the proximity memory, mm; required for it, > 0 and
-                                   // within [step / 100, 100 step]
-  Aabb workspace;                  // reach Delta X: hypotheses outside are dropped; required, non-empty
+  double step = 3.0;             // step d between neighbouring hypotheses, mm; default 3; (0, 1000]
+  double leafWidth = 0.0;        // leaf width w of the octree/hash memory, mm; required for those,
+                                 // > 0 and within [step / 100, 100 step] (see leaf_width.h)
+  double exclusionRadius = 0.0;  // ball radius of the proximity memory, mm; required for it, > 0 and
+                                 // within [step / 100, 100 step]
+  Aabb workspace;                // reach Delta X: hypotheses outside are dropped; required, non-empty
   AliasRule rule = AliasRule::Consuming;
-  MemoryBackend memory = MemoryBackend::Hash;  // visited-memory container; default hash (same answers as octree)
-  std::size_t probeBudget = 0;     // stop after this many probes; 0 = none (Literal: 0 means 2e7)
-  bool recordDropped = false;      // keep aliased hypotheses in ScanResult::dropped (diagnostics, tests)
+  MemoryBackend memory =
+      MemoryBackend::Hash;              // visited-memory container; default hash (same answers as octree)
+  std::size_t probeBudget = 0;          // stop after this many probes; 0 = none (Literal: 0 means 2e7)
+  bool recordDropped = false;           // keep aliased hypotheses in ScanResult::dropped (diagnostics, tests)
+  ProbeOrder order = ProbeOrder::Lifo;  // see ProbeOrder; default lifo
+  std::optional<Eigen::Vector3d> prefer;  // row direction, projected into each tangent plane; non-zero,
+                                          // finite; scanline and shortest only; default none
 };
 void validate(const CsfaOptions& options);  // throws ParameterError naming the option
 
@@ -52,7 +69,7 @@ void validate(const CsfaOptions& options);  // throws ParameterError naming the 
 // against a sensor, with or without a robot.
 class CsfaPlanner final : public Planner {
  public:
-  explicit CsfaPlanner(const CsfaOptions& options);  // validates; begin() must follow
+  explicit CsfaPlanner(const CsfaOptions& options);                  // validates; begin() must follow
   CsfaPlanner(const CsfaOptions& options, const Hypothesis& start);  // the same, then begin(start)
   ~CsfaPlanner() override;
   CsfaPlanner(CsfaPlanner&&) noexcept;
@@ -63,7 +80,8 @@ class CsfaPlanner final : public Planner {
   std::optional<Hypothesis> next() override;
   // The ones set aside go back on top of the stack, aside[0] topmost.
   void putBack(const std::vector<Hypothesis>& aside) override;
-  void report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) override;
+  void report(const Hypothesis& h, const SensorPose& pose,
+              const std::optional<Measurement>& reading) override;
   std::size_t openTargets() const override;
   const ScanResult& result() const override;
   ScanResult takeResult() override;

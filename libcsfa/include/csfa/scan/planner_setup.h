@@ -23,23 +23,25 @@ struct TriangleMesh;
 constexpr double kOnlineRadiusPerStep = 0.70710678118654752;  // 1 / sqrt(2)
 
 struct PlannerSetup {
-  double step = 3.0;                         // d, mm; default 3; (0, 1000]
-  std::optional<double> kappa;               // max principal curvature for Eq. (3), 1/mm; >= 0, < 2/d
-  std::optional<double> leafWidth;           // leaf width w, overrides Eq. (3), mm; [d/100, 100 d]
-  bool autoLeaf = false;                     // Eq. (3) with the mesh's robust curvature maximum
-                                             // (area-weighted 99.5% quantile of max |k|); needs a mesh;
-                                             // excludes kappa; default off
-  bool online = false;                       // no curvature input: proximity memory with exclusion
-                                             // radius d / sqrt(2); excludes kappa, leaf, auto-leaf and
-                                             // memory; default off
-  std::optional<Aabb> reach;                 // workspace box, mm; default the mesh box grown by
-                                             // reachMargin (a scan without a mesh must give it)
-  double reachMargin = 50.0;                 // mm; default 50; [0, 1e5]
-  AliasRule rule = AliasRule::Consuming;     // consuming (default) or literal (see planner/csfa.h)
-  std::optional<MemoryBackend> memory;       // default hash (same answers as the paper's octree);
-                                             // proximity uses the leaf width as its ball radius
-  std::size_t probeBudget = 0;               // stop after this many probes; 0 = none (literal: 2e7)
-  bool recordDropped = false;                // keep aliased hypotheses (diagnostics, tests)
+  double step = 3.0;                      // d, mm; default 3; (0, 1000]
+  std::optional<double> kappa;            // max principal curvature for Eq. (3), 1/mm; >= 0, < 2/d
+  std::optional<double> leafWidth;        // leaf width w, overrides Eq. (3), mm; [d/100, 100 d]
+  bool autoLeaf = false;                  // Eq. (3) with the mesh's robust curvature maximum
+                                          // (area-weighted 99.5% quantile of max |k|); needs a mesh;
+                                          // excludes kappa; default off
+  bool online = false;                    // no curvature input: proximity memory with exclusion
+                                          // radius d / sqrt(2); excludes kappa, leaf, auto-leaf and
+                                          // memory; default off
+  std::optional<Aabb> reach;              // workspace box, mm; default the mesh box grown by
+                                          // reachMargin (a scan without a mesh must give it)
+  double reachMargin = 50.0;              // mm; default 50; [0, 1e5]
+  AliasRule rule = AliasRule::Consuming;  // consuming (default) or literal (see planner/csfa.h)
+  std::optional<MemoryBackend> memory;    // default hash (same answers as the paper's octree);
+                                          // proximity uses the leaf width as its ball radius
+  std::size_t probeBudget = 0;            // stop after this many probes; 0 = none (literal: 2e7)
+  bool recordDropped = false;             // keep aliased hypotheses (diagnostics, tests)
+  ProbeOrder order = ProbeOrder::Lifo;    // lifo (default), scanline or shortest (planner/csfa.h)
+  std::optional<Eigen::Vector3d> prefer;  // row direction for scanline/shortest; default none
 };
 
 // The fields a user sets, by key (flag "--key" with '_' as '-', run.json "options"), with a help text.
@@ -50,20 +52,27 @@ void describeFields(PlannerSetup& o, Fields&& f) {
   f("step", o.step, "Step d between neighbouring positions, mm; (0, 1000]");
   f("kappa", o.kappa, "Maximum principal curvature of the part, 1/mm (sets the leaf by Eq. 3)");
   f("leaf", o.leafWidth, "Octree leaf width w, mm (overrides --kappa); [d/100, 100 d]");
-  f("auto_leaf", o.autoLeaf, "Leaf by Eq. 3 from the mesh's curvature (99.5% area quantile of max |k|, CGAL jet fitting)");
-  f("online", o.online, "No curvature input: proximity memory with exclusion radius d/sqrt(2) instead of octree leaves");
-  f("reach", o.reach, "MINX,MINY,MINZ,MAXX,MAXY,MAXZ workspace box, mm (default: the mesh box grown by --reach-margin)");
+  f("auto_leaf", o.autoLeaf,
+    "Leaf by Eq. 3 from the mesh's curvature (99.5% area quantile of max |k|, CGAL jet fitting)");
+  f("online", o.online,
+    "No curvature input: proximity memory with exclusion radius d/sqrt(2) instead of octree leaves");
+  f("reach", o.reach,
+    "MINX,MINY,MINZ,MAXX,MAXY,MAXZ workspace box, mm (default: the mesh box grown by --reach-margin)");
   f("reach_margin", o.reachMargin, "Default workspace: mesh box grown by this, mm; [0, 1e5]");
   f("alias_rule", o.rule, "consuming (terminates by construction) or literal (Algorithm 2 as printed)");
-  f("memory", o.memory, "Visited-memory backend: hash (default, fast), octree (PCL, the paper's; same answers) or proximity");
+  f("memory", o.memory,
+    "Visited-memory backend: hash (default, fast), octree (PCL, the paper's; same answers) or proximity");
   f("probe_budget", o.probeBudget, "Stop after this many probes (0: none; literal: 2e7)");
+  f("order", o.order,
+    "Probe order: lifo (Algorithm 2's stack, default), scanline (boustrophedon rows) or shortest");
+  f("prefer", o.prefer, "DX,DY,DZ: row direction for scanline/shortest, projected into each tangent plane");
 }
 
 struct ResolvedPlanner {
-  CsfaOptions options;           // what the planner runs with
-  double cell = 0.0;             // the leaf width, or the exclusion radius of the proximity memory, mm
-  std::string cellSource;        // "--leaf", "Eq. (3) with --kappa", "auto: ...", "online: ..."
-  std::optional<double> kappa;   // curvature Eq. (3) was given (kappa or auto-leaf), 1/mm
+  CsfaOptions options;          // what the planner runs with
+  double cell = 0.0;            // the leaf width, or the exclusion radius of the proximity memory, mm
+  std::string cellSource;       // "--leaf", "Eq. (3) with --kappa", "auto: ...", "online: ..."
+  std::optional<double> kappa;  // curvature Eq. (3) was given (kappa or auto-leaf), 1/mm
 };
 
 // Checks the combination (one validate for the struct) and resolves it. `mesh` may be null (replay,
