@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <string>
 
@@ -95,6 +96,7 @@ namespace {
 // c = +-(n x t) across it, towards the rows still to come.
 struct RowFrame {
   Eigen::Vector3d t, c;
+  bool extension = false;  // reached against the parent's travel: a row reaching beyond its start
 };
 
 // `v` in the plane normal to unit `n`, unit; nothing when it is (nearly) along n.
@@ -122,6 +124,7 @@ RowFrame rowFrame(const Eigen::Vector3d& n, const TangentFrame& f, const RowFram
   r.t = axis->dot(ref.t) < 0.0 ? Eigen::Vector3d(-*axis) : *axis;
   r.c = n.cross(r.t);
   if (r.c.dot(ref.c) < 0.0) r.c = -r.c;
+  r.extension = ref.extension;
   return r;
 }
 
@@ -129,8 +132,9 @@ RowFrame rowFrame(const Eigen::Vector3d& n, const TangentFrame& f, const RowFram
 // that step changed rows.
 RowFrame inherit(const RowFrame& p, const Eigen::Vector3d& move, bool& rowChange) {
   rowChange = std::abs(move.dot(p.c)) > std::abs(move.dot(p.t));
-  if (rowChange) return {-p.t, move.dot(p.c) < 0.0 ? Eigen::Vector3d(-p.c) : p.c};
-  return {move.dot(p.t) < 0.0 ? Eigen::Vector3d(-p.t) : p.t, p.c};
+  if (rowChange) return {-p.t, move.dot(p.c) < 0.0 ? Eigen::Vector3d(-p.c) : p.c, false};
+  const bool back = move.dot(p.t) < 0.0;
+  return {back ? Eigen::Vector3d(-p.t) : p.t, p.c, p.extension || back};
 }
 
 // A move the path metrics do not count as a re-arrangement (2 d, with 1 % for chords on curved parts).
@@ -140,7 +144,7 @@ constexpr double kShortMovePerStep = 2.02;
 struct CsfaPlanner::State {
   CsfaOptions options;
   std::unique_ptr<VisitedMemory> memory;
-  std::vector<Hypothesis> open;
+  std::deque<Hypothesis> open;  // a stack, with the bottom used by the scanline orders' extensions
   ScanResult result;
   std::size_t budget = 0;
   std::vector<RowFrame> rows;                      // per point, scanline and shortest only
@@ -171,8 +175,7 @@ void CsfaPlanner::State::nearestToTop() {
     best = i;
     bestDistance = distance;
   }
-  std::vector<Hypothesis> kept;
-  kept.reserve(open.size());
+  std::deque<Hypothesis> kept;
   for (std::size_t i = 0; i < open.size(); ++i) {
     if (taken[i])
       drop(open[i].point);
@@ -192,6 +195,7 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
   const auto parent = static_cast<std::int64_t>(result.points.size()) - 1;
   const TangentFrame f = tangentFrame(n);
   Eigen::Vector3d directions[4] = {-f.x, f.x, -f.y, f.y};
+  bool extension = false;
   if (options.order != ProbeOrder::Lifo) {
     bool rowChange = false;
     RowFrame ref{f.x, n.cross(f.x)};
@@ -202,9 +206,11 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
     directions[1] = r.c;
     directions[2] = rowChange ? r.t : Eigen::Vector3d(-r.t);
     directions[3] = rowChange ? Eigen::Vector3d(-r.t) : r.t;
+    extension = r.extension;
   }
   const double d = options.step;
-  for (const Eigen::Vector3d& dir : directions) {
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d& dir = directions[k];
     const Eigen::Vector3d q = p + d * dir;
     if (!options.workspace.contains(q)) {
       ++result.outsideWorkspace;
@@ -214,7 +220,12 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
       drop(q);
       continue;
     }
-    open.push_back({q, n, parent});
+    // An extension's rows across go to the bottom, so that the row it extends goes on after it; the
+    // neighbouring rows' travel usually reaches them first.
+    if (extension && k < 2)
+      open.push_front({q, n, parent});
+    else
+      open.push_back({q, n, parent});
     ++result.hypotheses;
   }
 }
@@ -278,7 +289,7 @@ std::optional<Hypothesis> CsfaPlanner::next() {
 }
 
 void CsfaPlanner::putBack(const std::vector<Hypothesis>& aside) {
-  std::vector<Hypothesis>& open = state_->open;
+  std::deque<Hypothesis>& open = state_->open;
   for (auto it = aside.rbegin(); it != aside.rend(); ++it) open.push_back(*it);
 }
 
