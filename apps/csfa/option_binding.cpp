@@ -78,6 +78,7 @@ void convertOption(const std::string&, std::optional<MemoryBackend>& v, const st
 }
 void convertOption(const std::string&, SensorSpec& v, const std::string& s) { v = parseSensorSpec(s); }
 void convertOption(const std::string&, PlyFormat& v, const std::string& s) { v = parsePlyFormat(s); }
+void convertOption(const std::string&, ProbeOrder& v, const std::string& s) { v = parseProbeOrder(s); }
 void convertOption(const std::string& key, std::optional<Eigen::Vector4d>& v, const std::string& s) {
   const std::vector<double> n = parseNumbers(s, key, {4}, "U0,V0,U1,V1");
   v = Eigen::Vector4d(n[0], n[1], n[2], n[3]);
@@ -124,6 +125,9 @@ void OptionBinder::operator()(const std::string& key, JointVector& v, const std:
   bind(key, help, formatNumbers(v.data(), 6), converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, AliasRule& v, const std::string& help) {
+  bind(key, help, toString(v), converter(key, v));
+}
+void OptionBinder::operator()(const std::string& key, ProbeOrder& v, const std::string& help) {
   bind(key, help, toString(v), converter(key, v));
 }
 void OptionBinder::operator()(const std::string& key, std::optional<MemoryBackend>& v,
@@ -186,6 +190,7 @@ nlohmann::json OptionsJson::toJson(const JointVector& v) {
   return nlohmann::json(std::vector<double>(v.data(), v.data() + 6));
 }
 nlohmann::json OptionsJson::toJson(AliasRule v) { return toString(v); }
+nlohmann::json OptionsJson::toJson(ProbeOrder v) { return toString(v); }
 nlohmann::json OptionsJson::toJson(MemoryBackend v) { return toString(v); }
 
 }  // namespace csfa::cli

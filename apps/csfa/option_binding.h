@@ -48,6 +48,7 @@ void convertOption(const std::string& key, PlyFormat& v, const std::string& text
 void convertOption(const std::string& key, std::optional<Eigen::Vector4d>& v, const std::string& text);
 void convertOption(const std::string& key, PlannerKind& v, const std::string& text);
 void convertOption(const std::string& key, SplineForm& v, const std::string& text);
+void convertOption(const std::string& key, ProbeOrder& v, const std::string& text);
 
 class OptionBinder {
  public:
@@ -62,6 +63,7 @@ class OptionBinder {
   void operator()(const std::string& key, std::optional<Eigen::Isometry3d>& v, const std::string& help);
   void operator()(const std::string& key, JointVector& v, const std::string& help);
   void operator()(const std::string& key, AliasRule& v, const std::string& help);
+  void operator()(const std::string& key, ProbeOrder& v, const std::string& help);
   void operator()(const std::string& key, std::optional<MemoryBackend>& v, const std::string& help);
   void operator()(const std::string& key, std::optional<Eigen::Vector4d>& v, const std::string& help);
   void operator()(const std::string& key, PlannerKind& v, const std::string& help);
@@ -108,6 +110,7 @@ class OptionsJson {
   static nlohmann::json toJson(const Eigen::Isometry3d& v);  // [x, y, z, rx, ry, rz]
   static nlohmann::json toJson(const JointVector& v);
   static nlohmann::json toJson(AliasRule v);
+  static nlohmann::json toJson(ProbeOrder v);
   static nlohmann::json toJson(MemoryBackend v);
   static nlohmann::json toJson(const Eigen::Vector4d& v) {
     return nlohmann::json::array({v(0), v(1), v(2), v(3)});

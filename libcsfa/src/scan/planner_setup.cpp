@@ -137,6 +137,8 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.rule = o.rule;
   c.probeBudget = o.probeBudget;
   c.recordDropped = o.recordDropped;
+  c.order = o.order;
+  c.prefer = o.prefer;
   try {
     validate(c);
   } catch (const ParameterError& e) {

@@ -51,6 +51,8 @@ struct PlannerSetup {
   std::size_t probeBudget = CsfaOptions().probeBudget;  // stop after this many probes; 0 = none
                                                         // (default; literal: 2e7)
   bool recordDropped = false;               // keep aliased hypotheses (diagnostics, tests)
+  ProbeOrder order = CsfaOptions().order;   // lifo (default), scanline or shortest (planner/csfa.h)
+  std::optional<Eigen::Vector3d> prefer;    // row direction for scanline/shortest; default none
   // The spline baseline only (SplineOptions in planner/spline_planner.h has the meaning and ranges).
   std::optional<Eigen::Vector4d> domain;       // U0,V0,U1,V1 in the start's tangent plane, mm; default the
                                                // workspace's footprint
@@ -79,6 +81,9 @@ void describeFields(PlannerSetup& o, Fields&& f) {
   f("memory", o.memory,
     "Visited-memory backend: hash (default, fast), octree (PCL, the paper's; same answers) or proximity");
   f("probe_budget", o.probeBudget, "Stop after this many probes (0: none; literal: 2e7)");
+  f("order", o.order,
+    "Probe order: lifo (Algorithm 2's stack, default), scanline (boustrophedon rows) or shortest");
+  f("prefer", o.prefer, "DX,DY,DZ: row direction for scanline/shortest, projected into each tangent plane");
   f("planner", o.planner, "csfa (the paper's flood fill) or spline (global B-spline raster baseline)");
   f("domain", o.domain,
     "Spline: U0,V0,U1,V1 scan rectangle in the start's tangent plane, mm (default: the workspace's "
