@@ -1,6 +1,6 @@
 // Google Benchmark view of the workloads in workloads.h: visited-memory backends on a recorded bowl
-// trace, EmbreeScene::intersect3 vs three intersect() calls, and full CSFA steps. The JSON report (report.cpp) holds
-// the target numbers; this is for profiling one piece at a time:
+// trace, EmbreeScene::intersect3 vs three intersect() calls, and full CSFA steps. The JSON report
+// (report.cpp) holds the target numbers; this is for profiling one piece at a time:
 //   build/bin/csfa_microbench --benchmark_filter=Memory
 #include <benchmark/benchmark.h>
 

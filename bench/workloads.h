@@ -17,7 +17,8 @@
 namespace csfa::bench {
 
 // One CSFA scan through the drive loop, no robot.
-inline csfa::ScanResult scanOnce(csfa::Sensor& sensor, const csfa::Hypothesis& start, const csfa::CsfaOptions& o) {
+inline csfa::ScanResult scanOnce(csfa::Sensor& sensor, const csfa::Hypothesis& start,
+                                 const csfa::CsfaOptions& o) {
   csfa::CsfaPlanner planner(o);
   return csfa::drive(planner, sensor, start).scan;
 }
@@ -33,7 +34,8 @@ inline TriangleMesh subdivide(const TriangleMesh& m) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
   auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
     const auto key = std::minmax(a, b);
-    auto [it, fresh] = mid.try_emplace({key.first, key.second}, static_cast<std::uint32_t>(out.vertices.size()));
+    auto [it, fresh] =
+        mid.try_emplace({key.first, key.second}, static_cast<std::uint32_t>(out.vertices.size()));
     if (fresh) out.vertices.push_back(0.5 * (m.vertices[a] + m.vertices[b]));
     return it->second;
   };
@@ -51,8 +53,8 @@ inline TriangleMesh subdivide(const TriangleMesh& m) {
 struct Part {
   std::string name;
   TriangleMesh mesh;
-  double step = 3.0;   // mm
-  double kappa = 0.0;  // 1/mm, for Eq. (3)
+  double step = 3.0;      // mm
+  double kappa = 0.0;     // 1/mm, for Eq. (3)
   Eigen::Vector3d start;  // near the start point; the nearest surface point and its normal are used
 };
 
@@ -67,8 +69,8 @@ inline std::vector<Part> parts() {
   out.push_back({"bowl", bowl, 1.0, 1.0 / 150.0, bottom});
   TriangleMesh fine = subdivide(bowl);
   while (fine.faces.size() < 1'000'000) fine = subdivide(fine);
-  out.push_back({"bowl_" + std::to_string(fine.faces.size() / 1000) + "k_tri", std::move(fine), 1.0, 1.0 / 150.0,
-                 bottom});
+  out.push_back({"bowl_" + std::to_string(fine.faces.size() / 1000) + "k_tri", std::move(fine), 1.0,
+                 1.0 / 150.0, bottom});
   return out;
 }
 

@@ -26,6 +26,10 @@
 //   ./experiments/fig10_leaf_sweep --step 10 --out ../experiments-out/fig10_d10
 //       --ratios 1.3,1.2,1.15,1.1,1.05,1.0,0.95,0.9,0.85,0.8,0.75,0.7,0.65,0.6,0.55,0.5   (one line)
 // Other sweeps: --pieces bowl --ratios 1.0,0.9,0.8; --threads 1 gives the same files, serially.
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -36,14 +40,10 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-
 #include "csfa/io/scan_files.h"
 #include "csfa/mesh/sample.h"
-#include "csfa/metrics/coverage.h"
 #include "csfa/meshes/test_pieces.h"
+#include "csfa/metrics/coverage.h"
 #include "csfa/planner/leaf_width.h"
 #include "csfa/scan/simulated_scan.h"
 
@@ -55,7 +55,6 @@ struct Row {
   bool eq3 = false;    // the Eq. (3) width itself
   csfa::SimulatedScan scan;
 };
-
 
 // Default sweep of w / d: coarse from 2 to 1.2, steps of 0.05 from 1.15 to 0.9 (where the premature stop
 // sets in), then 0.8, 0.7, 0.6 and 0.55, past w3 = 0.5754 (d = 1 mm, kappa = 1/150); w3 itself is added
@@ -84,7 +83,8 @@ int main(int argc, char** argv) {
   int threads = 2;
   app.add_option("--out", out, "Output folder")->default_val(out);
   app.add_option("--pieces", pieces, "Test pieces")->delimiter(',');
-  app.add_option("--ratios", ratios, "Leaf widths as w/d (default: 2 .. 0.5, fine near Eq. 3)")->delimiter(',');
+  app.add_option("--ratios", ratios, "Leaf widths as w/d (default: 2 .. 0.5, fine near Eq. 3)")
+      ->delimiter(',');
   app.add_option("--step", step, "Step d, mm")->default_val(1.0);
   app.add_option("--threads", threads, "Scans in parallel")->default_val(2);
   CLI11_PARSE(app, argc, argv);
@@ -113,15 +113,18 @@ int main(int argc, char** argv) {
       std::vector<double> rs = ratios;
       rs.push_back(w3);
       std::sort(rs.begin(), rs.end(), std::greater<>());
-      rs.erase(std::unique(rs.begin(), rs.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }), rs.end());
+      rs.erase(std::unique(rs.begin(), rs.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }),
+               rs.end());
       for (const double r : rs) rows.push_back({pieces[p], r, std::abs(r - w3) < 1e-9, {}});
     }
 
     const auto t0 = std::chrono::steady_clock::now();
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(threads));
     tbb::parallel_for(std::size_t{0}, rows.size(), [&](std::size_t i) {
       Row& row = rows[i];
-      const std::size_t p = static_cast<std::size_t>(std::find(pieces.begin(), pieces.end(), row.piece) - pieces.begin());
+      const std::size_t p =
+          static_cast<std::size_t>(std::find(pieces.begin(), pieces.end(), row.piece) - pieces.begin());
       csfa::SimulatedScanOptions o;
       o.step = step;
       o.leafWidth = row.ratio * step;
@@ -130,15 +133,18 @@ int main(int argc, char** argv) {
       const auto t1 = std::chrono::steady_clock::now();
       row.scan.coverage = csfa::evaluateCoverage(truths[p], row.scan.scan.points);
       row.scan.evalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-      std::fprintf(stderr, "fig10: %-7s w/d %.4f  coverage %7.3f%%  points %7zu  probes %7zu  %.1f s\n", row.piece.c_str(),
-                   row.ratio, 100 * row.scan.coverage.coverage, row.scan.scan.points.size(), row.scan.path.probes,
+      std::fprintf(stderr, "fig10: %-7s w/d %.4f  coverage %7.3f%%  points %7zu  probes %7zu  %.1f s\n",
+                   row.piece.c_str(), row.ratio, 100 * row.scan.coverage.coverage,
+                   row.scan.scan.points.size(), row.scan.path.probes,
                    row.scan.scanSeconds + row.scan.evalSeconds);
     });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     std::ostringstream table, summary;
-    table << "piece,w_over_d,leaf_mm,coverage,largest_gap_mm,points,over_sampling,aliased,probes,boundary_probes,eq3\n";
-    summary << "piece,kappa_per_mm,eq3_w_over_d,complete_from_w_over_d,complete_over_eq3,first_incomplete_w_over_d,"
+    table << "piece,w_over_d,leaf_mm,coverage,largest_gap_mm,points,over_sampling,aliased,probes,boundary_"
+             "probes,eq3\n";
+    summary << "piece,kappa_per_mm,eq3_w_over_d,complete_from_w_over_d,complete_over_eq3,first_incomplete_w_"
+               "over_d,"
                "coverage_at_eq3,over_sampling_at_eq3\n";
     for (std::size_t p = 0; p < pieces.size(); ++p) {
       std::vector<const Row*> mine;
@@ -157,10 +163,10 @@ int main(int argc, char** argv) {
       }
       for (const Row* r : mine) {
         const auto& c = r->scan.coverage;
-        table << r->piece << ',' << fixed(r->ratio, 4) << ',' << fixed(r->ratio * step, 4) << ',' << fixed(c.coverage, 6)
-              << ',' << fixed(c.largestGap, 3) << ',' << r->scan.scan.points.size() << ',' << fixed(c.overSampling, 4)
-              << ',' << r->scan.scan.aliased << ',' << r->scan.path.probes << ',' << r->scan.path.boundaryProbes << ','
-              << (r->eq3 ? 1 : 0) << '\n';
+        table << r->piece << ',' << fixed(r->ratio, 4) << ',' << fixed(r->ratio * step, 4) << ','
+              << fixed(c.coverage, 6) << ',' << fixed(c.largestGap, 3) << ',' << r->scan.scan.points.size()
+              << ',' << fixed(c.overSampling, 4) << ',' << r->scan.scan.aliased << ',' << r->scan.path.probes
+              << ',' << r->scan.path.boundaryProbes << ',' << (r->eq3 ? 1 : 0) << '\n';
         if (r->eq3) atEq3 = r;
       }
       const double w3 = csfa::leafWidthForCurvature(step, kappa) / step;
@@ -168,10 +174,12 @@ int main(int argc, char** argv) {
               << (std::isnan(completeFrom) ? "none" : fixed(completeFrom, 4)) << ','
               << (std::isnan(completeFrom) ? "none" : fixed(completeFrom / w3, 4)) << ','
               << (std::isnan(firstIncomplete) ? "none" : fixed(firstIncomplete, 4)) << ','
-              << fixed(atEq3->scan.coverage.coverage, 6) << ',' << fixed(atEq3->scan.coverage.overSampling, 4) << '\n';
+              << fixed(atEq3->scan.coverage.coverage, 6) << ',' << fixed(atEq3->scan.coverage.overSampling, 4)
+              << '\n';
       for (const Row* r : {mine.front(), mine.back(), atEq3}) {
         const std::string name = pieces[p] + "_w" + fixed(r->ratio, 4) + ".ply";
-        csfa::writePointCloudPly(std::filesystem::path(out) / name, r->scan.scan.points, r->scan.scan.normals);
+        csfa::writePointCloudPly(std::filesystem::path(out) / name, r->scan.scan.points,
+                                 r->scan.scan.normals);
       }
     }
     csfa::writeText(std::filesystem::path(out) / "leaf_sweep.csv", table.str());

@@ -20,6 +20,7 @@
 // and the coverage after pass 1) and the replay clouds <piece>_replay.ply.
 // Command (from the build folder, about a minute):
 //   ./experiments/online_leaf --out ../experiments-out/online_leaf
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,8 +31,6 @@
 #include <unordered_map>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "csfa/curvature/normal_curvatures.h"
 #include "csfa/curvature/principal_curvatures.h"
 #include "csfa/io/scan_files.h"
@@ -39,8 +38,8 @@
 #include "csfa/metrics/coverage.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/planner/leaf_width.h"
-#include "csfa/scan/drive.h"
 #include "csfa/raycast/embree_scene.h"
+#include "csfa/scan/drive.h"
 #include "csfa/scan/simulated_scan.h"
 #include "csfa/sensor/tri_laser.h"
 
@@ -93,7 +92,7 @@ struct Outcome {
   std::string mode;
   double kappa = 0.0, leaf = 0.0;
   std::size_t probes = 0;
-  std::size_t repairProbes = 0;        // replay: pass-2 probes (the holes of pass 1)
+  std::size_t repairProbes = 0;         // replay: pass-2 probes (the holes of pass 1)
   double firstCoverage = std::nan("");  // replay: coverage after pass 1
   csfa::CoverageReport coverage;
   std::vector<Eigen::Vector3d> points, normals;
@@ -104,7 +103,8 @@ struct Outcome {
 // stand-off along the beam from the sensor.
 class KnownOrMeasured : public csfa::Sensor {
  public:
-  KnownOrMeasured(csfa::Sensor& inner, double radius, Outcome& out) : inner_(inner), known_(radius), out_(out) {
+  KnownOrMeasured(csfa::Sensor& inner, double radius, Outcome& out)
+      : inner_(inner), known_(radius), out_(out) {
     for (std::size_t i = 0; i < out.points.size(); ++i) known_.add(out.points[i], out.normals[i]);
   }
   std::optional<csfa::Measurement> measure(const csfa::SensorPose& pose) override {
@@ -136,8 +136,8 @@ std::string fixed(double v, int digits) {
 }
 
 // One simulateScan() run: kappa given, --auto-leaf, or `csfa scan --online` (proximity memory).
-Outcome single(const csfa::TriangleMesh& mesh, double step, const std::string& mode, std::optional<double> kappa,
-               bool autoLeaf, bool proximity) {
+Outcome single(const csfa::TriangleMesh& mesh, double step, const std::string& mode,
+               std::optional<double> kappa, bool autoLeaf, bool proximity) {
   csfa::SimulatedScanOptions o;
   o.step = step;
   o.kappa = kappa;
@@ -162,8 +162,8 @@ Outcome replay(const csfa::TriangleMesh& mesh, double step) {
   const csfa::SimulatedScan first = csfa::simulateScan(mesh, o);
 
   // Online curvature from the measured normals only.
-  const csfa::NormalCurvatures k = csfa::curvaturesFromNormals(first.scan.points, first.scan.normals,
-                                                               {std::max(10.0, 3 * step), 5});
+  const csfa::NormalCurvatures k =
+      csfa::curvaturesFromNormals(first.scan.points, first.scan.normals, {std::max(10.0, 3 * step), 5});
   Outcome out;
   out.mode = "replay";
   out.kappa = csfa::normalCurvatureQuantile(k, csfa::kRobustCurvatureQuantile);
@@ -206,7 +206,8 @@ int main(int argc, char** argv) {
   try {
     std::filesystem::create_directories(out);
     std::ostringstream table;
-    table << "piece,mode,kappa_per_mm,leaf_mm,coverage,largest_gap_mm,gap_over_d,points,over_sampling,probes,repair_probes,pass1_coverage\n";
+    table << "piece,mode,kappa_per_mm,leaf_mm,coverage,largest_gap_mm,gap_over_d,points,over_sampling,probes,"
+             "repair_probes,pass1_coverage\n";
     for (const std::string& name : pieces) {
       const csfa::TriangleMesh mesh = csfa::meshes::makePiece(name);
       const double kappa = csfa::meshes::pieceInfo(name).kappaMax;
@@ -216,12 +217,14 @@ int main(int argc, char** argv) {
       rows.push_back(single(mesh, step, "proximity", std::nullopt, false, true));
       rows.push_back(replay(mesh, step));
       for (const Outcome& r : rows) {
-        table << name << ',' << r.mode << ',' << (std::isnan(r.kappa) ? std::string() : fixed(r.kappa, 6)) << ',' << fixed(r.leaf, 4) << ','
-              << fixed(r.coverage.coverage, 6) << ',' << fixed(r.coverage.largestGap, 3) << ','
-              << fixed(r.coverage.largestGap / step, 3) << ',' << r.coverage.points << ','
-              << fixed(r.coverage.overSampling, 4) << ',' << r.probes << ',' << r.repairProbes << ','
+        table << name << ',' << r.mode << ',' << (std::isnan(r.kappa) ? std::string() : fixed(r.kappa, 6))
+              << ',' << fixed(r.leaf, 4) << ',' << fixed(r.coverage.coverage, 6) << ','
+              << fixed(r.coverage.largestGap, 3) << ',' << fixed(r.coverage.largestGap / step, 3) << ','
+              << r.coverage.points << ',' << fixed(r.coverage.overSampling, 4) << ',' << r.probes << ','
+              << r.repairProbes << ','
               << (std::isnan(r.firstCoverage) ? std::string() : fixed(r.firstCoverage, 6)) << '\n';
-        std::fprintf(stderr, "online_leaf: %-24s %-9s coverage %8.4f%%  gap %.2f d  over-sampling %.3f  probes %zu\n",
+        std::fprintf(stderr,
+                     "online_leaf: %-24s %-9s coverage %8.4f%%  gap %.2f d  over-sampling %.3f  probes %zu\n",
                      name.c_str(), r.mode.c_str(), 100 * r.coverage.coverage, r.coverage.largestGap / step,
                      r.coverage.overSampling, r.probes);
       }

@@ -15,6 +15,7 @@
 // sensor_steps.csv. Scans run in parallel (TBB); results are identical to a serial run.
 // Command (from the build folder, a few minutes on two cores):
 //   ./experiments/sensor_study --out ../notebooks-exports/sensors
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,8 +24,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "csfa/io/scan_files.h"
 #include "csfa/meshes/test_pieces.h"
@@ -60,7 +59,8 @@ std::string f6(double v) {
 
 std::string faultTable(const std::vector<std::string>& sensors, const std::vector<std::string>& pieces,
                        std::map<std::string, csfa::TriangleMesh>& meshes) {
-  const std::vector<FaultLevel> levels = {{"none", false, false}, {"faults", true, false}, {"faults+robust", true, true}};
+  const std::vector<FaultLevel> levels = {
+      {"none", false, false}, {"faults", true, false}, {"faults+robust", true, true}};
   std::vector<csfa::SweepCase> cases;
   std::vector<std::string> labels;
   for (const std::string& piece : pieces)
@@ -71,20 +71,22 @@ std::string faultTable(const std::vector<std::string>& sensors, const std::vecto
       }
   const std::vector<csfa::SimulatedScan> runs = csfa::sweep(cases);
   std::ostringstream t;
-  t << "piece,sensor,faults,coverage,over_sampling,point_error_mean_mm,point_error_p99_mm,normal_error_mean_deg,"
+  t << "piece,sensor,faults,coverage,over_sampling,point_error_mean_mm,point_error_p99_mm,normal_error_mean_"
+       "deg,"
        "normal_error_p99_deg,rejected,remeasured,sensor_readings,path_length_mm\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const csfa::SimulatedScan& s = runs[i];
     t << labels[i] << ',' << f6(s.coverage.coverage) << ',' << f6(s.coverage.overSampling) << ','
       << f6(s.accuracy->pointErrorMm.mean) << ',' << f6(s.accuracy->pointErrorMm.p99) << ','
       << f6(s.accuracy->normalErrorDeg.mean) << ',' << f6(s.accuracy->normalErrorDeg.p99) << ','
-      << s.rejectedReadings << ',' << s.remeasuredReadings << ',' << s.path.probes << ',' << f6(s.path.pathLength)
-      << '\n';
+      << s.rejectedReadings << ',' << s.remeasuredReadings << ',' << s.path.probes << ','
+      << f6(s.path.pathLength) << '\n';
   }
   return t.str();
 }
 
-std::string stepTable(const std::vector<std::string>& sensors, std::map<std::string, csfa::TriangleMesh>& meshes) {
+std::string stepTable(const std::vector<std::string>& sensors,
+                      std::map<std::string, csfa::TriangleMesh>& meshes) {
   const std::vector<std::string> curved = {"bowl", "sphere", "pipe_with_hole"};
   const std::vector<double> steps = {3, 10, 20, 30, 40, 50, 60};
   std::vector<csfa::SweepCase> cases;
@@ -114,15 +116,17 @@ int main(int argc, char** argv) {
   CLI::App app{"Sensor models and faults: coverage, accuracy and the range-window limit"};
   std::string out = "experiments-out/sensors";
   std::vector<std::string> sensors = {"trilaser", "array:4", "line:10", "point"};
-  std::vector<std::string> pieces = {"flat_plate", "plate_with_voids", "plate_with_cutout", "aerofoil",
-                                     "pipe_with_hole", "sphere", "bowl", "doubly_curved_aerofoil", "saddle"};
+  std::vector<std::string> pieces = {"flat_plate", "plate_with_voids",       "plate_with_cutout",
+                                     "aerofoil",   "pipe_with_hole",         "sphere",
+                                     "bowl",       "doubly_curved_aerofoil", "saddle"};
   app.add_option("--out", out, "Output folder")->default_val(out);
   app.add_option("--sensors", sensors, "Sensors")->delimiter(',');
   app.add_option("--pieces", pieces, "Smooth test pieces for table 1")->delimiter(',');
   CLI11_PARSE(app, argc, argv);
   try {
     std::map<std::string, csfa::TriangleMesh> meshes;
-    for (const csfa::meshes::PieceInfo& p : csfa::meshes::pieces()) meshes.emplace(p.name, csfa::meshes::makePiece(p.name));
+    for (const csfa::meshes::PieceInfo& p : csfa::meshes::pieces())
+      meshes.emplace(p.name, csfa::meshes::makePiece(p.name));
     std::filesystem::create_directories(out);
     const std::string faults = faultTable(sensors, pieces, meshes);
     csfa::writeText(std::filesystem::path(out) / "sensor_faults.csv", faults);

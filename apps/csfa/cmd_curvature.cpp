@@ -6,9 +6,9 @@
 #include <limits>
 
 #include "command.h"
-#include "csfa/io/curvature_files.h"
 #include "csfa/curvature/principal_curvatures.h"
 #include "csfa/error.h"
+#include "csfa/io/curvature_files.h"
 #include "csfa/io/scan_files.h"
 #include "mesh_source.h"
 
@@ -31,8 +31,10 @@ void run(const CurvatureArgs& a) {
   if (a.quiet) setQuiet(true);
   if (a.step && !(*a.step > 0.0 && *a.step <= 1000.0))
     throw ParameterError("--step must be in (0, 1000] mm, got " + std::to_string(*a.step));
-  if (a.radius && !(std::isfinite(*a.radius) && *a.radius > 0.0)) throw ParameterError("--radius must be > 0 mm");
-  if (!(std::isfinite(a.radiusFactor) && a.radiusFactor > 0.0)) throw ParameterError("--radius-edges must be > 0");
+  if (a.radius && !(std::isfinite(*a.radius) && *a.radius > 0.0))
+    throw ParameterError("--radius must be > 0 mm");
+  if (!(std::isfinite(a.radiusFactor) && a.radiusFactor > 0.0))
+    throw ParameterError("--radius-edges must be > 0");
   if (a.degree < 2 || a.degree > 4) throw ParameterError("--jet-degree must be in [2, 4]");
   if (a.bins < 1 || a.bins > 10000) throw ParameterError("--bins must be in [1, 10000]");
   PrincipalCurvatureOptions o;
@@ -55,7 +57,8 @@ void run(const CurvatureArgs& a) {
   j["vertices"] = s.vertices;
   j["faces"] = mesh.faces.size();
   j["area_mm2"] = s.area;
-  j["sign_convention"] = "k > 0 where the surface bends away from the sensor-side normal (convex as seen by the sensor)";
+  j["sign_convention"] =
+      "k > 0 where the surface bends away from the sensor-side normal (convex as seen by the sensor)";
   j["method"] = {
       {"jet_degree", a.degree},
       {"radius_mm", c.radius},
@@ -75,9 +78,10 @@ void run(const CurvatureArgs& a) {
   }
   j["quantiles_abs_k_per_mm"] = q;
   j["quantile_weighting"] = "vertex area (one third of the incident faces)";
-  j["robust_max"] = {{"quantile", s.robustQuantile},
-                     {"k_per_mm", s.robustMax},
-                     {"definition", "area-weighted quantile of max(|k1|,|k2|); what `csfa scan --auto-leaf` uses"}};
+  j["robust_max"] = {
+      {"quantile", s.robustQuantile},
+      {"k_per_mm", s.robustMax},
+      {"definition", "area-weighted quantile of max(|k1|,|k2|); what `csfa scan --auto-leaf` uses"}};
   j["histogram_abs_k"] = {{"edges_per_mm", s.binEdges}, {"vertices", s.binCounts}, {"area_mm2", s.binAreas}};
   j["eq3"] = {
       {"kappa_per_mm", s.robustMax},
@@ -101,8 +105,9 @@ void run(const CurvatureArgs& a) {
   folder.commit();
 
   char line[200];
-  std::snprintf(line, sizeof line, "max |k| %.6g 1/mm, 99.5%% %.6g 1/mm (R %.1f mm), radius %.2f mm", s.maxAbs,
-                s.robustMax, s.robustMax > 0 ? 1.0 / s.robustMax : std::numeric_limits<double>::infinity(), c.radius);
+  std::snprintf(line, sizeof line, "max |k| %.6g 1/mm, 99.5%% %.6g 1/mm (R %.1f mm), radius %.2f mm",
+                s.maxAbs, s.robustMax,
+                s.robustMax > 0 ? 1.0 / s.robustMax : std::numeric_limits<double>::infinity(), c.radius);
   progress(std::string("curvature: ") + line);
   nlohmann::json brief = {{"max_abs_k_per_mm", s.maxAbs},
                           {"robust_max_k_per_mm", s.robustMax},
@@ -119,8 +124,10 @@ const CommandRegistration kCurvature{
       sub.add_option(
           "--step", a->step,
           "Step d, mm, in (0, 1000]: report the Eq. 3 leaf width for it (an error when d >= 2 / kappa)");
-      sub.add_option("--radius", a->radius, "Geodesic neighbourhood radius of the fit, mm (default: --radius-edges)");
-      sub.add_option("--radius-edges", a->radiusFactor, "Default radius in mean edge lengths")->default_val(3.0);
+      sub.add_option("--radius", a->radius,
+                     "Geodesic neighbourhood radius of the fit, mm (default: --radius-edges)");
+      sub.add_option("--radius-edges", a->radiusFactor, "Default radius in mean edge lengths")
+          ->default_val(3.0);
       sub.add_option("--jet-degree", a->degree, "Degree of the fitted jet, 2..4")->default_val(2);
       sub.add_option("--bins", a->bins, "Histogram bins over [0, max |k|]")->default_val(40);
       sub.add_option("--out", a->out, "Output folder")->required();

@@ -22,7 +22,8 @@ struct MeshArgs {
 
 void printList() {
   std::cout << std::left << std::setw(24) << "name" << std::right << std::setw(8) << "faces" << std::setw(12)
-            << "area_mm2" << std::setw(14) << "kappa_max_mm" << "  description\n";
+            << "area_mm2" << std::setw(14) << "kappa_max_mm"
+            << "  description\n";
   for (const auto& info : meshes::pieces()) {
     const TriangleMesh mesh = meshes::makePiece(info.name);
     std::ostringstream kappa;
@@ -34,12 +35,12 @@ void printList() {
 }
 
 const CommandRegistration kMesh{
-    "mesh", "Write a built-in test piece of the paper as binary STL, or list them",
-    [](CLI::App& sub) {
+    "mesh", "Write a built-in test piece of the paper as binary STL, or list them", [](CLI::App& sub) {
       auto a = std::make_shared<MeshArgs>();
       sub.add_option("name", a->name, "Test piece (see --list)");
       sub.add_option("--out,-o", a->out, "Output STL file");
-      sub.add_flag("--list", a->list, "List the test pieces: name, faces, area (mm^2), kappa_max (1/mm), description");
+      sub.add_flag("--list", a->list,
+                   "List the test pieces: name, faces, area (mm^2), kappa_max (1/mm), description");
       return [a] {
         if (a->list) {
           if (!a->name.empty() || !a->out.empty())

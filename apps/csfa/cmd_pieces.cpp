@@ -23,8 +23,8 @@ void run(const PiecesArgs& a) {
   std::optional<StagedFolder> folder;
   if (!a.out.empty()) folder.emplace(a.out);
   std::string csv = "piece,points,coverage,largest_gap_mm,over_sampling,aliased,probes,scan_s\n";
-  std::printf("%-24s %9s %9s %8s %9s %9s %9s %8s\n", "piece", "points", "coverage", "gap_mm", "oversamp", "aliased",
-              "probes", "time_s");
+  std::printf("%-24s %9s %9s %8s %9s %9s %9s %8s\n", "piece", "points", "coverage", "gap_mm", "oversamp",
+              "aliased", "probes", "time_s");
   for (const auto& info : meshes::pieces()) {
     SimulatedScanOptions o;
     o.step = a.step;
@@ -34,19 +34,20 @@ void run(const PiecesArgs& a) {
     const SimulatedScan s = simulateScan(meshes::makePiece(info.name), o);
     char row[256];
     std::snprintf(row, sizeof row, "%-24s %9zu %8.3f%% %8.2f %9.2f %9zu %9zu %8.2f\n", info.name.c_str(),
-                  s.scan.points.size(), 100.0 * s.coverage.coverage, s.coverage.largestGap, s.coverage.overSampling,
-                  s.scan.aliased, s.scan.probes.size(), s.scanSeconds);
+                  s.scan.points.size(), 100.0 * s.coverage.coverage, s.coverage.largestGap,
+                  s.coverage.overSampling, s.scan.aliased, s.scan.probes.size(), s.scanSeconds);
     std::fputs(row, stdout);
     std::fflush(stdout);
-    std::snprintf(row, sizeof row, "%s,%zu,%.6f,%.4f,%.4f,%zu,%zu,%.3f\n", info.name.c_str(), s.scan.points.size(),
-                  s.coverage.coverage, s.coverage.largestGap, s.coverage.overSampling, s.scan.aliased,
-                  s.scan.probes.size(), s.scanSeconds);
+    std::snprintf(row, sizeof row, "%s,%zu,%.6f,%.4f,%.4f,%zu,%zu,%.3f\n", info.name.c_str(),
+                  s.scan.points.size(), s.coverage.coverage, s.coverage.largestGap, s.coverage.overSampling,
+                  s.scan.aliased, s.scan.probes.size(), s.scanSeconds);
     csv += row;
     if (folder) writePointCloudPly(folder->file(info.name + ".ply"), s.scan.points, s.scan.normals);
   }
   if (folder) {
     writeText(folder->file("pieces.csv"), csv);
-    writeText(folder->file("run.json"), "{\"command\": \"csfa pieces\", \"step_mm\": " + std::to_string(a.step) + "}\n");
+    writeText(folder->file("run.json"),
+              "{\"command\": \"csfa pieces\", \"step_mm\": " + std::to_string(a.step) + "}\n");
     folder->commit();
   }
 }

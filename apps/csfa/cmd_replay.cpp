@@ -47,8 +47,8 @@ void run(ReplayCommand& c) {
   SimulatedScan s = scanWith(sensor, start, o, resolved);
   if (s.cancelled) throwIfInterrupted();  // unwinds: nothing is published
   if (sensor.used() < logged)
-    progress("replay: warning: the planner finished after " + std::to_string(sensor.used()) + " of the log's " +
-             std::to_string(logged) + " readings");
+    progress("replay: warning: the planner finished after " + std::to_string(sensor.used()) +
+             " of the log's " + std::to_string(logged) + " readings");
   if (mesh) evaluateScan(*mesh, o, s);
 
   const nlohmann::json metrics = writeScanFiles(folder, s, o.step, withMesh, true, c.files.format);

@@ -44,8 +44,9 @@ void run(ScanCommand& c) {
   folder.commit();
   reportScan(s, o.evaluate);
   if (s.robot && !s.robot->startReachable)  // shown even with --quiet: the folder holds no points
-    std::cerr << "csfa: warning: the start pose is out of the robot's reach (--base, --joint-min/--joint-max): "
-                 "nothing was scanned\n";
+    std::cerr
+        << "csfa: warning: the start pose is out of the robot's reach (--base, --joint-min/--joint-max): "
+           "nothing was scanned\n";
   std::cout << metrics.dump() << "\n";
 }
 

@@ -28,7 +28,8 @@ void serve(ServeCommand& c, LineChannel& channel, StagedFolder& folder) {
   SimulatedScanOptions& o = c.options;
   ServeSession session(channel, c.sensor.standoff);
   std::unique_ptr<ServeRobot> robot;
-  if (o.robot.enabled()) robot = std::make_unique<ServeRobot>(ur10eOptions(o.robot), o.robot.motion.home, session);
+  if (o.robot.enabled())
+    robot = std::make_unique<ServeRobot>(ur10eOptions(o.robot), o.robot.motion.home, session);
   const ResolvedPlanner resolved = resolvePlanner(o, nullptr);
   const Hypothesis start{*o.start, o.startNormal->normalized(), -1};
   o.cancel = &interruptRequested();  // Ctrl-C / SIGTERM: the drive loop stops before the next probe
@@ -63,7 +64,8 @@ void run(ServeCommand& c) {
     return;
   }
   // Printed even with --quiet: with port 0 the client needs it to connect.
-  auto channel = acceptTcp(c.listen, [](int port) { std::cerr << "serve: listening on port " << port << std::endl; });
+  auto channel =
+      acceptTcp(c.listen, [](int port) { std::cerr << "serve: listening on port " << port << std::endl; });
   serve(c, *channel, folder);
 }
 
@@ -77,8 +79,10 @@ const CommandRegistration kServe{
       (*binder)("start_normal", c->options.startNormal, "NX,NY,NZ: the sensor side at the start (required)");
       describeFields(c->options.robot, *binder);
       describeFields(c->files, *binder);
-      (*binder)("standoff", c->sensor.standoff, "The sensor's stand-off: targets are this far from the surface, mm");
-      (*binder)("listen", c->listen, "HOST:PORT: serve one TCP connection instead of stdin/stdout (port 0: any)");
+      (*binder)("standoff", c->sensor.standoff,
+                "The sensor's stand-off: targets are this far from the surface, mm");
+      (*binder)("listen", c->listen,
+                "HOST:PORT: serve one TCP connection instead of stdin/stdout (port 0: any)");
       sub.add_option("--out", c->out, "Output folder")->required();
       sub.add_flag("--quiet", c->quiet, "No progress on stderr");
       return [c, binder] {

@@ -106,7 +106,8 @@ double scaleFromRun(const nlohmann::json& run) {
   const auto line = run.value("command_line", nlohmann::json::array());
   for (std::size_t i = 0; line.is_array() && i + 1 < line.size(); ++i)
     if (line[i] == "--scale" && line[i + 1].is_string())
-      return parseNumbers(line[i + 1].get<std::string>(), "run.json command line --scale", {1}, "a number")[0];
+      return parseNumbers(line[i + 1].get<std::string>(), "run.json command line --scale", {1},
+                          "a number")[0];
   return 1.0;
 }
 

@@ -1,12 +1,11 @@
 #pragma once
 // Subcommand registry of the csfa tool: each cmd_<name>.cpp registers itself with a static
 // CommandRegistration, so adding a subcommand is adding a file.
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <Eigen/Core>
 
 #include "csfa/error.h"
 

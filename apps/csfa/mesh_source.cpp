@@ -10,7 +10,8 @@ namespace csfa::cli {
 
 void MeshSource::addOptions(CLI::App& sub) {
   auto* m = sub.add_option("--mesh", file, "Mesh file (STL, OBJ, PLY, OFF), mm unless --scale");
-  auto* p = sub.add_option("--piece", piece, "A built-in test piece instead of a file (see `csfa mesh --list`)");
+  auto* p =
+      sub.add_option("--piece", piece, "A built-in test piece instead of a file (see `csfa mesh --list`)");
   m->excludes(p);
   sub.add_option("--scale", scale, "Factor from file units to mm (STL has no units)")->default_val(1.0);
 }
@@ -23,7 +24,8 @@ TriangleMesh MeshSource::load() const {
   if (file.empty()) throw ParameterError("give --mesh FILE or --piece NAME");
   LoadResult r = loadMesh(file, {scale});
   if (r.droppedDegenerateFaces > 0)
-    progress("warning: " + file + ": dropped " + std::to_string(r.droppedDegenerateFaces) + " degenerate faces");
+    progress("warning: " + file + ": dropped " + std::to_string(r.droppedDegenerateFaces) +
+             " degenerate faces");
   return std::move(r.mesh);
 }
 

@@ -1,11 +1,10 @@
 #pragma once
 // Where a subcommand's mesh comes from: a file (--mesh FILE [--scale F]) or a built-in test piece
 // (--piece NAME). Also the JSON shapes shared by `scan` and `eval`.
-#include <optional>
-#include <string>
-
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "csfa/mesh/triangle_mesh.h"
 #include "csfa/metrics/coverage.h"

@@ -11,6 +11,7 @@
 // edge is well under 0.02 mm, which is negligible for a 3 mm step and a 5 mm beam radius.
 #include "csfa/meshes/test_pieces.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -18,8 +19,6 @@
 #include <numbers>
 #include <sstream>
 #include <unordered_map>
-
-#include <Eigen/Geometry>
 
 #include "csfa/error.h"
 
@@ -109,7 +108,8 @@ Lattice addLattice(MeshBuilder& b, int nu, int nv, bool wrapU, bool wrapV, const
     for (int i = 0; i < lat.columns(); ++i) b.addVertex(node(i, j));
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i)
-      if (!keep || keep(i, j)) b.addQuad(lat.id(i, j), lat.id(i + 1, j), lat.id(i + 1, j + 1), lat.id(i, j + 1), flip);
+      if (!keep || keep(i, j))
+        b.addQuad(lat.id(i, j), lat.id(i + 1, j), lat.id(i + 1, j + 1), lat.id(i, j + 1), flip);
   return lat;
 }
 
@@ -162,7 +162,8 @@ int cellsFor(double length, double spacing) {
 
 void requirePositive(double value, const char* name) {
   if (!(value > 0) || !std::isfinite(value))
-    throw ParameterError(std::string(name) + " must be a finite number > 0 (got " + std::to_string(value) + ")");
+    throw ParameterError(std::string(name) + " must be a finite number > 0 (got " + std::to_string(value) +
+                         ")");
 }
 
 // --- aerofoil profile (NACA 4-digit symmetric thickness distribution, x and result in mm) ---------------
@@ -173,7 +174,8 @@ struct Profile {
   double z(double x) const {
     const double u = x / chord;
     return 5 * t * chord *
-           (0.2969 * std::sqrt(u) - 0.1260 * u - 0.3516 * u * u + 0.2843 * u * u * u - 0.1015 * u * u * u * u);
+           (0.2969 * std::sqrt(u) - 0.1260 * u - 0.3516 * u * u + 0.2843 * u * u * u -
+            0.1015 * u * u * u * u);
   }
   double dz(double x) const {
     const double u = x / chord;
@@ -204,7 +206,8 @@ std::vector<double> profileStations(const Profile& p, double x0, double x1, doub
   constexpr int kDense = 20000;
   std::vector<double> xs(kDense + 1), arc(kDense + 1, 0.0);
   for (int k = 0; k <= kDense; ++k) xs[k] = x0 + (x1 - x0) * k / kDense;
-  for (int k = 1; k <= kDense; ++k) arc[k] = arc[k - 1] + std::hypot(xs[k] - xs[k - 1], p.z(xs[k]) - p.z(xs[k - 1]));
+  for (int k = 1; k <= kDense; ++k)
+    arc[k] = arc[k - 1] + std::hypot(xs[k] - xs[k - 1], p.z(xs[k]) - p.z(xs[k - 1]));
   const int n = cellsFor(arc.back(), spacing);
   std::vector<double> stations(n + 1);
   std::size_t k = 1;
@@ -223,8 +226,9 @@ std::vector<double> profileStations(const Profile& p, double x0, double x1, doub
 
 TriangleMesh icosphere(double radius, int levels) {
   const double g = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::Vector3d> v = {{-1, g, 0}, {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
-                                    {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0},
+                                    {0, -1, g}, {0, 1, g}, {0, -1, -g}, {0, 1, -g},
+                                    {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
   std::vector<std::array<Index, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                          {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -262,11 +266,12 @@ TriangleMesh flatPlate(double width, double height, double spacing) {
   requirePositive(spacing, "flat plate spacing");
   const int nx = cellsFor(width, spacing), ny = cellsFor(height, spacing);
   MeshBuilder b;
-  addLattice(b, nx, ny, false, false,
-             [&](int i, int j) {
-               return Eigen::Vector3d(-width / 2 + width * i / nx, -height / 2 + height * j / ny, 0);
-             },
-             false);
+  addLattice(
+      b, nx, ny, false, false,
+      [&](int i, int j) {
+        return Eigen::Vector3d(-width / 2 + width * i / nx, -height / 2 + height * j / ny, 0);
+      },
+      false);
   return std::move(b).finish();
 }
 
@@ -280,7 +285,9 @@ TriangleMesh plateWithVoids(const PlateWithVoidsOptions& o) {
   const int nx = static_cast<int>(std::lround(o.width / h)), ny = static_cast<int>(std::lround(o.height / h));
   if (std::abs(nx * h - o.width) > 1e-9 * o.width || std::abs(ny * h - o.height) > 1e-9 * o.height)
     throw ParameterError("plate spacing must divide the plate's width and height");
-  auto domainNode = [&](int i, int j) { return Eigen::Vector2d(-o.width / 2 + i * h, -o.height / 2 + j * h); };
+  auto domainNode = [&](int i, int j) {
+    return Eigen::Vector2d(-o.width / 2 + i * h, -o.height / 2 + j * h);
+  };
 
   // One block per void: centred on the lattice node nearest the void's centre, reaching at least
   // max(6 mm, 0.4 r) and two cells beyond the border.
@@ -291,7 +298,8 @@ TriangleMesh plateWithVoids(const PlateWithVoidsOptions& o) {
     blk.ic = static_cast<int>(std::lround((v.centreX + o.width / 2) / h));
     blk.jc = static_cast<int>(std::lround((v.centreY + o.height / 2) / h));
     const double offset = (domainNode(blk.ic, blk.jc) - Eigen::Vector2d(v.centreX, v.centreY)).norm();
-    blk.ku = blk.kv = static_cast<int>(std::ceil((v.radius + offset + std::max(6.0, 0.4 * v.radius)) / h)) + 1;
+    blk.ku = blk.kv =
+        static_cast<int>(std::ceil((v.radius + offset + std::max(6.0, 0.4 * v.radius)) / h)) + 1;
     if (blk.ic - blk.ku < 1 || blk.ic + blk.ku > nx - 1 || blk.jc - blk.kv < 1 || blk.jc + blk.kv > ny - 1) {
       std::ostringstream msg;
       msg << "void at (" << v.centreX << ", " << v.centreY << ") radius " << v.radius
@@ -299,7 +307,8 @@ TriangleMesh plateWithVoids(const PlateWithVoidsOptions& o) {
       throw ParameterError(msg.str());
     }
     for (const auto& other : blocks)
-      if (std::abs(other.ic - blk.ic) <= other.ku + blk.ku && std::abs(other.jc - blk.jc) <= other.kv + blk.kv) {
+      if (std::abs(other.ic - blk.ic) <= other.ku + blk.ku &&
+          std::abs(other.jc - blk.jc) <= other.kv + blk.kv) {
         std::ostringstream msg;
         msg << "void at (" << v.centreX << ", " << v.centreY << ") radius " << v.radius
             << " mm is too close to another void";
@@ -313,7 +322,8 @@ TriangleMesh plateWithVoids(const PlateWithVoidsOptions& o) {
       b, nx, ny, false, false,
       [&](int i, int j) { return Eigen::Vector3d(domainNode(i, j).x(), domainNode(i, j).y(), 0); }, false,
       [&](int i, int j) {
-        return std::none_of(blocks.begin(), blocks.end(), [&](const HoleBlock& k) { return k.containsCell(i, j); });
+        return std::none_of(blocks.begin(), blocks.end(),
+                            [&](const HoleBlock& k) { return k.containsCell(i, j); });
       });
   for (std::size_t k = 0; k < blocks.size(); ++k) {
     const CircularVoid v = o.voids[k];
@@ -371,15 +381,16 @@ TriangleMesh aerofoilSegment(const AerofoilOptions& o) {
   const int nv = cellsFor(o.span, o.spacing);
   MeshBuilder b;
   // u runs along +x, v along +y; d/du x d/dv = (-z', 0, 1) points up (for the bent piece too), so no flip.
-  addLattice(b, nu, nv, false, false,
-             [&](int i, int j) {
-               const double x = xs[i], z = p.z(x);
-               const double s = -o.span / 2 + o.span * j / nv;  // spanwise arc length on z = 0
-               if (o.bendRadius <= 0) return Eigen::Vector3d(x, s, z);
-               const double psi = s / o.bendRadius, rho = o.bendRadius + z;
-               return Eigen::Vector3d(x, rho * std::sin(psi), rho * std::cos(psi) - o.bendRadius);
-             },
-             false);
+  addLattice(
+      b, nu, nv, false, false,
+      [&](int i, int j) {
+        const double x = xs[i], z = p.z(x);
+        const double s = -o.span / 2 + o.span * j / nv;  // spanwise arc length on z = 0
+        if (o.bendRadius <= 0) return Eigen::Vector3d(x, s, z);
+        const double psi = s / o.bendRadius, rho = o.bendRadius + z;
+        return Eigen::Vector3d(x, rho * std::sin(psi), rho * std::cos(psi) - o.bendRadius);
+      },
+      false);
   return std::move(b).finish();
 }
 
@@ -408,7 +419,8 @@ TriangleMesh pipeWithHole(const PipeWithHoleOptions& o) {
   requirePositive(o.length, "pipe length");
   requirePositive(o.holeRadius, "pipe hole radius");
   requirePositive(o.spacing, "pipe spacing");
-  if (o.holeRadius > 0.7 * o.radius) throw ParameterError("pipe hole radius must be at most 0.7 * pipe radius");
+  if (o.holeRadius > 0.7 * o.radius)
+    throw ParameterError("pipe hole radius must be at most 0.7 * pipe radius");
   // Domain: u = arc length R*phi around the axis (phi = 0 on +z, the hole's side), v = x along the axis.
   // Both counts even so that the hole centre (u, v) = (0, 0) is a lattice node; the seam is at phi = pi.
   const double R = o.radius, a = o.holeRadius;
@@ -421,7 +433,9 @@ TriangleMesh pipeWithHole(const PipeWithHoleOptions& o) {
   };
   // Border of the hole: the points of the wall whose (x, y) lie on the circle of radius a, i.e. in the
   // domain u = R asin(a cos t / R), v = a sin t.
-  auto border = [&](double t) { return Eigen::Vector2d(R * std::asin(a * std::cos(t) / R), a * std::sin(t)); };
+  auto border = [&](double t) {
+    return Eigen::Vector2d(R * std::asin(a * std::cos(t) / R), a * std::sin(t));
+  };
   const double halfU = R * std::asin(a / R);  // hole half-width along u, >= a
   HoleBlock blk;
   blk.ic = nu / 2;
@@ -470,7 +484,8 @@ TriangleMesh bowl(double radius) {
     const auto& v = b.mesh.vertices;
     b.addFaceTowards(a, c, d, -(v[a] + v[c] + v[d]));
   };
-  for (std::size_t m = 0; m < ring[1].size(); ++m) towardsCentre(ring[0][0], ring[1][m], ring[1][(m + 1) % ring[1].size()]);
+  for (std::size_t m = 0; m < ring[1].size(); ++m)
+    towardsCentre(ring[0][0], ring[1][m], ring[1][(m + 1) % ring[1].size()]);
   for (int k = 1; k < rings; ++k) {
     const auto& lo = ring[k];
     const auto& hi = ring[k + 1];
@@ -478,7 +493,8 @@ TriangleMesh bowl(double radius) {
     std::size_t i = 0, j = 0;
     while (i < na || j < nb) {
       // Advance on the ring whose next vertex comes first in angle.
-      const bool advanceLo = j == nb || (i < na && static_cast<double>(i + 1) / na < static_cast<double>(j + 1) / nb);
+      const bool advanceLo =
+          j == nb || (i < na && static_cast<double>(i + 1) / na < static_cast<double>(j + 1) / nb);
       if (advanceLo) {
         towardsCentre(lo[i], lo[(i + 1) % na], hi[j % nb]);
         ++i;
@@ -499,31 +515,34 @@ TriangleMesh saddle(double radius, double halfWidth) {
   constexpr double kSpacing = 2;
   const int n = cellsFor(2 * halfWidth, kSpacing);
   MeshBuilder b;
-  addLattice(b, n, n, false, false,
-             [&](int i, int j) {
-               const double x = -halfWidth + 2 * halfWidth * i / n, y = -halfWidth + 2 * halfWidth * j / n;
-               return Eigen::Vector3d(x, y, (x * x - y * y) / (2 * radius));
-             },
-             false);
+  addLattice(
+      b, n, n, false, false,
+      [&](int i, int j) {
+        const double x = -halfWidth + 2 * halfWidth * i / n, y = -halfWidth + 2 * halfWidth * j / n;
+        return Eigen::Vector3d(x, y, (x * x - y * y) / (2 * radius));
+      },
+      false);
   return std::move(b).finish();
 }
 
 TriangleMesh torus(double majorRadius, double minorRadius) {
   requirePositive(majorRadius, "torus major radius");
   requirePositive(minorRadius, "torus minor radius");
-  if (minorRadius >= majorRadius) throw ParameterError("torus minor radius must be smaller than the major radius");
+  if (minorRadius >= majorRadius)
+    throw ParameterError("torus minor radius must be smaller than the major radius");
   // Edges of ~3 mm on the outer equator and ~2.1 mm around the tube: sag <= 0.01 mm at (150, 60).
   const int nu = std::max(12, cellsFor(2 * kPi * (majorRadius + minorRadius), 3.0));
   const int nv = std::max(8, cellsFor(2 * kPi * minorRadius, 2.1));
   MeshBuilder b;
   // u around the z axis, v around the tube; d/du x d/dv points away from the tube's core circle.
-  addLattice(b, nu, nv, true, true,
-             [&](int i, int j) {
-               const double u = 2 * kPi * i / nu, v = 2 * kPi * j / nv;
-               const double rho = majorRadius + minorRadius * std::cos(v);
-               return Eigen::Vector3d(rho * std::cos(u), rho * std::sin(u), minorRadius * std::sin(v));
-             },
-             false);
+  addLattice(
+      b, nu, nv, true, true,
+      [&](int i, int j) {
+        const double u = 2 * kPi * i / nu, v = 2 * kPi * j / nv;
+        const double rho = majorRadius + minorRadius * std::cos(v);
+        return Eigen::Vector3d(rho * std::cos(u), rho * std::sin(u), minorRadius * std::sin(v));
+      },
+      false);
   return std::move(b).finish();
 }
 
@@ -541,27 +560,31 @@ const std::vector<Piece>& registry() {
     std::vector<Piece> p;
     p.push_back({{"flat_plate", "200 x 200 mm flat plate, z = 0, normals +z (reference case)", 0.0, 3},
                  [] { return flatPlate(200, 200, 2); }});
-    p.push_back({{"plate_with_voids", "300 x 200 mm plate with five circular voids of radius 6-30 mm (Fig. 6)", 0.0, 3},
+    p.push_back({{"plate_with_voids",
+                  "300 x 200 mm plate with five circular voids of radius 6-30 mm (Fig. 6)", 0.0, 3},
                  [] { return plateWithVoids(); }});
     p.push_back({{"plate_with_cutout", "300 x 300 mm U-shaped plate, 100 x 180 mm notch (Fig. 12)", 0.0, 3},
                  [] { return plateWithCutout(); }});
     p.push_back({{"aerofoil", "NACA 0012 upper surface, chord 400 mm (0.1c-0.9c), span 300 mm (Fig. 4)",
                   aerofoilKappaMax(aerofoilSegmentOptions()), 3},
                  [] { return aerofoilSegment(); }});
-    p.push_back({{"pipe_with_hole", "pipe R 60 mm, length 300 mm, scanned outside, 25 mm radius hole (Fig. 5)",
-                  1.0 / 60, 3},
+    p.push_back({{"pipe_with_hole",
+                  "pipe R 60 mm, length 300 mm, scanned outside, 25 mm radius hole (Fig. 5)", 1.0 / 60, 3},
                  [] { return pipeWithHole(); }});
-    p.push_back({{"sphere", "sphere R 150 mm scanned from outside (Fig. 7b)", 1.0 / 150, 3}, [] { return sphere(); }});
+    p.push_back({{"sphere", "sphere R 150 mm scanned from outside (Fig. 7b)", 1.0 / 150, 3},
+                 [] { return sphere(); }});
     p.push_back({{"bowl", "hemispherical bowl R 150 mm scanned from inside (Figs. 7a, 8, 10)", 1.0 / 150, 3},
                  [] { return bowl(); }});
     p.push_back({{"doubly_curved_aerofoil",
                   "NACA 0012 upper surface, chord 300 mm, span 300 mm bent to R 300 mm (Fig. 13)",
                   aerofoilKappaMax(doublyCurvedAerofoilOptions()), 3},
                  [] { return doublyCurvedAerofoil(); }});
-    p.push_back({{"saddle", "saddle z = (x^2 - y^2) / 300 over 200 x 200 mm (doubly curved, negative K)", 1.0 / 150, 3},
+    p.push_back({{"saddle", "saddle z = (x^2 - y^2) / 300 over 200 x 200 mm (doubly curved, negative K)",
+                  1.0 / 150, 3},
                  [] { return saddle(); }});
-    p.push_back({{"torus", "closed torus R 150 mm, r 60 mm scanned from outside (mixed curvature)", 1.0 / 60, 3},
-                 [] { return torus(); }});
+    p.push_back(
+        {{"torus", "closed torus R 150 mm, r 60 mm scanned from outside (mixed curvature)", 1.0 / 60, 3},
+         [] { return torus(); }});
     return p;
   }();
   return all;

@@ -25,7 +25,8 @@ struct CliRun {
 
 CliRun csfa(const std::string& args, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(CSFA_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string cmd =
+      std::string(CSFA_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   auto slurp = [](const fs::path& p) {
     std::ifstream in(p);
@@ -70,7 +71,9 @@ TriangleMesh wavyPanelWithHoles() {
 
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = testing::freshTempDir(::testing::UnitTest::GetInstance()->current_test_info()->name()); }
+  void SetUp() override {
+    dir_ = testing::freshTempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
   fs::path dir_;
 };
 
@@ -78,9 +81,9 @@ TEST_F(Cli, UnseenPartWithHolesIsCoveredAndEvalAgrees) {
   const fs::path stl = dir_ / "panel.stl";
   writeStl(wavyPanelWithHoles(), stl);
   const fs::path out = dir_ / "scan";
-  const CliRun r = csfa("scan --mesh " + stl.string() + " --step 3 --kappa 0.012 --start 0,0,0 --out " + out.string() +
-                         " --quiet",
-                     dir_);
+  const CliRun r = csfa("scan --mesh " + stl.string() + " --step 3 --kappa 0.012 --start 0,0,0 --out " +
+                            out.string() + " --quiet",
+                        dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
   for (const char* f : {"points.ply", "path.csv", "path.ply", "metrics.json", "run.json"})
@@ -88,7 +91,8 @@ TEST_F(Cli, UnseenPartWithHolesIsCoveredAndEvalAgrees) {
   const auto metrics = nlohmann::json::parse(slurp(out / "metrics.json"));
   EXPECT_GE(metrics["coverage"].get<double>(), 0.99);
 
-  const CliRun e = csfa("eval --mesh " + stl.string() + " --points " + (out / "points.ply").string() + " --step 3", dir_);
+  const CliRun e =
+      csfa("eval --mesh " + stl.string() + " --points " + (out / "points.ply").string() + " --step 3", dir_);
   ASSERT_EQ(e.code, 0) << e.err;
   const auto eval = nlohmann::json::parse(e.out);
   // Same mesh, same ground-truth seed and count: the same figures from the written cloud (PLY keeps
@@ -107,7 +111,11 @@ TEST_F(Cli, SameSeedGivesIdenticalFiles) {
   ASSERT_EQ(csfa(args + (dir_ / "b").string(), dir_).code, 0);
   for (const char* f : {"points.ply", "path.csv", "path.ply", "metrics.json"})
     EXPECT_EQ(slurp(dir_ / "a" / f), slurp(dir_ / "b" / f)) << f;
-  ASSERT_EQ(csfa("scan --piece plate_with_voids --step 4 --kappa 0 --seed 4 --quiet --out " + (dir_ / "c").string(), dir_).code, 0);
+  ASSERT_EQ(
+      csfa("scan --piece plate_with_voids --step 4 --kappa 0 --seed 4 --quiet --out " + (dir_ / "c").string(),
+           dir_)
+          .code,
+      0);
   EXPECT_NE(slurp(dir_ / "a" / "points.ply"), slurp(dir_ / "c" / "points.ply"));
 }
 
@@ -115,9 +123,11 @@ TEST_F(Cli, SplinePlannerReplaysByteForByte) {
   // The spline baseline goes through the same drive loop: its run recorded and replayed is the same scan.
   const std::string planner = " --planner spline --spline-form parametric --step 10 --quiet --out ";
   ASSERT_EQ(csfa("scan --piece aerofoil --record" + planner + (dir_ / "rec").string(), dir_).code, 0);
-  const std::string replay = "replay --readings " + (dir_ / "rec" / "readings.csv").string() + " --piece aerofoil";
+  const std::string replay =
+      "replay --readings " + (dir_ / "rec" / "readings.csv").string() + " --piece aerofoil";
   ASSERT_EQ(csfa(replay + planner + (dir_ / "rep").string(), dir_).code, 0);
-  for (const char* f : {"points.ply", "path.csv"}) EXPECT_EQ(slurp(dir_ / "rec" / f), slurp(dir_ / "rep" / f)) << f;
+  for (const char* f : {"points.ply", "path.csv"})
+    EXPECT_EQ(slurp(dir_ / "rec" / f), slurp(dir_ / "rep" / f)) << f;
   const nlohmann::json run = nlohmann::json::parse(slurp(dir_ / "rec" / "run.json"));
   EXPECT_EQ(run["options"]["planner"], "spline");
   EXPECT_EQ(run["options"]["spline_form"], "parametric");
@@ -150,26 +160,31 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
       {"negative leaf", "scan --mesh " + plate.string() + " --leaf -1", "--leaf"},
       {"no curvature", "scan --mesh " + plate.string(), "--kappa"},
       {"start off the part", "scan --mesh " + plate.string() + " --kappa 0 --start 0,0,500", "--start"},
-      {"start sees nothing", "scan --mesh " + plate.string() + " --kappa 0 --start 0,0,0 --start-normal 1,0,0",
-       "sees no surface"},
+      {"start sees nothing",
+       "scan --mesh " + plate.string() + " --kappa 0 --start 0,0,0 --start-normal 1,0,0", "sees no surface"},
       {"bad scale", "scan --mesh " + plate.string() + " --kappa 0 --scale -2", "--scale"},
       {"unknown piece", "scan --piece teapot --kappa 0", "teapot"},
       {"four numbers for --start", "scan --mesh " + plate.string() + " --kappa 0 --start 1,2,3,4", "--start"},
       {"trailing comma", "scan --mesh " + plate.string() + " --kappa 0 --start 1,2,3,", "--start"},
       {"negative seed", "scan --mesh " + plate.string() + " --kappa 0 --seed -1", "--seed"},
-      {"seven numbers for --reach", "scan --mesh " + plate.string() + " --kappa 0 --reach 0,0,0,1,1,1,1", "--reach"},
+      {"seven numbers for --reach", "scan --mesh " + plate.string() + " --kappa 0 --reach 0,0,0,1,1,1,1",
+       "--reach"},
       {"empty --reach box", "scan --mesh " + plate.string() + " --kappa 0 --reach 0,0,0,-1,1,1", "--reach"},
       {"leaf below the noise", "scan --mesh " + plate.string() + " --kappa 0 --leaf 0.001", "--leaf"},
       {"step far too small", "scan --piece bowl --kappa 0 --step 0.02", "--step"},
       {"--memory with --online", "scan --mesh " + plate.string() + " --online --memory octree", "--memory"},
-      {"empty --domain", "scan --mesh " + plate.string() + " --planner spline --domain -5,-5,-5,5", "--domain"},
-      {"inverted --domain", "scan --mesh " + plate.string() + " --planner spline --domain 5,-5,-5,5", "--domain"},
-      {"--domain beyond the reach", "scan --mesh " + plate.string() + " --planner spline --domain -500,-5,5,5",
+      {"empty --domain", "scan --mesh " + plate.string() + " --planner spline --domain -5,-5,-5,5",
        "--domain"},
+      {"inverted --domain", "scan --mesh " + plate.string() + " --planner spline --domain 5,-5,-5,5",
+       "--domain"},
+      {"--domain beyond the reach",
+       "scan --mesh " + plate.string() + " --planner spline --domain -500,-5,5,5", "--domain"},
       {"step larger than --domain", "scan --mesh " + plate.string() + " --planner spline --domain -1,-5,1,5",
        "--step"},
-      {"three numbers for --domain", "scan --mesh " + plate.string() + " --planner spline --domain 1,2,3", "--domain"},
-      {"--domain without spline", "scan --mesh " + plate.string() + " --kappa 0 --domain -5,-5,5,5", "--domain"},
+      {"three numbers for --domain", "scan --mesh " + plate.string() + " --planner spline --domain 1,2,3",
+       "--domain"},
+      {"--domain without spline", "scan --mesh " + plate.string() + " --kappa 0 --domain -5,-5,5,5",
+       "--domain"},
       {"unknown --planner", "scan --mesh " + plate.string() + " --planner bspline", "--planner"},
       {"absurd beam radius", "scan --mesh " + plate.string() + " --kappa 0 --beam-radius 0", "--beam-radius"},
   };
@@ -265,17 +280,22 @@ TEST_F(Cli, MessagesNameTheOptionTheUserGave) {
     std::string args, expect, never;
   };
   const fs::path readings = dir_ / "readings.csv";
-  std::ofstream(readings) << "index,origin_x,origin_y,origin_z,direction_x,direction_y,direction_z,result,point_x,"
-                             "point_y,point_z,normal_x,normal_y,normal_z\n0,0,0,30,0,0,-1,no_data,,,,,,\n";
+  std::ofstream(readings)
+      << "index,origin_x,origin_y,origin_z,direction_x,direction_y,direction_z,result,point_x,"
+         "point_y,point_z,normal_x,normal_y,normal_z\n0,0,0,30,0,0,-1,no_data,,,,,,\n";
   const std::vector<Case> cases = {
-      {"scan --piece flat_plate --kappa 0.666 --step 3", "--kappa: Eq. (3) gives a leaf width of 0.00173205 mm", "--leaf"},
+      {"scan --piece flat_plate --kappa 0.666 --step 3",
+       "--kappa: Eq. (3) gives a leaf width of 0.00173205 mm", "--leaf"},
       {"scan --piece bowl --auto-leaf --step 400", "--auto-leaf:", "--kappa"},
       {"scan --piece flat_plate --kappa 0 --step 1e-320", "--step:", "-9223372036854775808"},
       {"scan --piece flat_plate --kappa 1e9 --step 3", "2/kappa = 2e-09 mm", "0.000000"},
-      {"scan --piece flat_plate --kappa 0 --seed 18446744073709551616", "--seed: '18446744073709551616'", "clamp"},
+      {"scan --piece flat_plate --kappa 0 --seed 18446744073709551616", "--seed: '18446744073709551616'",
+       "clamp"},
       {"scan --piece flat_plate --memory proximity --online", "--memory:", "--leaf"},
-      {"replay --readings " + readings.string() + " --kappa 0", "--reach: is required without a mesh", "internal"},
-      {"replay --readings " + (dir_ / "none.csv").string() + " --kappa 0", "cannot open the readings file", "internal"},
+      {"replay --readings " + readings.string() + " --kappa 0", "--reach: is required without a mesh",
+       "internal"},
+      {"replay --readings " + (dir_ / "none.csv").string() + " --kappa 0", "cannot open the readings file",
+       "internal"},
       {"serve --kappa 0 --reach -1,-1,-1,1,1,1", "--start: is required", "internal"},
       {"serve --kappa 0 --reach -1,-1,-1,1,1,1 --start 0,0,0 --start-normal 0,0,1 --listen nowhere",
        "--listen: 'nowhere' is not HOST:PORT", "internal"},
@@ -295,15 +315,19 @@ TEST_F(Cli, MessagesNameTheOptionTheUserGave) {
 // 30 mm from the surface: put it on the part"); an unreachable robot start says so on stderr.
 TEST_F(Cli, StartAtTheSensorsStandOffAndUnreachableRobotStart) {
   const fs::path out = dir_ / "standoff";
-  const CliRun r = csfa("scan --piece flat_plate --step 6 --kappa 0 --start 10,10,30 --quiet --out " + out.string(), dir_);
+  const CliRun r =
+      csfa("scan --piece flat_plate --step 6 --kappa 0 --start 10,10,30 --quiet --out " + out.string(), dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto run = nlohmann::json::parse(slurp(out / "run.json"));
   EXPECT_NEAR(run["configuration"]["start_point"][2].get<double>(), 0.0, 1e-9);  // the surface point below
-  const CliRun far = csfa("scan --piece flat_plate --step 6 --kappa 0 --start 10,10,60 --quiet --out " + out.string(), dir_);
+  const CliRun far =
+      csfa("scan --piece flat_plate --step 6 --kappa 0 --start 10,10,60 --quiet --out " + out.string(), dir_);
   EXPECT_EQ(far.code, 2);
   EXPECT_NE(far.err.find("--start: 60 mm from the surface"), std::string::npos) << far.err;
-  const CliRun robot = csfa("scan --piece flat_plate --step 6 --kappa 0 --robot ur10e --base 0,-3000,-300 --quiet --out " +
-                                (dir_ / "far").string(), dir_);
+  const CliRun robot =
+      csfa("scan --piece flat_plate --step 6 --kappa 0 --robot ur10e --base 0,-3000,-300 --quiet --out " +
+               (dir_ / "far").string(),
+           dir_);
   EXPECT_EQ(robot.code, 0) << robot.err;
   EXPECT_NE(robot.err.find("out of the robot's reach"), std::string::npos) << robot.err;
 }

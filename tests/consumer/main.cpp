@@ -1,8 +1,8 @@
 // Uses only public headers: Eq. (3) and the paper's tangent frame.
 #include <cstdio>
 
-#include "csfa/planner/leaf_width.h"
 #include "csfa/geometry/tangent_frame.h"
+#include "csfa/planner/leaf_width.h"
 
 int main() {
   const double w = csfa::leafWidthForCurvature(1.0, 1.0 / 150.0);

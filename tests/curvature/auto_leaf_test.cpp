@@ -1,16 +1,16 @@
 // What the curvature feeds: curvature.ply, `csfa curvature`, and the leaf width of `scan --auto-leaf`.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-#include <sys/wait.h>
-
-#include "csfa/io/curvature_files.h"
 #include "csfa/curvature/principal_curvatures.h"
 #include "csfa/error.h"
+#include "csfa/io/curvature_files.h"
 #include "csfa/io/scan_files.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/planner/leaf_width.h"
@@ -93,7 +93,9 @@ TEST(CurvatureCli, WritesPlyAndSummaryAllOrNothing) {
   const nlohmann::json brief = nlohmann::json::parse(slurp(dir / "stdout.json"));
   EXPECT_DOUBLE_EQ(brief["robust_max_k_per_mm"].get<double>(), kappa);
   // A bad option fails with exit code 2 and leaves no folder behind.
-  EXPECT_EQ(run("curvature --piece saddle --radius -1 --quiet --out " + (dir / "bad").string() + " 2>/dev/null"), 2);
+  EXPECT_EQ(
+      run("curvature --piece saddle --radius -1 --quiet --out " + (dir / "bad").string() + " 2>/dev/null"),
+      2);
   EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 #endif

@@ -1,12 +1,12 @@
 // Curvatures from points and normals only (what a scan measures), against analytic surfaces.
 #include "csfa/curvature/normal_curvatures.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include "csfa/error.h"
 
@@ -87,7 +87,8 @@ TEST(NormalCurvatures, SaddleIsPlusMinusOneOverRAtTheOrigin) {
   // it shrinks the estimate by about rho^2 / (4 R^2) (0.4% here). Allowed: rho^2 / (2 R^2) of 1/R.
   constexpr double R = 40, rho = 5;
   const Cloud c = grid(15, 0.8, [&](double x, double y) {
-    return std::pair{Eigen::Vector3d(x, y, (x * x - y * y) / (2 * R)), Eigen::Vector3d(-x / R, y / R, 1).normalized()};
+    return std::pair{Eigen::Vector3d(x, y, (x * x - y * y) / (2 * R)),
+                     Eigen::Vector3d(-x / R, y / R, 1).normalized()};
   });
   std::size_t origin = 0;
   for (std::size_t i = 0; i < c.points.size(); ++i)

@@ -18,13 +18,13 @@
 // analytic comparisons; the summary's robust quantile is what protects the leaf width from them.
 #include "csfa/curvature/principal_curvatures.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <random>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include "csfa/error.h"
 #include "csfa/meshes/test_pieces.h"
@@ -86,22 +86,27 @@ TriangleMesh heightField(double h, double cell, const std::function<double(doubl
 
 // Open cylinder of radius r about the z axis, z in [0, length], normals outward.
 TriangleMesh cylinder(double r, double length, double cell) {
-  const int nu = static_cast<int>(std::lround(2 * kPi * r / cell)), nv = static_cast<int>(std::lround(length / cell));
+  const int nu = static_cast<int>(std::lround(2 * kPi * r / cell)),
+            nv = static_cast<int>(std::lround(length / cell));
   return lattice(
       nu, nv, true, false, 0.3,
-      [&](double u, double v) { return Eigen::Vector3d(r * std::cos(2 * kPi * u), r * std::sin(2 * kPi * u), length * v); },
+      [&](double u, double v) {
+        return Eigen::Vector3d(r * std::cos(2 * kPi * u), r * std::sin(2 * kPi * u), length * v);
+      },
       [](const Eigen::Vector3d& p) { return Eigen::Vector3d(p.x(), p.y(), 0.0); });
 }
 
 // Closed torus: major radius R about the z axis, minor radius r, normals outward. u around the z axis,
 // v around the tube (v = 0 on the outer equator).
 TriangleMesh torus(double R, double r, double cell) {
-  const int nu = static_cast<int>(std::lround(2 * kPi * (R + r) / cell)), nv = static_cast<int>(std::lround(2 * kPi * r / cell));
+  const int nu = static_cast<int>(std::lround(2 * kPi * (R + r) / cell)),
+            nv = static_cast<int>(std::lround(2 * kPi * r / cell));
   return lattice(
       nu, nv, true, true, 0.3,
       [&](double u, double v) {
         const double rho = R + r * std::cos(2 * kPi * v);
-        return Eigen::Vector3d(rho * std::cos(2 * kPi * u), rho * std::sin(2 * kPi * u), r * std::sin(2 * kPi * v));
+        return Eigen::Vector3d(rho * std::cos(2 * kPi * u), rho * std::sin(2 * kPi * u),
+                               r * std::sin(2 * kPi * v));
       },
       [R](const Eigen::Vector3d& p) {
         const Eigen::Vector3d core = R * Eigen::Vector3d(p.x(), p.y(), 0.0).normalized();
@@ -207,7 +212,8 @@ TEST(PrincipalCurvatures, SaddleIsPlusMinusOneOverRAtTheOrigin) {
   constexpr double R = 40;
   for (const Density& d : kDensities) {
     SCOPED_TRACE(d.name);
-    const TriangleMesh m = heightField(20, d.cell, [](double x, double y) { return (x * x - y * y) / (2 * R); });
+    const TriangleMesh m =
+        heightField(20, d.cell, [](double x, double y) { return (x * x - y * y) / (2 * R); });
     const PrincipalCurvatures c = principalCurvatures(m);
     const double tol = tolerance(c, R);
     std::size_t origin = 0;
@@ -276,7 +282,7 @@ TEST(PrincipalCurvatures, DenseAndCoarseMeshesAgreeWithAGivenRadius) {
 
 TEST(PrincipalCurvatures, SmallRadiusGrowsUntilTheJetIsDetermined) {
   PrincipalCurvatureOptions o;
-  o.radius = 0.5;  // below every edge: the neighbourhood is the vertex alone until it grows
+  o.radius = 0.5;   // below every edge: the neighbourhood is the vertex alone until it grows
   o.maxGrowth = 8;  // up to 0.5 * 1.5^8 = 12.8 mm
   const TriangleMesh m = cylinder(30, 40, 2.0);
   const PrincipalCurvatures c = principalCurvatures(m, o);

@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto& path = csfa::fuzz::writeInput(data, size, ".csv");
   try {
     for (const csfa::ReadingRecord& r : csfa::readReadingsCsv(path))
-      if (!r.pose.origin.allFinite() || !r.pose.axis.allFinite() || (r.reading && !r.reading->normal.allFinite()))
+      if (!r.pose.origin.allFinite() || !r.pose.axis.allFinite() ||
+          (r.reading && !r.reading->normal.allFinite()))
         __builtin_trap();
   } catch (const csfa::InputError&) {
   }

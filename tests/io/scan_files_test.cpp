@@ -16,14 +16,17 @@ void put(const fs::path& p, const std::string& text) { std::ofstream(p) << text;
 
 TEST(ReadPointCloud, RejectsLyingHeadersAndNonNumbers) {
   const fs::path dir = testing::freshTempDir("read_cloud");
-  put(dir / "huge.ply", "ply\nformat ascii 1.0\nelement vertex 999999999999\nproperty float x\nproperty float y\n"
-                        "property float z\nend_header\n0 0 0\n");
+  put(dir / "huge.ply",
+      "ply\nformat ascii 1.0\nelement vertex 999999999999\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n0 0 0\n");
   EXPECT_THROW(readPointCloud(dir / "huge.ply"), InputError);
-  put(dir / "word.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                        "property float z\nend_header\n0 zero 0\n");
+  put(dir / "word.ply",
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n0 zero 0\n");
   EXPECT_THROW(readPointCloud(dir / "word.ply"), InputError);
-  put(dir / "nan.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                       "property float z\nend_header\n0 nan 0\n");
+  put(dir / "nan.ply",
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n0 nan 0\n");
   try {
     readPointCloud(dir / "nan.ply");
     FAIL();

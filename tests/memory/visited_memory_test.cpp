@@ -20,7 +20,8 @@ MemoryOptions opts(double w, Eigen::Vector3d lo, Eigen::Vector3d hi, MemoryBacke
 // Interleaved occupy()/occupied() calls on points that sit on, or one float/double ulp either side of,
 // the planes of several candidate grids (aligned to the workspace minimum, to zero, and to PCL's
 // re-centred grid whatever its offset), plus the workspace faces. Every answer must agree.
-void compareOnBoundaryPoints(double w, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::uint64_t seed) {
+void compareOnBoundaryPoints(double w, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                             std::uint64_t seed) {
   auto octree = makeVisitedMemory(opts(w, lo, hi, MemoryBackend::Octree));
   auto hash = makeVisitedMemory(opts(w, lo, hi, MemoryBackend::Hash));
   std::mt19937_64 rng(seed);
@@ -31,18 +32,36 @@ void compareOnBoundaryPoints(double w, const Eigen::Vector3d& lo, const Eigen::V
     const double x = lo[a] + u(rng) * ext[a];
     double c = x;
     switch (pick(rng)) {
-      case 0: c = lo[a] + std::round((x - lo[a]) / w) * w; break;   // plane of a min-aligned grid
-      case 1: c = std::round(x / w) * w; break;                     // plane of a zero-aligned grid
-      case 2: c = lo[a]; break;                                      // workspace faces
-      case 3: c = hi[a]; break;
-      case 4: c = lo[a] + std::round((x - lo[a]) / (w / 2)) * (w / 2); break;  // half-leaf offsets
-      default: break;                                                // anywhere
+      case 0:
+        c = lo[a] + std::round((x - lo[a]) / w) * w;
+        break;  // plane of a min-aligned grid
+      case 1:
+        c = std::round(x / w) * w;
+        break;  // plane of a zero-aligned grid
+      case 2:
+        c = lo[a];
+        break;  // workspace faces
+      case 3:
+        c = hi[a];
+        break;
+      case 4:
+        c = lo[a] + std::round((x - lo[a]) / (w / 2)) * (w / 2);
+        break;  // half-leaf offsets
+      default:
+        break;  // anywhere
     }
     switch (pick(rng) % 4) {
-      case 0: c = std::nextafter(static_cast<float>(c), std::numeric_limits<float>::infinity()); break;
-      case 1: c = std::nextafter(static_cast<float>(c), -std::numeric_limits<float>::infinity()); break;
-      case 2: c = std::nextafter(c, pick(rng) < 4 ? 1e300 : -1e300); break;
-      default: break;
+      case 0:
+        c = std::nextafter(static_cast<float>(c), std::numeric_limits<float>::infinity());
+        break;
+      case 1:
+        c = std::nextafter(static_cast<float>(c), -std::numeric_limits<float>::infinity());
+        break;
+      case 2:
+        c = std::nextafter(c, pick(rng) < 4 ? 1e300 : -1e300);
+        break;
+      default:
+        break;
     }
     return c;
   };
@@ -117,7 +136,8 @@ TEST(VisitedMemory, HashStaysUnderSixteenBytesPerLeaf) {
   for (int j = 0; j < 700; ++j)
     for (int i = 0; i < 700; ++i) {
       ASSERT_TRUE(m->occupy({i + 0.5, j + 0.5, 5.0}));
-      if ((i + 1) % 97 == 0 && m->occupiedLeaves() > 2000) EXPECT_LE(double(m->bytes()) / double(m->occupiedLeaves()), 16.0 + 1e-9);
+      if ((i + 1) % 97 == 0 && m->occupiedLeaves() > 2000)
+        EXPECT_LE(double(m->bytes()) / double(m->occupiedLeaves()), 16.0 + 1e-9);
     }
   EXPECT_EQ(m->occupiedLeaves(), 490000u);
 }

@@ -3,6 +3,9 @@
 // boundary loops, curvature).
 #include "csfa/meshes/test_pieces.h"
 
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,10 +15,6 @@
 #include <numeric>
 #include <set>
 #include <string>
-
-#include <sys/wait.h>
-
-#include <gtest/gtest.h>
 
 #include "csfa/error.h"
 #include "csfa/mesh/load.h"
@@ -67,14 +66,16 @@ std::size_t boundaryLoops(const TriangleMesh& m) {
 
 double maxChordSag(const TriangleMesh& m, const std::function<double(const Eigen::Vector3d&)>& distance) {
   double worst = 0;
-  for (std::size_t f = 0; f < m.faces.size(); ++f) worst = std::max(worst, std::abs(distance(centroid(m, f))));
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    worst = std::max(worst, std::abs(distance(centroid(m, f))));
   return worst;
 }
 
 double longestEdge(const TriangleMesh& m) {
   double longest = 0;
   for (const auto& t : m.faces)
-    for (int k = 0; k < 3; ++k) longest = std::max(longest, (m.vertices[t[k]] - m.vertices[t[(k + 1) % 3]]).norm());
+    for (int k = 0; k < 3; ++k)
+      longest = std::max(longest, (m.vertices[t[k]] - m.vertices[t[(k + 1) % 3]]).norm());
   return longest;
 }
 
@@ -149,9 +150,9 @@ INSTANTIATE_TEST_SUITE_P(TestPieces, EveryPiece, ::testing::ValuesIn(pieceNames(
                          [](const auto& param) { return param.param; });
 
 TEST(TestPieces, ListIsInTheDocumentedOrder) {
-  const std::vector<std::string> expected = {"flat_plate",     "plate_with_voids", "plate_with_cutout",
-                                             "aerofoil",       "pipe_with_hole",   "sphere",
-                                             "bowl",           "doubly_curved_aerofoil", "saddle",
+  const std::vector<std::string> expected = {"flat_plate", "plate_with_voids",       "plate_with_cutout",
+                                             "aerofoil",   "pipe_with_hole",         "sphere",
+                                             "bowl",       "doubly_curved_aerofoil", "saddle",
                                              "torus"};
   EXPECT_EQ(pieceNames(), expected);
 }
@@ -209,7 +210,8 @@ TEST(PlateWithVoids, HasOneRimAndOneBorderPerVoid) {
   for (std::size_t k = 0; k < o.voids.size(); ++k) {
     // Round borders: the chord sag r (1 - cos(pi / n)) stays below 0.02 mm.
     const double n = onBorder[k];
-    EXPECT_LT(o.voids[k].radius * (1 - std::cos(kPi / n)), 0.02) << "void " << k << " has " << n << " vertices";
+    EXPECT_LT(o.voids[k].radius * (1 - std::cos(kPi / n)), 0.02)
+        << "void " << k << " has " << n << " vertices";
   }
 }
 
@@ -335,7 +337,8 @@ TEST(PipeWithHole, IsACylinderFacingOutwardsWithOneHole) {
     EXPECT_GT(faceNormal(m, f).dot(Eigen::Vector3d(0, c.y(), c.z()).normalized()), 0.99);
   }
   EXPECT_EQ(boundaryLoops(m), 3u);  // two open ends and the hole
-  EXPECT_LT(maxChordSag(m, [&](const Eigen::Vector3d& p) { return std::hypot(p.y(), p.z()) - o.radius; }), 0.02);
+  EXPECT_LT(maxChordSag(m, [&](const Eigen::Vector3d& p) { return std::hypot(p.y(), p.z()) - o.radius; }),
+            0.02);
 }
 
 TEST(PipeWithHole, AreaIsTheWallMinusTheHole) {
@@ -347,7 +350,8 @@ TEST(PipeWithHole, AreaIsTheWallMinusTheHole) {
   double holeArea = 0;
   for (int k = 0; k <= kN; ++k) {
     const double t = -kPi / 2 + kPi * k / kN;
-    const double f = 2 * a * a * std::cos(t) * std::cos(t) * R / std::sqrt(R * R - a * a * std::sin(t) * std::sin(t));
+    const double f =
+        2 * a * a * std::cos(t) * std::cos(t) * R / std::sqrt(R * R - a * a * std::sin(t) * std::sin(t));
     holeArea += f * (k == 0 || k == kN ? 1 : (k % 2 ? 4 : 2));
   }
   holeArea *= kPi / kN / 3;
@@ -417,7 +421,9 @@ TEST(Saddle, LiesOnTheGraphAndFacesUp) {
 TEST(Torus, IsClosedFacesOutwardsAndLiesOnTheTorus) {
   const TriangleMesh& m = piece("torus");
   constexpr double R = 150, r = 60;
-  auto tubeOffset = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return Eigen::Vector3d(p.x(), p.y(), 0).normalized() * R; };
+  auto tubeOffset = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return Eigen::Vector3d(p.x(), p.y(), 0).normalized() * R;
+  };
   EXPECT_TRUE(boundaryEdges(m).empty());
   for (const auto& v : m.vertices) EXPECT_NEAR((v - tubeOffset(v)).norm(), r, 1e-9);
   for (std::size_t f = 0; f < m.faces.size(); ++f) {

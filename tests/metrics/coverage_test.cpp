@@ -37,7 +37,8 @@ TEST(Coverage, AgreesWithABruteForceComputation) {
   for (const auto& s : truth.points) {
     double nearest = 1e30, rim = 1e30;
     for (const auto& c : cloud) nearest = std::min(nearest, (c - s).norm());
-    for (const auto& e : edges) rim = std::min(rim, segmentDistance(s, mesh.vertices[e[0]], mesh.vertices[e[1]]));
+    for (const auto& e : edges)
+      rim = std::min(rim, segmentDistance(s, mesh.vertices[e[0]], mesh.vertices[e[1]]));
     covered += nearest <= 3.0;
     if (rim < 5.0) continue;
     ++inner;

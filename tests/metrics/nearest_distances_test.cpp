@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "csfa/metrics/coverage.h"
 #include "csfa/meshes/test_pieces.h"
+#include "csfa/metrics/coverage.h"
 
 namespace csfa {
 namespace {

@@ -13,14 +13,15 @@
 namespace csfa {
 namespace {
 
-using testing::PlaneSensor;
 using testing::planeOptions;
+using testing::PlaneSensor;
 
 TEST(Csfa, FlatSquareIsAnExactLattice) {
   // On a plane the frame never changes, so CSFA visits the lattice of pitch d once per node: a square
   // of side 2h = 60 mm at d = 3 has 21 x 21 nodes.
   PlaneSensor sensor(30.0);
-  const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
+  const ScanResult r =
+      testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
   EXPECT_EQ(r.points.size(), 21u * 21u);
   for (const auto& p : r.points) {
     EXPECT_NEAR(std::remainder(p.x(), 3.0), 0.0, 1e-9);
@@ -35,12 +36,12 @@ TEST(Csfa, FlatSquareIsAnExactLattice) {
 TEST(Csfa, FirstStepsFollowTheStackOrder) {
   // Pushed UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y; the stack pops RIGHT (+y) first.
   PlaneSensor sensor(30.0);
-  const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
+  const ScanResult r =
+      testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
   ASSERT_GE(r.probes.size(), 3u);
   EXPECT_NEAR((r.probes[1].target - Eigen::Vector3d(0, 3, 0)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((r.probes[2].target - Eigen::Vector3d(0, 6, 0)).norm(), 0.0, 1e-12);
 }
-
 
 TEST(Csfa, ProbesNeverExceedLeavesAndDroppedHypothesesAreNearKnownPoints) {
   // Sphere of radius 60 scanned at d = 3 with the Eq. (3) leaf, noise on.
@@ -51,7 +52,8 @@ TEST(Csfa, ProbesNeverExceedLeavesAndDroppedHypothesesAreNearKnownPoints) {
     for (int i = 0; i <= n; ++i)
       for (int j = 0; j < 2 * n; ++j) {
         const double th = M_PI * i / n, ph = M_PI * j / n;
-        sphere.vertices.emplace_back(R * std::sin(th) * std::cos(ph), R * std::sin(th) * std::sin(ph), R * std::cos(th));
+        sphere.vertices.emplace_back(R * std::sin(th) * std::cos(ph), R * std::sin(th) * std::sin(ph),
+                                     R * std::cos(th));
       }
     auto id = [n](int i, int j) { return static_cast<std::uint32_t>(i * 2 * n + (j % (2 * n))); };
     for (int i = 0; i < n; ++i)
@@ -107,7 +109,8 @@ TEST(Csfa, LiteralRuleReprobesWhatTheConsumingRuleSkips) {
   literal.rule = AliasRule::Literal;
   literal.probeBudget = 100000;
   const ScanResult l = testing::scanOnce(a, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, literal);
-  const ScanResult c = testing::scanOnce(b, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
+  const ScanResult c =
+      testing::scanOnce(b, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
   EXPECT_FALSE(l.budgetExhausted);
   EXPECT_GT(l.probes.size(), c.probes.size());
   EXPECT_GE(l.points.size(), c.points.size());
@@ -129,7 +132,8 @@ TEST(Csfa, RejectsAbsurdOptions) {
 
 TEST(Csfa, StartThatSeesNothingIsAnInputError) {
   PlaneSensor sensor(30.0);
-  EXPECT_THROW(testing::scanOnce(sensor, {Eigen::Vector3d(0, 0, 20), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0)),
+  EXPECT_THROW(testing::scanOnce(sensor, {Eigen::Vector3d(0, 0, 20), Eigen::Vector3d::UnitZ()},
+                                 planeOptions(3.0, 30.0)),
                InputError);
 }
 

@@ -27,7 +27,8 @@ TEST(EmbreeScene, AgreesWithBruteForceOnRandomRays) {
   std::uniform_real_distribution<double> u(-80.0, 80.0);
   int hits = 0;
   for (int i = 0; i < 5000; ++i) {
-    const Ray ray{Eigen::Vector3d(u(rng), u(rng), u(rng)), Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized()};
+    const Ray ray{Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                  Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized()};
     const auto a = embree.intersect(ray), b = brute.intersect(ray);
     ASSERT_EQ(a.has_value(), b.has_value()) << i;
     if (!a) continue;
@@ -68,8 +69,9 @@ TEST(EmbreeScene, PacketIntersect3MatchesSingleRays) {
     for (int k = 0; k < 3; ++k) {
       const bool parallel = i % 2 == 0;
       const Eigen::Vector3d dir = parallel ? d : Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
-      const Eigen::Vector3d o = parallel && k > 0 ? rays[0].origin + Eigen::Vector3d(g(rng), g(rng), g(rng)) * 5.0
-                                                  : Eigen::Vector3d(u(rng), u(rng), u(rng));
+      const Eigen::Vector3d o = parallel && k > 0
+                                    ? rays[0].origin + Eigen::Vector3d(g(rng), g(rng), g(rng)) * 5.0
+                                    : Eigen::Vector3d(u(rng), u(rng), u(rng));
       rays[k] = Ray{o, dir, i % 3 == 0 ? t(rng) : 1e30};
     }
     std::optional<RayHit> packet[3];
@@ -91,9 +93,7 @@ TEST(EmbreeScene, PacketIntersect3MatchesSingleRays) {
   EXPECT_GT(misses, 1000);
 }
 
-TEST(EmbreeScene, EmptyMeshIsAnInputError) {
-  EXPECT_THROW(EmbreeScene(TriangleMesh{}), InputError);
-}
+TEST(EmbreeScene, EmptyMeshIsAnInputError) { EXPECT_THROW(EmbreeScene(TriangleMesh{}), InputError); }
 
 }  // namespace
 }  // namespace csfa

@@ -3,7 +3,6 @@
 #include "csfa/scan/drive.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <atomic>
@@ -12,8 +11,8 @@
 #include "csfa/error.h"
 #include "csfa/io/readings_csv.h"
 #include "csfa/io/scan_files.h"
-#include "csfa/raycast/embree_scene.h"
 #include "csfa/meshes/test_pieces.h"
+#include "csfa/raycast/embree_scene.h"
 #include "csfa/scan/record_replay.h"
 #include "csfa/scan/simulated_scan.h"
 #include "support/fixtures.h"
@@ -21,8 +20,8 @@
 namespace csfa {
 namespace {
 
-using testing::PlaneSensor;
 using testing::planeOptions;
+using testing::PlaneSensor;
 
 const Hypothesis kOrigin{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), -1};
 
@@ -70,7 +69,8 @@ TEST(Drive, ReplayWithOtherOptionsNamesTheProbeThatDiverges) {
     drive(again, shortLog, kOrigin);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("probe 10: the log ends after 10 readings"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("probe 10: the log ends after 10 readings"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -153,7 +153,8 @@ TEST(ReadingsCsv, RoundTripIsBitExactAndMalformedLinesAreNamed) {
   PlaneSensor plane(12.0);
   RecordingSensor recorder(plane);
   CsfaPlanner planner(planeOptions(3.0, 12.0));
-  drive(planner, recorder, {Eigen::Vector3d(0.1234567890123, -0.3, 0), Eigen::Vector3d(0.01, 0, 1).normalized(), -1});
+  drive(planner, recorder,
+        {Eigen::Vector3d(0.1234567890123, -0.3, 0), Eigen::Vector3d(0.01, 0, 1).normalized(), -1});
   const auto dir = std::filesystem::temp_directory_path() / ("csfa_readings_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   writeReadingsCsv(dir / "readings.csv", recorder.log());
@@ -174,7 +175,8 @@ TEST(ReadingsCsv, RoundTripIsBitExactAndMalformedLinesAreNamed) {
       "normal_x,normal_y,normal_z\n";
   for (const auto& [body, expected] : std::vector<std::pair<std::string, std::string>>{
            {"0,0,0,30,0,0,-1,surface,0,0,0,0,0,0\n", "line 2: the normal is zero"},
-           {"0,0,0,30,0,0,-1,surface,0,0,0,0,0,1\n1,0,0,nan,0,0,-1,no_data,,,,,,\n", "line 3: column 4 'nan'"},
+           {"0,0,0,30,0,0,-1,surface,0,0,0,0,0,1\n1,0,0,nan,0,0,-1,no_data,,,,,,\n",
+            "line 3: column 4 'nan'"},
            {"0,0,0,30,0,0,-1,maybe,,,,,,\n", "line 2: result 'maybe'"},
            {"0,0,0,30,0,0,-1,no_data\n", "line 2: expected 14"}}) {
     writeText(dir / "bad.csv", header + body);

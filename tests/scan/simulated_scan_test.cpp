@@ -32,8 +32,9 @@ TEST_P(CompletePiece, Eq3LeafCoversAtLeast995Percent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperPieces, CompletePiece,
-                         ::testing::Values("flat_plate", "plate_with_voids", "plate_with_cutout", "sphere", "bowl",
-                                           "pipe_with_hole", "aerofoil", "doubly_curved_aerofoil", "saddle"));
+                         ::testing::Values("flat_plate", "plate_with_voids", "plate_with_cutout", "sphere",
+                                           "bowl", "pipe_with_hole", "aerofoil", "doubly_curved_aerofoil",
+                                           "saddle"));
 
 TEST(Fig10Aliasing, WideLeafStopsEarlyOnTheBowlWhileEq3Completes) {
   // Bowl R = 150 mm at d = 1 mm (Fig. 10). A leaf of 1.5 d holds the point before and after a step:
@@ -127,8 +128,8 @@ TEST_P(OnlinePiece, NoCurvatureInputCoversAtRasterDensity) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CurvedPieces, OnlinePiece,
-                         ::testing::Values("bowl", "sphere", "saddle", "doubly_curved_aerofoil", "pipe_with_hole",
-                                           "plate_with_voids"));
+                         ::testing::Values("bowl", "sphere", "saddle", "doubly_curved_aerofoil",
+                                           "pipe_with_hole", "plate_with_voids"));
 
 TEST(OnlineMode, RefusesCurvatureInputs) {
   SimulatedScanOptions o;

@@ -9,7 +9,8 @@ namespace csfa {
 namespace {
 
 TEST(Sweep, ParallelRunsEqualSerialRuns) {
-  const std::vector<TriangleMesh> meshes = {meshes::flatPlate(120, 100, 5), meshes::saddle(), meshes::bowl(80)};
+  const std::vector<TriangleMesh> meshes = {meshes::flatPlate(120, 100, 5), meshes::saddle(),
+                                            meshes::bowl(80)};
   std::vector<SweepCase> cases;
   for (const TriangleMesh& m : meshes)
     for (double step : {3.0, 5.0})
@@ -40,9 +41,7 @@ TEST(Sweep, ParallelRunsEqualSerialRuns) {
   EXPECT_NE(serial[0].scan.points.size(), serial[2].scan.points.size());
 }
 
-TEST(Sweep, CaseWithoutMeshIsAParameterError) {
-  EXPECT_THROW(sweep({SweepCase{}}), ParameterError);
-}
+TEST(Sweep, CaseWithoutMeshIsAParameterError) { EXPECT_THROW(sweep({SweepCase{}}), ParameterError); }
 
 }  // namespace
 }  // namespace csfa

@@ -1,14 +1,14 @@
 #include "csfa/curvature/normal_curvatures.h"
 
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <unordered_map>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
-#include <tbb/parallel_for.h>
 
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"
@@ -21,7 +21,8 @@ namespace {
 class HashGrid {
  public:
   HashGrid(const std::vector<Eigen::Vector3d>& points, double cell) : points_(points), cell_(cell) {
-    for (std::size_t i = 0; i < points.size(); ++i) cells_[key(points[i])].push_back(static_cast<std::uint32_t>(i));
+    for (std::size_t i = 0; i < points.size(); ++i)
+      cells_[key(points[i])].push_back(static_cast<std::uint32_t>(i));
   }
 
   template <class F>
@@ -53,10 +54,13 @@ class HashGrid {
 }  // namespace
 
 NormalCurvatures curvaturesFromNormals(const std::vector<Eigen::Vector3d>& points,
-                                       const std::vector<Eigen::Vector3d>& normals, const NormalCurvatureOptions& o) {
-  if (!(std::isfinite(o.radius) && o.radius > 0.0)) throw ParameterError("normal curvature radius must be > 0 mm");
+                                       const std::vector<Eigen::Vector3d>& normals,
+                                       const NormalCurvatureOptions& o) {
+  if (!(std::isfinite(o.radius) && o.radius > 0.0))
+    throw ParameterError("normal curvature radius must be > 0 mm");
   if (o.minNeighbours < 2) throw ParameterError("normal curvature minNeighbours must be >= 2");
-  if (points.size() != normals.size()) throw ParameterError("normal curvature: as many normals as points needed");
+  if (points.size() != normals.size())
+    throw ParameterError("normal curvature: as many normals as points needed");
   const std::size_t n = points.size();
   NormalCurvatures out;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -88,17 +92,20 @@ NormalCurvatures curvaturesFromNormals(const std::vector<Eigen::Vector3d>& point
     out.neighbours[i] = count;
     if (count < o.minNeighbours) return;
     // Neighbours along one line (a scan row) determine S only along that line: no estimate.
-    const Eigen::Vector2d spreadAxes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::Vector2d spreadAxes =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread, Eigen::EigenvaluesOnly).eigenvalues();
     if (!(spreadAxes(0) > 0.01 * spreadAxes(1))) return;
     const Eigen::Vector3d s = ata.ldlt().solve(atb);
     if (!s.allFinite()) return;
     Eigen::Matrix2d S;
     S << s(0), s(1), s(1), s(2);
-    const Eigen::Vector2d k = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::Vector2d k =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S, Eigen::EigenvaluesOnly).eigenvalues();
     out.k1[i] = k(1);  // ascending order
     out.k2[i] = k(0);
   });
-  out.estimated = static_cast<std::size_t>(std::count_if(out.k1.begin(), out.k1.end(), [](double v) { return !std::isnan(v); }));
+  out.estimated = static_cast<std::size_t>(
+      std::count_if(out.k1.begin(), out.k1.end(), [](double v) { return !std::isnan(v); }));
   return out;
 }
 
@@ -109,7 +116,8 @@ double normalCurvatureQuantile(const NormalCurvatures& c, double q) {
   for (std::size_t i = 0; i < c.k1.size(); ++i)
     if (!std::isnan(c.k1[i])) mag.push_back(std::max(std::abs(c.k1[i]), std::abs(c.k2[i])));
   if (mag.empty()) return 0.0;
-  const std::size_t rank = std::min(mag.size() - 1, static_cast<std::size_t>(std::ceil(q * mag.size())) - (q > 0 ? 1 : 0));
+  const std::size_t rank =
+      std::min(mag.size() - 1, static_cast<std::size_t>(std::ceil(q * mag.size())) - (q > 0 ? 1 : 0));
   std::nth_element(mag.begin(), mag.begin() + static_cast<std::ptrdiff_t>(rank), mag.end());
   return mag[rank];
 }

@@ -1,5 +1,12 @@
 #include "csfa/curvature/principal_curvatures.h"
 
+#include <CGAL/Eigen_svd.h>
+#include <CGAL/Monge_via_jet_fitting.h>
+#include <CGAL/Simple_cartesian.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,14 +14,6 @@
 #include <queue>
 #include <string>
 #include <utility>
-
-#include <Eigen/Geometry>
-
-#include <CGAL/Eigen_svd.h>
-#include <CGAL/Monge_via_jet_fitting.h>
-#include <CGAL/Simple_cartesian.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include "csfa/error.h"
 #include "csfa/planner/leaf_width.h"
@@ -186,26 +185,27 @@ PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const Principa
   };
   tbb::enumerable_thread_specific<Scratch> scratch([nv] { return Scratch{BoundedDijkstra(nv), {}, {}}; });
   // Each vertex is independent and writes only its own slots: the result does not depend on threading.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& range) {
-    Scratch& s = scratch.local();
-    for (std::size_t v = range.begin(); v != range.end(); ++v) {
-      double radius = out.radius;
-      s.dijkstra.run(adj, static_cast<std::uint32_t>(v), radius, s.ring);
-      for (int g = 0; g < o.maxGrowth && s.ring.size() < minPoints; ++g) {
-        radius *= 1.5;
-        s.dijkstra.run(adj, static_cast<std::uint32_t>(v), radius, s.ring);
-        grew[v] = 1;
-      }
-      used[v] = s.ring.size();
-      if (s.ring.size() < minPoints) continue;  // reported after the loop
-      s.points.clear();
-      for (const std::uint32_t w : s.ring) {
-        const Eigen::Vector3d& p = mesh.vertices[w];
-        s.points.emplace_back(p.x(), p.y(), p.z());
-      }
-      fitVertex(s.points, v, o.jetDegree, out);
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      Scratch& s = scratch.local();
+                      for (std::size_t v = range.begin(); v != range.end(); ++v) {
+                        double radius = out.radius;
+                        s.dijkstra.run(adj, static_cast<std::uint32_t>(v), radius, s.ring);
+                        for (int g = 0; g < o.maxGrowth && s.ring.size() < minPoints; ++g) {
+                          radius *= 1.5;
+                          s.dijkstra.run(adj, static_cast<std::uint32_t>(v), radius, s.ring);
+                          grew[v] = 1;
+                        }
+                        used[v] = s.ring.size();
+                        if (s.ring.size() < minPoints) continue;  // reported after the loop
+                        s.points.clear();
+                        for (const std::uint32_t w : s.ring) {
+                          const Eigen::Vector3d& p = mesh.vertices[w];
+                          s.points.emplace_back(p.x(), p.y(), p.z());
+                        }
+                        fitVertex(s.points, v, o.jetDegree, out);
+                      }
+                    });
   for (std::size_t v = 0; v < nv; ++v)
     if (used[v] < minPoints)
       throw InputError("curvature: vertex " + std::to_string(v) + " reaches only " + std::to_string(used[v]) +

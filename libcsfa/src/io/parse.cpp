@@ -28,16 +28,19 @@ std::vector<double> parseNumbers(const std::string& text, const std::string& opt
   std::size_t begin = 0;
   for (;;) {
     const std::size_t comma = text.find(',', begin);
-    const std::string part = text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    const std::string part =
+        text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
     double x = 0.0;
     if (!parseOne(part, x))
-      throw ParameterError(option, "'" + part + "' in '" + text + "' is not a finite number (expected " + shape + ")");
+      throw ParameterError(
+          option, "'" + part + "' in '" + text + "' is not a finite number (expected " + shape + ")");
     v.push_back(x);
     if (comma == std::string::npos) break;
     begin = comma + 1;
   }
   if (std::find(counts.begin(), counts.end(), v.size()) == counts.end())
-    throw ParameterError(option, "'" + text + "' has " + std::to_string(v.size()) + " numbers (expected " + shape + ")");
+    throw ParameterError(
+        option, "'" + text + "' has " + std::to_string(v.size()) + " numbers (expected " + shape + ")");
   return v;
 }
 

@@ -34,7 +34,8 @@ Eigen::Vector3d vec3(const std::vector<std::string>& f, std::size_t at, const st
     const std::string& s = f[at + i];
     const auto r = std::from_chars(s.data(), s.data() + s.size(), v[i]);
     if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v[i]))
-      throw InputError(where + ": column " + std::to_string(at + i + 1) + " '" + s + "' is not a finite number");
+      throw InputError(where + ": column " + std::to_string(at + i + 1) + " '" + s +
+                       "' is not a finite number");
   }
   return v;
 }
@@ -63,9 +64,11 @@ void writeReadingsCsv(const std::filesystem::path& path, const std::vector<Readi
   s.reserve(log.size() * 200 + s.size());
   for (std::size_t i = 0; i < log.size(); ++i) {
     const ReadingRecord& r = log[i];
-    s += std::to_string(i) + ',' + formatNumbers(r.pose.origin.data(), 3) + ',' + formatNumbers(r.pose.axis.data(), 3);
+    s += std::to_string(i) + ',' + formatNumbers(r.pose.origin.data(), 3) + ',' +
+         formatNumbers(r.pose.axis.data(), 3);
     if (r.reading)
-      s += ",surface," + formatNumbers(r.reading->point.data(), 3) + ',' + formatNumbers(r.reading->normal.data(), 3);
+      s += ",surface," + formatNumbers(r.reading->point.data(), 3) + ',' +
+           formatNumbers(r.reading->normal.data(), 3);
     else
       s += ",no_data,,,,,,";
     s += '\n';
@@ -78,7 +81,8 @@ std::vector<ReadingRecord> readReadingsCsv(const std::filesystem::path& path) {
   if (!in) throw InputError(path.string() + ": cannot open the readings file");
   std::string line;
   if (!std::getline(in, line) || line.rfind("index,origin_x", 0) != 0)
-    throw InputError(path.string() + ": line 1: not a readings.csv header (expected '" + std::string(kHeader) + "')");
+    throw InputError(path.string() + ": line 1: not a readings.csv header (expected '" +
+                     std::string(kHeader) + "')");
   std::vector<ReadingRecord> log;
   for (std::size_t n = 2; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();

@@ -1,16 +1,17 @@
 #include "csfa/io/versions.h"
 
 #include <CGAL/version.h>
-#include <Eigen/Core>
 #include <assimp/version.h>
 #include <embree3/rtcore_config.h>
 #include <pcl/pcl_config.h>
 
+#include <Eigen/Core>
+
 namespace csfa {
 
 std::vector<std::pair<std::string, std::string>> libraryVersions() {
-  const std::string assimp = std::to_string(aiGetVersionMajor()) + "." + std::to_string(aiGetVersionMinor()) + "." +
-                             std::to_string(aiGetVersionPatch());
+  const std::string assimp = std::to_string(aiGetVersionMajor()) + "." + std::to_string(aiGetVersionMinor()) +
+                             "." + std::to_string(aiGetVersionPatch());
   return {
       {"csfa", CSFA_VERSION},
       {"CGAL", CGAL_VERSION_STR},

@@ -3,12 +3,13 @@
 // backend answers every query exactly as the octree does; only the container differs. 16 bytes per
 // slot, load kept in (0.5, 0.8]: 20-32 bytes per brick, i.e. 2-3 bytes per leaf on a scanned surface
 // (a brick cut by a surface holds ~8-16 visited leaves) and at most 32 for isolated leaves.
+#include "memory/internal/hash_memory.h"
+
 #include <array>
 #include <cstdint>
 #include <vector>
 
 #include "csfa/error.h"
-#include "memory/internal/hash_memory.h"
 #include "memory/internal/pcl_key_grid.h"
 
 namespace csfa::internal {
@@ -19,14 +20,16 @@ namespace {
 // A scan visits leaves along a surface, so consecutive calls mostly hit the brick of the previous call
 // (one cache line holds four slots) instead of a random slot per leaf.
 constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // brick keys use 57 bits: never all ones
-constexpr unsigned kBits = 21;                        // bits per axis of a leaf key; depth <= 21 enforced
+constexpr unsigned kBits = 21;                       // bits per axis of a leaf key; depth <= 21 enforced
 constexpr unsigned kBrickBits = kBits - 2;
 
 std::uint64_t brickOf(const PclKey& k) {
   return (std::uint64_t{k.x >> 2} << (2 * kBrickBits)) | (std::uint64_t{k.y >> 2} << kBrickBits) |
          std::uint64_t{k.z >> 2};
 }
-std::uint64_t bitOf(const PclKey& k) { return std::uint64_t{1} << ((k.x & 3u) << 4 | (k.y & 3u) << 2 | (k.z & 3u)); }
+std::uint64_t bitOf(const PclKey& k) {
+  return std::uint64_t{1} << ((k.x & 3u) << 4 | (k.y & 3u) << 2 | (k.z & 3u));
+}
 
 // A 64-bit mixer (the murmur3 finaliser): neighbouring bricks land in unrelated slots.
 inline std::uint64_t mix(std::uint64_t h) {

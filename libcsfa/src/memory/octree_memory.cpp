@@ -1,8 +1,8 @@
 // PCL octree backend: the paper's memory ("Simon Perrault's Octree", here PCL's occupancy octree).
+#include "memory/internal/octree_memory.h"
+
 #include <pcl/octree/octree_pointcloud_occupancy.h>
 #include <pcl/point_types.h>
-
-#include "memory/internal/octree_memory.h"
 
 namespace csfa::internal {
 
@@ -10,8 +10,7 @@ namespace {
 
 class OctreeMemory final : public VisitedMemory {
  public:
-  explicit OctreeMemory(const MemoryOptions& options)
-      : VisitedMemory(options), octree_(options.leafWidth) {
+  explicit OctreeMemory(const MemoryOptions& options) : VisitedMemory(options), octree_(options.leafWidth) {
     const Aabb& b = options.workspace;
     octree_.defineBoundingBox(b.min.x(), b.min.y(), b.min.z(), b.max.x(), b.max.y(), b.max.z());
   }

@@ -6,11 +6,11 @@
 // one holding p and the neighbour on the side of p's nearer cell face): 8 cells per query. Cells live in
 // an open-addressing table (linear probing, load <= 1/2) whose slots head singly linked lists of
 // points stored in one array: about 40 bytes per point, no allocation per cell.
+#include "memory/internal/proximity_memory.h"
+
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include "memory/internal/proximity_memory.h"
 
 namespace csfa::internal {
 
@@ -60,7 +60,8 @@ class ProximityMemory final : public VisitedMemory {
   Eigen::Array3i cellOfPoint(const Eigen::Vector3d& p) const { return cellOf(scaled(p)); }
   static std::uint64_t cellKey(const Eigen::Array3i& c) {
     return ((std::uint64_t(std::uint32_t(c.x()) & 0x1FFFFF) << 42) |
-            (std::uint64_t(std::uint32_t(c.y()) & 0x1FFFFF) << 21) | std::uint64_t(std::uint32_t(c.z()) & 0x1FFFFF)) +
+            (std::uint64_t(std::uint32_t(c.y()) & 0x1FFFFF) << 21) |
+            std::uint64_t(std::uint32_t(c.z()) & 0x1FFFFF)) +
            1;
   }
   // splitmix64's finaliser: every key bit reaches the low bits the mask keeps (a bare multiply would

@@ -1,6 +1,5 @@
 #include "csfa/metrics/coverage.h"
 
-#include <nanoflann.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -8,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <nanoflann.hpp>
 #include <string>
 
 #include "csfa/error.h"
@@ -36,14 +36,17 @@ struct PointsAdaptor {
   std::size_t kdtree_get_point_count() const { return points.size(); }
   double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][static_cast<int>(dim)]; }
   template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
 };
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
                                                    PointsAdaptor, 3, std::size_t>;
 
 // Built in the constructor (nanoflann 1.4 builds the index there); not movable, so kept in place.
 struct Tree {
-  explicit Tree(const PointsAdaptor& adaptor) : index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(12)) {}
+  explicit Tree(const PointsAdaptor& adaptor)
+      : index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(12)) {}
   KdTree index;
 };
 
@@ -72,16 +75,18 @@ std::vector<std::uint32_t> spatialOrder(const std::vector<Eigen::Vector3d>& quer
     }
   const Eigen::Vector3d scale = (double((1 << kBits) - 1) / (hi - lo).array().max(1e-300)).matrix();
   std::vector<std::uint32_t> cell(queries.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size(), 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      std::uint64_t key = 0;
-      if (queries[i].allFinite()) {
-        const Eigen::Vector3d c = (queries[i] - lo).cwiseProduct(scale);
-        key = spread(std::uint64_t(c.x())) << 2 | spread(std::uint64_t(c.y())) << 1 | spread(std::uint64_t(c.z()));
-      }
-      cell[i] = static_cast<std::uint32_t>(key);
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size(), 1 << 14),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        std::uint64_t key = 0;
+                        if (queries[i].allFinite()) {
+                          const Eigen::Vector3d c = (queries[i] - lo).cwiseProduct(scale);
+                          key = spread(std::uint64_t(c.x())) << 2 | spread(std::uint64_t(c.y())) << 1 |
+                                spread(std::uint64_t(c.z()));
+                        }
+                        cell[i] = static_cast<std::uint32_t>(key);
+                      }
+                    });
   std::vector<std::uint32_t> start(std::size_t{1} << (3 * kBits), 0);
   for (std::uint32_t c : cell) ++start[c];
   std::uint32_t sum = 0;
@@ -98,9 +103,10 @@ std::vector<std::uint32_t> spatialOrder(const std::vector<Eigen::Vector3d>& quer
 // f(i) for every query index i, in parallel blocks.
 template <class F>
 void forEachQuery(const std::vector<Eigen::Vector3d>& queries, F&& f) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+                    });
 }
 
 double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -109,7 +115,6 @@ double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const
   const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
   return (p - (a + t * ab)).norm();
 }
-
 
 // Nearest-point result for nanoflann seeded with a known point: the search prunes against its distance
 // from the start instead of from infinity. The nearest point is still exact (a seed is a real point, so
@@ -149,17 +154,19 @@ std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
   const std::vector<std::uint32_t> order = spatialOrder(queries);
   // Queries in spatial order; each is seeded with the previous query's nearest point (usually nearly
   // as close), which prunes most of the tree.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::size_t seed = std::numeric_limits<std::size_t>::max();
-    for (std::size_t j = r.begin(); j != r.end(); ++j) {
-      const std::size_t i = order[j];
-      SeededNearest result{std::numeric_limits<double>::infinity(), 0};
-      if (seed != std::numeric_limits<std::size_t>::max()) result = {sqrDistance(points[seed], queries[i]), seed};
-      tree.findNeighbors(result, queries[i].data(), nanoflann::SearchParams());
-      seed = result.index;
-      out[i] = (points[result.index] - queries[i]).norm();
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      std::size_t seed = std::numeric_limits<std::size_t>::max();
+                      for (std::size_t j = r.begin(); j != r.end(); ++j) {
+                        const std::size_t i = order[j];
+                        SeededNearest result{std::numeric_limits<double>::infinity(), 0};
+                        if (seed != std::numeric_limits<std::size_t>::max())
+                          result = {sqrDistance(points[seed], queries[i]), seed};
+                        tree.findNeighbors(result, queries[i].data(), nanoflann::SearchParams());
+                        seed = result.index;
+                        out[i] = (points[result.index] - queries[i]).norm();
+                      }
+                    });
   return out;
 }
 
@@ -212,8 +219,8 @@ GroundTruth makeGroundTruth(const TriangleMesh& mesh, const CoverageOptions& opt
   t.area = surfaceArea(mesh);
   std::size_t count = options.samples;
   if (count == 0)
-    count = std::clamp<std::size_t>(static_cast<std::size_t>(4.0 * t.area / (options.step * options.step)), 20'000,
-                                    4'000'000);
+    count = std::clamp<std::size_t>(static_cast<std::size_t>(4.0 * t.area / (options.step * options.step)),
+                                    20'000, 4'000'000);
   t.samples = sampleSurface(mesh, {count, options.seed}).points;
   const std::vector<double> rim = distancesToBoundary(mesh, t.samples, options.rimBand);
   t.rim.resize(rim.size());

@@ -17,8 +17,8 @@ double leafWidthForCurvature(double step, double kappa) {
     throw ParameterError("kappa", "must be a finite curvature >= 0 in 1/mm, got " + formatNumber(kappa));
   const double shrink = 1.0 - kappa * step / 2.0;
   if (!(shrink > 0.0))
-    throw ParameterError("kappa", "step " + formatNumber(step) + " mm is too large for curvature " + formatNumber(kappa) +
-                                      " 1/mm: Eq. (3) needs step < 2/kappa = " +
+    throw ParameterError("kappa", "step " + formatNumber(step) + " mm is too large for curvature " +
+                                      formatNumber(kappa) + " 1/mm: Eq. (3) needs step < 2/kappa = " +
                                       formatNumber(maxStepForCurvature(kappa)) + " mm");
   return step * shrink / std::sqrt(3.0);
 }

@@ -22,7 +22,9 @@ OnlineCurvatureSummary summarize(const std::vector<double>& k) {
   s.steps = a.size();
   if (a.empty()) return s;
   std::sort(a.begin(), a.end());
-  auto quantile = [&](double q) { return a[std::min(a.size() - 1, static_cast<std::size_t>(q * (a.size() - 1) + 0.5))]; };
+  auto quantile = [&](double q) {
+    return a[std::min(a.size() - 1, static_cast<std::size_t>(q * (a.size() - 1) + 0.5))];
+  };
   s.maxAbs = a.back();
   s.q99Abs = quantile(0.99);
   s.medianAbs = quantile(0.5);

@@ -1,6 +1,5 @@
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "csfa/raycast/ray_caster.h"
 

@@ -20,7 +20,8 @@ struct EmbreeScene::Impl {
   static void onError(void* user, RTCError code, const char* message) {
     auto* self = static_cast<Impl*>(user);
     if (self->error.empty())
-      self->error = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
+      self->error =
+          "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
   }
   void check(const char* where) {
     if (!error.empty()) {
@@ -39,7 +40,8 @@ EmbreeScene::EmbreeScene(const TriangleMesh& mesh) : impl_(std::make_unique<Impl
   if (mesh.faces.empty()) throw InputError("ray scene: the mesh has no faces");
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device)
-    throw BackendError("Embree: cannot create device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    throw BackendError("Embree: cannot create device (error " + std::to_string(rtcGetDeviceError(nullptr)) +
+                       ")");
   rtcSetDeviceErrorFunction(impl_->device, &Impl::onError, impl_.get());
 
   impl_->scene = rtcNewScene(impl_->device);

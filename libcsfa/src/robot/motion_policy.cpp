@@ -100,7 +100,8 @@ bool MotionPolicy::start(const SensorPose& pose) {
 
 void MotionPolicy::move(const JointVector& to, MoveKind kind, std::int64_t probe) {
   const JointVector q = robot_.configuration();
-  const RobotMove mv{to, kind, motionCost(q, to, m_.weights), moveSeconds(q, to, m_.speed, m_.acceleration), probe};
+  const RobotMove mv{to, kind, motionCost(q, to, m_.weights), moveSeconds(q, to, m_.speed, m_.acceleration),
+                     probe};
   report_.travel += (to - q).cwiseAbs();
   if ((to - q).cwiseAbs().maxCoeff() > std::numbers::pi) ++report_.unwinds;
   report_.weightedTravel += mv.cost;
@@ -139,7 +140,8 @@ std::optional<MotionPolicy::Candidate> MotionPolicy::popCandidates(Planner& plan
 void MotionPolicy::transit(Candidate& pick) {
   ++report_.transits;
   const JointVector q = robot_.configuration();
-  const std::vector<JointVector> safe = robot_.kinematics().solveAxis(safeOrigin_, -Eigen::Vector3d::UnitZ(), q);
+  const std::vector<JointVector> safe =
+      robot_.kinematics().solveAxis(safeOrigin_, -Eigen::Vector3d::UnitZ(), q);
   if (safe.empty()) {
     ++report_.transitsWithoutSafePoint;
     return;
@@ -166,8 +168,8 @@ std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
     if (!aside.empty()) kind = MoveKind::PushBackPick;
   } else {
     if (aside.empty()) return std::nullopt;  // open list exhausted
-    const auto smallest = std::min_element(aside.begin(), aside.end(),
-                                           [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    const auto smallest = std::min_element(
+        aside.begin(), aside.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
     pick = *smallest;
     aside.erase(smallest);
     kind = MoveKind::Transit;

@@ -9,9 +9,10 @@ namespace {
 Hypothesis firstTarget(Sensor& sensor, const Hypothesis& start) {
   const std::optional<Measurement> first = sensor.measure(poseFor(start, sensor.standoff()));
   if (!first)
-    throw ParameterError("start",
-                         "the sensor sees no surface at the start placement (is the start on the part, and the "
-                         "start normal on the scanned side?)");
+    throw ParameterError(
+        "start",
+        "the sensor sees no surface at the start placement (is the start on the part, and the "
+        "start normal on the scanned side?)");
   return {first->point, first->normal, -1};
 }
 
@@ -58,7 +59,8 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
     planner.report(pick->target, pick->pose, sensor.measure(pick->pose));
     countVisits(sensor, pick->pose, out);
     if (options.progress && ++count % every == 0)
-      options.progress({planner.result().probes.size(), planner.result().points.size(), planner.openTargets()});
+      options.progress(
+          {planner.result().probes.size(), planner.result().points.size(), planner.openTargets()});
   }
   if (policy) out.robot = policy->finish();
   out.scan = planner.takeResult();

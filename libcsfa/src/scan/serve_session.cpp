@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
-
 #include <nlohmann/json.hpp>
 
 #include "csfa/error.h"
@@ -27,7 +26,8 @@ json joints(const JointVector& q) { return json(std::vector<double>(q.data(), q.
 std::string readVec3(const json& j, const char* field, Eigen::Vector3d& v) {
   if (!j.contains(field)) return std::string("missing field '") + field + "'";
   const json& a = j[field];
-  if (!a.is_array() || a.size() != 3) return std::string("field '") + field + "' must be an array of 3 numbers";
+  if (!a.is_array() || a.size() != 3)
+    return std::string("field '") + field + "' must be an array of 3 numbers";
   for (int i = 0; i < 3; ++i) {
     if (!a[i].is_number()) return std::string("field '") + field + "' must be an array of 3 numbers";
     v[i] = a[i].get<double>();
@@ -66,7 +66,9 @@ class FdChannel : public LineChannel {
     while (done < s.size()) {
       const ssize_t n = ::write(out_, s.data() + done, s.size() - done);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw InputError("serve: the client is gone (write failed: " + std::string(std::strerror(errno)) + ")");
+      if (n <= 0)
+        throw InputError("serve: the client is gone (write failed: " + std::string(std::strerror(errno)) +
+                         ")");
       done += static_cast<std::size_t>(n);
     }
   }
@@ -148,7 +150,8 @@ std::optional<Measurement> ServeSession::measure(const SensorPose& pose) {
     const Answer a = parseAnswer(*line, id);
     if (a.ok) return a.reading;
     ++errors_;
-    channel_.writeLine(json{{"type", "error"}, {"message", a.error}}.dump(-1, ' ', false, json::error_handler_t::replace));
+    channel_.writeLine(
+        json{{"type", "error"}, {"message", a.error}}.dump(-1, ' ', false, json::error_handler_t::replace));
   }
 }
 
@@ -162,7 +165,8 @@ std::unique_ptr<LineChannel> makeFdChannel(int readFd, int writeFd) {
   return std::make_unique<FdChannel>(readFd, writeFd);
 }
 
-std::unique_ptr<LineChannel> acceptTcp(const std::string& hostPort, const std::function<void(int)>& listening) {
+std::unique_ptr<LineChannel> acceptTcp(const std::string& hostPort,
+                                       const std::function<void(int)>& listening) {
   const std::size_t colon = hostPort.rfind(':');
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -178,7 +182,8 @@ std::unique_ptr<LineChannel> acceptTcp(const std::string& hostPort, const std::f
   }
   if (colon == std::string::npos || port < 0 || port > 65535 ||
       ::inet_pton(AF_INET, hostPort.substr(0, colon).c_str(), &addr.sin_addr) != 1)
-    throw ParameterError("listen", "'" + hostPort + "' is not HOST:PORT with an IPv4 host (e.g. 127.0.0.1:5000)");
+    throw ParameterError("listen",
+                         "'" + hostPort + "' is not HOST:PORT with an IPv4 host (e.g. 127.0.0.1:5000)");
   addr.sin_port = htons(static_cast<std::uint16_t>(port));
   const int server = ::socket(AF_INET, SOCK_STREAM, 0);
   if (server < 0) throw InputError("serve: cannot create a socket: " + std::string(std::strerror(errno)));

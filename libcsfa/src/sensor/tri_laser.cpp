@@ -1,10 +1,9 @@
 #include "csfa/sensor/tri_laser.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"

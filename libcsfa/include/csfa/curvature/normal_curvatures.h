@@ -11,24 +11,23 @@
 // Exact for spheres, cylinders and planes (n is affine in p there); elsewhere the error is first order in
 // radius x |dk/ds|. Normal noise sigma (rad) gives a curvature noise of about sigma / (rms neighbour
 // distance x sqrt(neighbours)).
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace csfa {
 
 struct NormalCurvatureOptions {
-  double radius = 10.0;          // neighbourhood radius, mm; default 10 (about 3 steps of 3 mm); > 0
-  std::size_t minNeighbours = 5; // fewer neighbours (the point excluded) than this: no estimate (NaN);
-                                 // default 5 (3 unknowns, 2 equations each, margin for noise); >= 2
+  double radius = 10.0;           // neighbourhood radius, mm; default 10 (about 3 steps of 3 mm); > 0
+  std::size_t minNeighbours = 5;  // fewer neighbours (the point excluded) than this: no estimate (NaN);
+                                  // default 5 (3 unknowns, 2 equations each, margin for noise); >= 2
 };
 
 struct NormalCurvatures {
-  std::vector<double> k1;                // N, 1/mm (NaN where the neighbourhood is too small)
-  std::vector<double> k2;                // N, 1/mm
-  std::vector<std::size_t> neighbours;   // N, neighbours used
-  std::size_t estimated = 0;             // points with an estimate
+  std::vector<double> k1;               // N, 1/mm (NaN where the neighbourhood is too small)
+  std::vector<double> k2;               // N, 1/mm
+  std::vector<std::size_t> neighbours;  // N, neighbours used
+  std::size_t estimated = 0;            // points with an estimate
 };
 
 // points, normals: N positions (mm) and unit normals (sensor side). Deterministic; parallel (TBB) with

@@ -12,27 +12,26 @@
 //   - saddle z = (x^2 - y^2) / (2R), normal +z, at the origin: k1 = +1/R (along y), k2 = -1/R (along x)
 // Locally the surface is  h(u, v) = -(k1 u^2 + k2 v^2) / 2  along n, with u, v along d1, d2.
 // Eq. (3) of the paper only needs |k|; the sign says on which side the surface turns.
+#include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "csfa/mesh/triangle_mesh.h"
 
 namespace csfa {
 
 struct PrincipalCurvatureOptions {
-  std::optional<double> radius;      // geodesic neighbourhood radius, mm; default radiusFactor x the
-                                     // mean edge length; > 0
-  double radiusFactor = 3.0;         // default radius in mean edge lengths; default 3; > 0
-  int jetDegree = 2;                 // degree of the fitted jet; default 2; in [2, 4]
-  std::size_t minPoints = 0;         // fewest neighbourhood vertices (the vertex included); 0 = twice the
-                                     // jet's coefficient count (d+1)(d+2)/2, i.e. 12 for degree 2;
-                                     // never less than that count
-  int maxGrowth = 6;                 // a neighbourhood with too few vertices grows its radius by x1.5 up
-                                     // to this many times, then InputError; default 6; in [0, 20]
+  std::optional<double> radius;  // geodesic neighbourhood radius, mm; default radiusFactor x the
+                                 // mean edge length; > 0
+  double radiusFactor = 3.0;     // default radius in mean edge lengths; default 3; > 0
+  int jetDegree = 2;             // degree of the fitted jet; default 2; in [2, 4]
+  std::size_t minPoints = 0;     // fewest neighbourhood vertices (the vertex included); 0 = twice the
+                                 // jet's coefficient count (d+1)(d+2)/2, i.e. 12 for degree 2;
+                                 // never less than that count
+  int maxGrowth = 6;             // a neighbourhood with too few vertices grows its radius by x1.5 up
+                                 // to this many times, then InputError; default 6; in [0, 20]
 };
 
 struct PrincipalCurvatures {
@@ -52,7 +51,8 @@ struct PrincipalCurvatures {
 
 // Throws ParameterError on bad options (message names the option), InputError on an empty mesh, on a
 // vertex without faces, or when a neighbourhood cannot reach minPoints vertices (a tiny component).
-PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const PrincipalCurvatureOptions& options = {});
+PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh,
+                                        const PrincipalCurvatureOptions& options = {});
 
 // --- summary ---------------------------------------------------------------------------------------
 
@@ -64,31 +64,32 @@ inline constexpr double kRobustCurvatureQuantile = 0.995;
 
 struct CurvatureSummaryOptions {
   std::vector<double> quantiles = {0.5, 0.9, 0.99, 0.999};  // reported quantiles of max(|k1|,|k2|); in [0,1]
-  double robustQuantile = kRobustCurvatureQuantile;          // quantile used as robust maximum; in [0,1]
-  int bins = 40;                                             // histogram bins over [0, maxAbs]; in [1, 10000]
-  std::optional<double> step;                                // step d for the Eq. (3) leaf width, mm; > 0
+  double robustQuantile = kRobustCurvatureQuantile;         // quantile used as robust maximum; in [0,1]
+  int bins = 40;                                            // histogram bins over [0, maxAbs]; in [1, 10000]
+  std::optional<double> step;                               // step d for the Eq. (3) leaf width, mm; > 0
 };
 
 struct CurvatureSummary {
   std::size_t vertices = 0;
-  double area = 0.0;                                  // mm^2 (sum of vertex areas)
-  double maxAbs = 0.0;                                // max over vertices of max(|k1|,|k2|), 1/mm
-  double maxK1 = 0.0, minK2 = 0.0;                    // extremes of the signed curvatures, 1/mm
-  std::vector<std::array<double, 2>> quantiles;       // {q, value 1/mm}, area-weighted
+  double area = 0.0;                             // mm^2 (sum of vertex areas)
+  double maxAbs = 0.0;                           // max over vertices of max(|k1|,|k2|), 1/mm
+  double maxK1 = 0.0, minK2 = 0.0;               // extremes of the signed curvatures, 1/mm
+  std::vector<std::array<double, 2>> quantiles;  // {q, value 1/mm}, area-weighted
   double robustQuantile = kRobustCurvatureQuantile;
-  double robustMax = 0.0;                             // area-weighted robustQuantile of max(|k1|,|k2|)
-  std::vector<double> binEdges;                       // bins + 1 edges over [0, maxAbs], 1/mm
-  std::vector<std::size_t> binCounts;                 // vertices per bin
-  std::vector<double> binAreas;                       // vertex area per bin, mm^2
-  double maxStep = 0.0;                               // Eq. (3) has no positive leaf above this step
-                                                      // for robustMax: 2 / robustMax, mm (inf if flat)
-  std::optional<double> step;                         // the step asked for, mm
-  std::optional<double> leafWidth;                    // Eq. (3) at step with robustMax, mm (unset when
-                                                      // step >= maxStep)
+  double robustMax = 0.0;              // area-weighted robustQuantile of max(|k1|,|k2|)
+  std::vector<double> binEdges;        // bins + 1 edges over [0, maxAbs], 1/mm
+  std::vector<std::size_t> binCounts;  // vertices per bin
+  std::vector<double> binAreas;        // vertex area per bin, mm^2
+  double maxStep = 0.0;                // Eq. (3) has no positive leaf above this step
+                                       // for robustMax: 2 / robustMax, mm (inf if flat)
+  std::optional<double> step;          // the step asked for, mm
+  std::optional<double> leafWidth;     // Eq. (3) at step with robustMax, mm (unset when
+                                       // step >= maxStep)
 };
 
 // Throws ParameterError on bad options.
-CurvatureSummary summarizeCurvature(const PrincipalCurvatures& curvatures, const CurvatureSummaryOptions& options = {});
+CurvatureSummary summarizeCurvature(const PrincipalCurvatures& curvatures,
+                                    const CurvatureSummaryOptions& options = {});
 
 // Area-weighted quantile q of `values` (weights >= 0): the smallest value v such that the weight of
 // values <= v is at least q of the total. Throws ParameterError for q outside [0, 1] or empty input.

@@ -15,9 +15,7 @@ struct Aabb {
     max = max.cwiseMax(p);
   }
   // Box grown by `margin` mm on every side.
-  Aabb grown(double margin) const {
-    return {min.array() - margin, max.array() + margin};
-  }
+  Aabb grown(double margin) const { return {min.array() - margin, max.array() + margin}; }
   bool contains(const Eigen::Vector3d& p) const {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }

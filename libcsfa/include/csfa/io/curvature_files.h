@@ -11,6 +11,7 @@ namespace csfa {
 // quality = max(|k1|, |k2|), which every MeshLab version can colour by), then the faces. Fixed
 // formatting, so the same mesh gives a byte-identical file. Throws InputError when the sizes disagree
 // or the file cannot be written.
-void writeCurvaturePly(const std::filesystem::path& path, const TriangleMesh& mesh, const PrincipalCurvatures& c);
+void writeCurvaturePly(const std::filesystem::path& path, const TriangleMesh& mesh,
+                       const PrincipalCurvatures& c);
 
 }  // namespace csfa

@@ -3,10 +3,9 @@
 // of the hypothesis, then (Surface) occupy() of the measured point and occupied() of each of the four
 // neighbour hypotheses inside the workspace (csfa.cpp, report()). Replaying it against two backends
 // compares every answer; the bench replays it to time a backend on a real access pattern.
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "csfa/memory/visited_memory.h"
 #include "csfa/planner/csfa.h"

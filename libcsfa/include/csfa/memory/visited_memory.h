@@ -5,11 +5,10 @@
 // float points c + w [i, i+1) x [j, j+1) x [k, k+1) with c slightly below the box minimum. Octree and
 // Hash differ in speed and size, never in answers (tests/memory/visited_memory_test.cpp); the proximity
 // backend is a different memory (balls, not leaves) and answers differently by design.
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "csfa/geometry/aabb.h"
 
@@ -27,11 +26,11 @@ MemoryBackend parseMemoryBackend(const std::string& name);
 std::string toString(MemoryBackend backend);
 
 struct MemoryOptions {
-  double leafWidth = 1.0;           // leaf width w (octree, hash), mm; default 1; > 0 and box / w < 2^20
-                                    // per axis
-  Aabb workspace;                   // box the memory covers, mm; points outside are never stored
+  double leafWidth = 1.0;  // leaf width w (octree, hash), mm; default 1; > 0 and box / w < 2^20
+                           // per axis
+  Aabb workspace;          // box the memory covers, mm; points outside are never stored
   MemoryBackend backend = MemoryBackend::Hash;  // container; default hash; answers never depend on it
-  double radius = 0.0;              // exclusion radius (proximity only), mm; > 0 and box / r < 2^20
+  double radius = 0.0;  // exclusion radius (proximity only), mm; > 0 and box / r < 2^20
 };
 
 class VisitedMemory {

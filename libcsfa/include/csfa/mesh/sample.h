@@ -1,10 +1,9 @@
 #pragma once
 // Seeded uniform area sampling of a mesh: the ground truth the metrics compare a scan against.
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "csfa/mesh/triangle_mesh.h"
 

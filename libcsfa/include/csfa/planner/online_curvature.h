@@ -4,10 +4,9 @@
 // formula along the chord: kappa_n = (n2 - n1) . (p2 - p1) / |p2 - p1|^2. Sign: positive where the
 // surface bends away from its sensor-side normal (a sphere seen from outside), negative for a bowl seen
 // from inside.
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace csfa {
 
@@ -16,10 +15,10 @@ double chordNormalCurvature(const Eigen::Vector3d& p1, const Eigen::Vector3d& n1
                             const Eigen::Vector3d& n2);
 
 struct OnlineCurvatureSummary {
-  std::size_t steps = 0;    // parent-child pairs measured
-  double maxAbs = 0.0;      // max |kappa_n|, 1/mm
-  double q99Abs = 0.0;      // 99% quantile of |kappa_n|, 1/mm (robust to one noisy pair)
-  double medianAbs = 0.0;   // 1/mm
+  std::size_t steps = 0;   // parent-child pairs measured
+  double maxAbs = 0.0;     // max |kappa_n|, 1/mm
+  double q99Abs = 0.0;     // 99% quantile of |kappa_n|, 1/mm (robust to one noisy pair)
+  double medianAbs = 0.0;  // 1/mm
 };
 
 // Summary of per-step curvatures (NaN entries, e.g. the start point's, are ignored).

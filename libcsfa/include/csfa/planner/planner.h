@@ -3,13 +3,12 @@
 // sensor read there. It never knows whether the sensor is simulated, a replayed log or real hardware,
 // nor whether a robot carries it. CSFA (planner/csfa.h) is one implementation; the drive loop
 // (scan/drive.h) runs any of them.
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "csfa/sensor/sensor.h"
 
@@ -64,7 +63,8 @@ class Planner {
   // Returns targets taken with next() but not probed; aside[0] is offered again first.
   virtual void putBack(const std::vector<Hypothesis>& aside) = 0;
   // The reading taken at `pose` for target `h` (nothing = no data: ambient space or out of reach).
-  virtual void report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) = 0;
+  virtual void report(const Hypothesis& h, const SensorPose& pose,
+                      const std::optional<Measurement>& reading) = 0;
   virtual std::size_t openTargets() const = 0;  // targets still waiting (for progress reports)
   virtual const ScanResult& result() const = 0;
   virtual ScanResult takeResult() = 0;  // ends the scan: the planner is spent afterwards

@@ -1,10 +1,9 @@
 #pragma once
 // The seam between the simulated sensor and the geometry: anything that can shoot a ray at a surface.
 // EmbreeScene is the fast implementation; BruteForceRayCaster is the test oracle.
+#include <Eigen/Core>
 #include <memory>
 #include <optional>
-
-#include <Eigen/Core>
 
 #include "csfa/mesh/triangle_mesh.h"
 
@@ -17,8 +16,8 @@ struct Ray {
 };
 
 struct RayHit {
-  double distance = 0.0;      // mm along the ray
-  Eigen::Vector3d normal;     // unit geometric normal of the face hit, as the face is oriented
+  double distance = 0.0;   // mm along the ray
+  Eigen::Vector3d normal;  // unit geometric normal of the face hit, as the face is oriented
   std::size_t face = 0;
 };
 

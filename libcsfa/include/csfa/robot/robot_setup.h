@@ -1,10 +1,9 @@
 #pragma once
 // What a user gives to put a robot in the loop (`--robot ur10e --base ...`), the same for a simulated
 // scan, a replay and `csfa serve`.
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "csfa/robot/motion_policy.h"
 #include "csfa/robot/ur10e.h"
@@ -16,9 +15,9 @@ struct RobotSetup {
   std::optional<Eigen::Isometry3d> base;  // robot base in world (mm, rotation vector); required with a robot
   double toolOffset = defaultToolTransform().translation().z();  // TCP along the flange z axis, mm;
                                                                  // default 100 (the cradle); [0, 1000]
-  JointVector lower = Ur10eOptions().lower;  // joint limits, rad; default +-360 deg
+  JointVector lower = Ur10eOptions().lower;                      // joint limits, rad; default +-360 deg
   JointVector upper = Ur10eOptions().upper;
-  MotionOptions motion;                   // least motion, push-back, safe point, timing
+  MotionOptions motion;  // least motion, push-back, safe point, timing
   bool enabled() const { return !model.empty(); }
 };
 
@@ -27,8 +26,10 @@ template <class Fields>
 void describeFields(RobotSetup& o, Fields&& f) {
   f("robot", o.model, "Drive a robot through the scan (Section 3): ur10e");
   f("base", o.base, "X,Y,Z[,RX,RY,RZ]: robot base in world, mm, rotation vector in rad");
-  f("motion_limit", o.motion.motionLimit, "Push back targets whose least joint motion exceeds this, rad (default: none)");
-  f("motion_candidates", o.motion.candidates, "Targets tried from the top of the open list before a transit; >= 1");
+  f("motion_limit", o.motion.motionLimit,
+    "Push back targets whose least joint motion exceeds this, rad (default: none)");
+  f("motion_candidates", o.motion.candidates,
+    "Targets tried from the top of the open list before a transit; >= 1");
   f("joint_weights", o.motion.weights, "W or W1,...,W6: weights of the joint motion cost sum w_j |dq_j|");
   f("tool_offset", o.toolOffset, "Tri-laser TCP distance along the flange z axis, mm; [0, 1000]");
   f("retract", o.motion.retractHeight, "Safe point height above the workspace top, mm; >= 0");

@@ -26,8 +26,8 @@ struct RobotInLoop {
 };
 
 struct DriveOptions {
-  ProgressCallback progress;             // called every `progressEvery` probes; may be empty
-  std::size_t progressEvery = 100000;    // >= 1
+  ProgressCallback progress;                  // called every `progressEvery` probes; may be empty
+  std::size_t progressEvery = 100000;         // >= 1
   const std::atomic<bool>* cancel = nullptr;  // polled before every probe; the scan stops when set
 };
 

@@ -50,9 +50,9 @@ struct PlannerSetup {
                                             // proximity uses the leaf width as its ball radius
   std::size_t probeBudget = CsfaOptions().probeBudget;  // stop after this many probes; 0 = none
                                                         // (default; literal: 2e7)
-  bool recordDropped = false;               // keep aliased hypotheses (diagnostics, tests)
-  ProbeOrder order = CsfaOptions().order;   // lifo (default), scanline or shortest (planner/csfa.h)
-  std::optional<Eigen::Vector3d> prefer;    // row direction for scanline/shortest; default none
+  bool recordDropped = false;                           // keep aliased hypotheses (diagnostics, tests)
+  ProbeOrder order = CsfaOptions().order;  // lifo (default), scanline or shortest (planner/csfa.h)
+  std::optional<Eigen::Vector3d> prefer;   // row direction for scanline/shortest; default none
   // The spline baseline only (SplineOptions in planner/spline_planner.h has the meaning and ranges).
   std::optional<Eigen::Vector4d> domain;       // U0,V0,U1,V1 in the start's tangent plane, mm; default the
                                                // workspace's footprint

@@ -75,6 +75,7 @@ class ServeRobot : public SimulatedUr10e {
 std::unique_ptr<LineChannel> makeFdChannel(int readFd, int writeFd);
 // Listens on "HOST:PORT" (port 0: any free one), calls `listening(port)` once bound, accepts one
 // connection and returns a channel over it. Throws ParameterError("listen", ...) for a bad address.
-std::unique_ptr<LineChannel> acceptTcp(const std::string& hostPort, const std::function<void(int)>& listening);
+std::unique_ptr<LineChannel> acceptTcp(const std::string& hostPort,
+                                       const std::function<void(int)>& listening);
 
 }  // namespace csfa

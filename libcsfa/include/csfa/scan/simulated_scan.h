@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "csfa/metrics/accuracy.h"
 #include "csfa/metrics/coverage.h"
 #include "csfa/metrics/path_metrics.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/robot/robot_setup.h"
 #include "csfa/scan/planner_setup.h"
 #include "csfa/scan/record_replay.h"
-#include "csfa/metrics/accuracy.h"
 #include "csfa/sensor/sensor_model.h"
 
 namespace csfa {
@@ -43,42 +43,48 @@ void describeFields(SimulatedScanOptions& o, Fields&& f) {
   f("start", o.start, "X,Y,Z: where the operator puts the sensor (nearest surface point is used)");
   f("start_normal", o.startNormal, "NX,NY,NZ: sensor side at the start (default: face normal)");
   f("sensor", o.sensor.spec, "trilaser (default), array:N, line:N or point (see README, Sensor models)");
-  f("beam_radius", o.sensor.beams.beamRadius, "Beam circle radius (trilaser, point) or half-width (array, line), mm; (0, 100]");
+  f("beam_radius", o.sensor.beams.beamRadius,
+    "Beam circle radius (trilaser, point) or half-width (array, line), mm; (0, 100]");
   f("noise", o.sensor.beams.noiseSigma, "Range noise sigma per beam, mm; [0, 2]");
   f("seed", o.sensor.beams.seed, "Sensor noise and fault seed");
-  f("misalign", o.sensor.beams.faults.misalignDeg, "Every beam tilted by this angle in a fixed random direction, deg; [0, 90)");
+  f("misalign", o.sensor.beams.faults.misalignDeg,
+    "Every beam tilted by this angle in a fixed random direction, deg; [0, 90)");
   f("dropout", o.sensor.beams.faults.dropout, "Probability that a beam returns nothing; [0, 1]");
-  f("outliers", o.sensor.beams.faults.outliers, "Probability that a beam returns a wrong range, uniform in the window; [0, 1]");
-  f("max_incidence", o.sensor.beams.faults.maxIncidenceDeg, "A beam steeper than this to the surface returns nothing, deg; (0, 90]");
-  f("robust", o.sensor.robust, "Robust measurement: re-read once, then discard, readings that disagree with the parent or whose beams are inconsistent");
+  f("outliers", o.sensor.beams.faults.outliers,
+    "Probability that a beam returns a wrong range, uniform in the window; [0, 1]");
+  f("max_incidence", o.sensor.beams.faults.maxIncidenceDeg,
+    "A beam steeper than this to the surface returns nothing, deg; (0, 90]");
+  f("robust", o.sensor.robust,
+    "Robust measurement: re-read once, then discard, readings that disagree with the parent or whose beams "
+    "are inconsistent");
   f("gt_seed", o.coverage.seed, "Ground-truth sampling seed");
   f("samples", o.coverage.samples, "Ground-truth samples (0: 4 per d^2)");
 }
 
 struct SimulatedScan {
   ScanResult scan;
-  CoverageReport coverage;          // when evaluate
+  CoverageReport coverage;  // when evaluate
   PathMetrics path;
-  double leafWidth = 0.0;           // w used (the exclusion radius for the proximity memory), mm
+  double leafWidth = 0.0;                        // w used (the exclusion radius for the proximity memory), mm
   MemoryBackend memory = MemoryBackend::Octree;  // backend used
-  std::string leafSource;           // "--leaf", "Eq. (3) with --kappa", "auto: ...", "online: ..."
-  std::optional<double> kappa;      // curvature Eq. (3) was given (--kappa or --auto-leaf), 1/mm
-  Hypothesis start;                 // resolved start
+  std::string leafSource;       // "--leaf", "Eq. (3) with --kappa", "auto: ...", "online: ..."
+  std::optional<double> kappa;  // curvature Eq. (3) was given (--kappa or --auto-leaf), 1/mm
+  Hypothesis start;             // resolved start
   Aabb workspace;
   std::optional<RobotScanReport> robot;  // with a robot
   // The surface the robot's reach leaves uncovered: ground-truth samples (the coverage sampling) not
   // within d of a discovered point whose nearest probe target is an unreachable one. Zero when every
   // target was reachable; the whole part when the start is out of reach. Needs evaluate.
   std::size_t unreachableSamples = 0;
-  double unreachableArea = 0.0;     // mm^2: their share of the ground truth x mesh area
-  std::vector<ReadingRecord> readings;  // every sensor reading, when record
+  double unreachableArea = 0.0;            // mm^2: their share of the ground truth x mesh area
+  std::vector<ReadingRecord> readings;     // every sensor reading, when record
   std::optional<AccuracyReport> accuracy;  // point and normal error against the mesh (evaluateScan)
-  std::size_t sensorMoves = 0;      // extra sensor positions beyond one per probe (the point sensor's)
-  double sensorMovesLength = 0.0;   // the path those took (out from the probe's pose and back), mm
+  std::size_t sensorMoves = 0;             // extra sensor positions beyond one per probe (the point sensor's)
+  double sensorMovesLength = 0.0;          // the path those took (out from the probe's pose and back), mm
   std::size_t rejectedReadings = 0, remeasuredReadings = 0;  // robust measurement
-  bool cancelled = false;           // stopped by options.cancel
-  double scanSeconds = 0.0;         // planner + sensor wall time
-  double evalSeconds = 0.0;         // metrics wall time
+  bool cancelled = false;                                    // stopped by options.cancel
+  double scanSeconds = 0.0;                                  // planner + sensor wall time
+  double evalSeconds = 0.0;                                  // metrics wall time
 };
 
 // Throws ParameterError / InputError for bad options or a start point that sees no surface.

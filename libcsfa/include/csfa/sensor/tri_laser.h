@@ -12,12 +12,12 @@
 namespace csfa {
 
 struct TriLaserOptions {
-  double beamRadius = 5.0;    // radius of the beam circle about the tool axis, mm; default 5; (0, 100]
-  double standoff = 30.0;     // nominal range, mm; default 30; > 0
-  double minRange = 25.0;     // shortest valid reading, mm; default 25; [0, standoff]
-  double maxRange = 35.0;     // longest valid reading, mm; default 35; >= standoff
-  double noiseSigma = 0.01;   // Gaussian range noise sigma, mm; default 0.01; [0, 1]
-  std::uint64_t seed = 1;     // noise seed; same seed and poses give identical readings
+  double beamRadius = 5.0;   // radius of the beam circle about the tool axis, mm; default 5; (0, 100]
+  double standoff = 30.0;    // nominal range, mm; default 30; > 0
+  double minRange = 25.0;    // shortest valid reading, mm; default 25; [0, standoff]
+  double maxRange = 35.0;    // longest valid reading, mm; default 35; >= standoff
+  double noiseSigma = 0.01;  // Gaussian range noise sigma, mm; default 0.01; [0, 1]
+  std::uint64_t seed = 1;    // noise seed; same seed and poses give identical readings
 };
 
 // Throws ParameterError naming the field when an option is out of range.

@@ -9,12 +9,11 @@
 //   * a key is (p - min) / w truncated to an unsigned int; the tree reads only its low `depth` bits;
 //   * occupying a point outside the (float-compared) box grows the tree by one level and moves the
 //     minimum down by the old side on every axis whose upper bound was not violated.
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-
-#include <Eigen/Core>
 
 namespace csfa::internal {
 
@@ -42,8 +41,8 @@ class PclKeyGrid {
   }
 
   bool inBox(const FloatPoint& p) const {
-    return !(p.v[0] < min_[0] || p.v[1] < min_[1] || p.v[2] < min_[2] || p.v[0] >= max_[0] || p.v[1] >= max_[1] ||
-             p.v[2] >= max_[2]);
+    return !(p.v[0] < min_[0] || p.v[1] < min_[1] || p.v[2] < min_[2] || p.v[0] >= max_[0] ||
+             p.v[1] >= max_[1] || p.v[2] >= max_[2]);
   }
 
   // genOctreeKeyforPoint, masked to the bits the tree walks (OctreeKey::getChildIdxWithDepthMask).
@@ -107,9 +106,11 @@ class PclKeyGrid {
     std::uint32_t maxKey[3];
     for (int a = 0; a < 3; ++a)
       maxKey[a] = static_cast<std::uint32_t>(std::ceil((max_[a] - min_[a] - kMinValue) / resolution_));
-    const std::uint32_t maxVoxels = std::max<std::uint32_t>(std::max(std::max(maxKey[0], maxKey[1]), maxKey[2]), 2);
+    const std::uint32_t maxVoxels =
+        std::max<std::uint32_t>(std::max(std::max(maxKey[0], maxKey[1]), maxKey[2]), 2);
     depth_ = std::max<std::uint32_t>(
-        std::min<std::uint32_t>(32, static_cast<std::uint32_t>(std::ceil(std::log2(maxVoxels) - kMinValue))), 0);
+        std::min<std::uint32_t>(32, static_cast<std::uint32_t>(std::ceil(std::log2(maxVoxels) - kMinValue))),
+        0);
     const double side = static_cast<double>(1u << depth_) * resolution_;
     if (empty) {
       for (int a = 0; a < 3; ++a) {

@@ -34,17 +34,18 @@ struct PlateWithVoidsOptions {
   double width = 300;   // extent along x, mm; the plate is centred at the origin, normals +z
   double height = 200;  // extent along y, mm
   // Voids of several sizes (Fig. 6), each >= 25 mm from the others and from the rim.
-  std::vector<CircularVoid> voids = {{-85, 25, 30}, {0, -40, 18}, {-95, -60, 14}, {60, 45, 10}, {100, -50, 6}};
-  double spacing = 1;   // background grid spacing, mm; default 1; > 0 and dividing width and height
+  std::vector<CircularVoid> voids = {
+      {-85, 25, 30}, {0, -40, 18}, {-95, -60, 14}, {60, 45, 10}, {100, -50, 6}};
+  double spacing = 1;  // background grid spacing, mm; default 1; > 0 and dividing width and height
 };
 // Throws ParameterError when a void leaves the plate or comes within a few cells of another.
 TriangleMesh plateWithVoids(const PlateWithVoidsOptions& options);
 
 struct PipeWithHoleOptions {
-  double radius = 60;       // cylinder radius, mm; the axis is the x axis, normals point outwards
-  double length = 300;      // along x, centred at the origin, mm
-  double holeRadius = 25;   // radius of the hole, mm: the wall is removed where z > 0 and x^2 + y^2 < r^2
-  double spacing = 1.5;     // target grid spacing on the wall, mm; > 0
+  double radius = 60;      // cylinder radius, mm; the axis is the x axis, normals point outwards
+  double length = 300;     // along x, centred at the origin, mm
+  double holeRadius = 25;  // radius of the hole, mm: the wall is removed where z > 0 and x^2 + y^2 < r^2
+  double spacing = 1.5;    // target grid spacing on the wall, mm; > 0
 };
 TriangleMesh pipeWithHole(const PipeWithHoleOptions& options);
 
@@ -52,13 +53,13 @@ TriangleMesh pipeWithHole(const PipeWithHoleOptions& options);
 // spanwise about the line z = -bendRadius, y = 0 when bendRadius > 0). Leading edge at x = 0, chord
 // along +x, thickness along +z, span centred on y = 0; normals point up (+z).
 struct AerofoilOptions {
-  double chord = 400;        // mm; > 0
-  double thickness = 0.12;   // maximum thickness / chord (0.12 = NACA 0012); in (0, 0.4]
-  double fromChord = 0.1;    // first chord fraction kept (avoids the leading-edge extreme); in (0, 1)
-  double toChord = 0.9;      // last chord fraction kept; in (fromChord, 1)
-  double span = 300;         // mm, measured along the rim at z = 0 when bent; > 0
-  double bendRadius = 0;     // spanwise bend radius, mm; 0 = straight (singly curved); else > 0
-  double spacing = 2;        // target grid spacing, mm; > 0
+  double chord = 400;       // mm; > 0
+  double thickness = 0.12;  // maximum thickness / chord (0.12 = NACA 0012); in (0, 0.4]
+  double fromChord = 0.1;   // first chord fraction kept (avoids the leading-edge extreme); in (0, 1)
+  double toChord = 0.9;     // last chord fraction kept; in (fromChord, 1)
+  double span = 300;        // mm, measured along the rim at z = 0 when bent; > 0
+  double bendRadius = 0;    // spanwise bend radius, mm; 0 = straight (singly curved); else > 0
+  double spacing = 2;       // target grid spacing, mm; > 0
 };
 TriangleMesh aerofoilSegment(const AerofoilOptions& options);
 // Largest principal-curvature magnitude of that surface, 1/mm (evaluated on a fine chordwise sampling).
@@ -68,10 +69,10 @@ double nacaHalfThickness(const AerofoilOptions& options, double x);
 // The options behind aerofoilSegment() and doublyCurvedAerofoil().
 AerofoilOptions aerofoilSegmentOptions();
 AerofoilOptions doublyCurvedAerofoilOptions();
-TriangleMesh plateWithVoids();    // Fig. 6
-TriangleMesh plateWithCutout();   // Fig. 12
-TriangleMesh aerofoilSegment();   // Fig. 4
-TriangleMesh pipeWithHole();      // Fig. 5
+TriangleMesh plateWithVoids();             // Fig. 6
+TriangleMesh plateWithCutout();            // Fig. 12
+TriangleMesh aerofoilSegment();            // Fig. 4
+TriangleMesh pipeWithHole();               // Fig. 5
 TriangleMesh sphere(double radius = 150);  // Fig. 7b, scanned from outside
 TriangleMesh bowl(double radius = 150);    // Fig. 7a / 8 / 10, hemisphere scanned from inside
 TriangleMesh doublyCurvedAerofoil();       // Fig. 13
