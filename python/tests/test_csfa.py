@@ -184,12 +184,16 @@ def test_same_inputs_same_outputs(plate):
 
 def test_scan_releases_the_gil():
     bowl = csfa.make_piece("bowl")
-    t0 = time.monotonic()
-    csfa.scan(bowl, 2, online=True, evaluate=False)
-    alone = time.monotonic() - t0
+    # A scan long enough to see a held GIL: the step shrinks until one takes over 0.2 s here.
+    for step in (2.0, 1.0, 0.7, 0.5):
+        t0 = time.monotonic()
+        csfa.scan(bowl, step, online=True, evaluate=False)
+        alone = time.monotonic() - t0
+        if alone > 0.2:
+            break
     assert alone > 0.2, "the scan is too short to show the GIL"
     done = threading.Event()
-    worker = threading.Thread(target=lambda: (csfa.scan(bowl, 2, online=True, evaluate=False), done.set()))
+    worker = threading.Thread(target=lambda: (csfa.scan(bowl, step, online=True, evaluate=False), done.set()))
     ticks = []
     worker.start()
     while not done.is_set():
