@@ -27,8 +27,7 @@ struct CurvatureArgs {
 
 nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-void run(const CurvatureArgs& a) {
-  if (a.quiet) setQuiet(true);
+void validate(const CurvatureArgs& a) {
   if (a.step && !(*a.step > 0.0 && *a.step <= 1000.0))
     throw ParameterError("--step must be in (0, 1000] mm, got " + std::to_string(*a.step));
   if (a.radius && !(std::isfinite(*a.radius) && *a.radius > 0.0))
@@ -37,21 +36,11 @@ void run(const CurvatureArgs& a) {
     throw ParameterError("--radius-edges must be > 0");
   if (a.degree < 2 || a.degree > 4) throw ParameterError("--jet-degree must be in [2, 4]");
   if (a.bins < 1 || a.bins > 10000) throw ParameterError("--bins must be in [1, 10000]");
-  PrincipalCurvatureOptions o;
-  o.radius = a.radius;
-  o.radiusFactor = a.radiusFactor;
-  o.jetDegree = a.degree;
-  CurvatureSummaryOptions so;
-  so.step = a.step;
-  so.bins = a.bins;
+}
 
-  StagedFolder folder(a.out);
-  const TriangleMesh mesh = a.mesh.load();
-  progress("curvature: " + a.mesh.describe() + ": " + std::to_string(mesh.vertices.size()) + " vertices");
-  const PrincipalCurvatures c = principalCurvatures(mesh, o);
-  const CurvatureSummary s = summarizeCurvature(c, so);
-  writeCurvaturePly(folder.file("curvature.ply"), mesh, c);
-
+// curvature.json: the method, the extremes, quantiles, histogram and the Eq. (3) leaf for --step.
+nlohmann::json curvatureJson(const CurvatureArgs& a, const TriangleMesh& mesh, const PrincipalCurvatures& c,
+                             const CurvatureSummary& s) {
   nlohmann::json j;
   j["mesh"] = a.mesh.describe();
   j["vertices"] = s.vertices;
@@ -90,6 +79,29 @@ void run(const CurvatureArgs& a) {
       {"leaf_width_mm", s.leafWidth ? nlohmann::json(*s.leafWidth) : nlohmann::json()},
       {"leaf_over_step", s.leafWidth ? nlohmann::json(*s.leafWidth / *a.step) : nlohmann::json()},
   };
+  j["command_line"] = commandLine();
+  j["versions"] = versionsJson();
+  return j;
+}
+
+void run(const CurvatureArgs& a) {
+  if (a.quiet) setQuiet(true);
+  validate(a);
+  PrincipalCurvatureOptions o;
+  o.radius = a.radius;
+  o.radiusFactor = a.radiusFactor;
+  o.jetDegree = a.degree;
+  CurvatureSummaryOptions so;
+  so.step = a.step;
+  so.bins = a.bins;
+
+  StagedFolder folder(a.out);
+  const TriangleMesh mesh = a.mesh.load();
+  progress("curvature: " + a.mesh.describe() + ": " + std::to_string(mesh.vertices.size()) + " vertices");
+  const PrincipalCurvatures c = principalCurvatures(mesh, o);
+  const CurvatureSummary s = summarizeCurvature(c, so);
+  writeCurvaturePly(folder.file("curvature.ply"), mesh, c);
+
   // A step Eq. (3) has no leaf for is refused, as `csfa scan --kappa` refuses it.
   if (a.step && !s.leafWidth) {
     char text[200];
@@ -99,9 +111,7 @@ void run(const CurvatureArgs& a) {
                   *a.step, s.maxStep, s.robustMax);
     throw ParameterError(text);
   }
-  j["command_line"] = commandLine();
-  j["versions"] = versionsJson();
-  writeText(folder.file("curvature.json"), j.dump(2) + "\n");
+  writeText(folder.file("curvature.json"), curvatureJson(a, mesh, c, s).dump(2) + "\n");
   folder.commit();
 
   char line[200];
