@@ -14,8 +14,9 @@ namespace csfa {
 // points.ply: vertices with x y z nx ny nz, in the given order.
 void writePointCloudPly(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points,
                         const std::vector<Eigen::Vector3d>& normals);
-// Reads x y z (and nx ny nz when present) from an ASCII or binary PLY point cloud or mesh vertex list.
-// Throws InputError naming the file on anything malformed.
+// Reads the positions x y z of an ASCII or binary PLY point cloud or mesh vertex list (other vertex
+// properties, normals included, are read past and not returned). Throws InputError naming the file on
+// anything malformed.
 std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path);
 
 // path.csv: index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z (one row per probe;
