@@ -14,3 +14,10 @@ add_executable(csfa_microbench micro.cpp)
 set_target_properties(csfa_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(csfa_microbench PRIVATE csfa::csfa csfa::meshes benchmark::benchmark)
 csfa_set_warnings(csfa_microbench)
+
+# The spline baseline's refit by factor updates against a full factorisation per refit (the private fit).
+add_executable(csfa_spline_bench spline_refit.cpp)
+set_target_properties(csfa_spline_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_include_directories(csfa_spline_bench PRIVATE ${PROJECT_SOURCE_DIR}/libcsfa/src)
+target_link_libraries(csfa_spline_bench PRIVATE csfa::csfa benchmark::benchmark)
+csfa_set_warnings(csfa_spline_bench)

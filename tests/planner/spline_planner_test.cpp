@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "csfa/error.h"
 #include "csfa/meshes/test_pieces.h"
@@ -101,6 +102,56 @@ TEST(SurfaceFit, SmoothingPullsAwayFromAnExactCurvedFit) {
   fit.setGraphPoles();
   fit.solve({false, false, true});
   EXPECT_GT(std::abs(fit.evaluate(30.0, 20.0).value(2) - bicubic(30.0, 20.0)), 1e-3);
+}
+
+// The refit that updates the factorisation by each new sample's rank-one terms against a full
+// factorisation of the same normal equations, on scattered noisy samples of a wavy surface added in
+// batches of three as a scan adds them, compared after every batch. Both are direct solves of one
+// system and differ by rounding only (about 1e-13 of the largest pole here, 1e-16 times the condition
+// number); 1e-8 leaves room for other compilers and still fails on a term missed or applied to the wrong
+// pole, which changes the fit at the data.
+TEST(SurfaceFit, UpdatedFactorisationMatchesAFullResolve) {
+  SurfaceFitOptions o;
+  o.u1 = 120.0, o.v1 = 90.0, o.spansU = 14, o.spansV = 10, o.lambda = 0.09;
+  for (const bool graph : {true, false}) {
+    SurfaceFitOptions direct = o;
+    direct.updateFactor = false;
+    SurfaceFit updated(o), full(direct);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> uu(0.0, 120.0), vv(0.0, 90.0), noise(-0.01, 0.01);
+    auto f = [](double u, double v) { return 6.0 * std::sin(u / 17.0) * std::cos(v / 23.0) + 0.05 * u; };
+    auto add = [&](SurfaceFit& fit, double u, double v, double e) {
+      const Eigen::Vector3d value =
+          graph ? Eigen::Vector3d(u, v, f(u, v) + e) : Eigen::Vector3d(u + 0.1 * f(u, v), v, f(u, v) + e);
+      fit.addValue(u, v, value);
+      const double fu = (f(u + 1e-5, v) - f(u - 1e-5, v)) / 2e-5,
+                   fv = (f(u, v + 1e-5) - f(u, v - 1e-5)) / 2e-5;
+      fit.addDerivatives(u, v, {1.0, 0.0, fu}, {0.0, 1.0, fv}, 9.0);
+    };
+    const Eigen::Vector3<bool> mask =
+        graph ? Eigen::Vector3<bool>(false, false, true) : Eigen::Vector3<bool>(true, true, true);
+    for (SurfaceFit* fit : {&updated, &full}) {
+      add(*fit, 60.0, 45.0, 0.0);
+      if (graph) fit->setGraphPoles();
+      fit->solve(mask);
+    }
+    double worst = 0.0;
+    for (int batch = 0; batch < 150; ++batch) {
+      for (int k = 0; k < 3; ++k) {
+        const double u = uu(rng), v = vv(rng), e = noise(rng);
+        add(updated, u, v, e);
+        add(full, u, v, e);
+      }
+      updated.solve(mask);
+      full.solve(mask);
+      const double size = full.poles().cwiseAbs().maxCoeff();
+      worst = std::max(worst, (updated.poles() - full.poles()).cwiseAbs().maxCoeff() / size);
+    }
+    EXPECT_LE(worst, 1e-8) << graph;
+    EXPECT_EQ(full.stats().factorisations, full.stats().solves);
+    EXPECT_EQ(updated.stats().factorisations, 1u) << graph;  // every refit after the first updated
+    EXPECT_EQ(updated.stats().rankOneUpdates, 150u * 3u * 3u) << graph;
+  }
 }
 
 SimulatedScanOptions splineScan(SplineForm form, double step) {

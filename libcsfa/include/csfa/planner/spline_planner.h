@@ -9,8 +9,9 @@
 //
 // Refitting is incremental: after every `refitEvery` new points and at every row end. A fit only per
 // row would predict the whole first row from the start's tangent plane and every row from data one row
-// back; refitting within the row lets the prediction follow the surface along the row, at the cost of
-// one sparse solve per refit.
+// back; refitting within the row lets the prediction follow the surface along the row. A refit does not
+// factorise the normal equations again: it updates the last factorisation by the new points' rank-one
+// terms and solves once (the same solution up to rounding; planner/internal/surface_fit.h).
 //
 // Frame: (e1, e2, n0) = tangentFrame(N1) at the start P1 (geometry/tangent_frame.h); a raster node
 // (u, v) in mm is P1 + u e1 + v e2 on the reference plane.

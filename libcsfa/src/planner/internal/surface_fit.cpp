@@ -56,6 +56,53 @@ struct Knots {
   }
 };
 
+using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>;
+
+// Eigen's simplicial LDL' with a rank-one update of its factor. Eigen keeps L's strictly lower part
+// column by column (rows ascending) on the symbolic pattern analyzePattern found, D apart, the
+// elimination tree in m_parent and the fill-reducing permutation in m_P.
+class UpdatableLdlt : public Ldlt {
+ public:
+  // L D L' += weight * g g' for g with `count` non-zeros g[k] at (unpermuted) rows idx[k]. The non-zeros
+  // must be pairwise adjacent in the analysed pattern (a clique: one sample's poles), so they lie on one
+  // path of the elimination tree and L's structure already holds the update.
+  void rankOneUpdate(const int* idx, const double* g, int count, double weight, Eigen::VectorXd& w) {
+    const int* perm = m_P.indices().data();
+    int j = static_cast<int>(w.size());
+    for (int k = 0; k < count; ++k) {
+      const int pk = perm[idx[k]];
+      w[pk] = g[k];
+      j = std::min(j, pk);
+    }
+    const int* lp = m_matrix.outerIndexPtr();
+    const int* li = m_matrix.innerIndexPtr();
+    double* lx = m_matrix.valuePtr();
+    const int* nnz = m_nonZerosPerCol.data();
+    double alpha = weight;
+    for (; j >= 0; j = m_parent[j]) {  // the path from the first non-zero to the root
+      const double p = w[j];
+      w[j] = 0.0;
+      if (p == 0.0) continue;
+      const double d = m_diag[j], dbar = d + alpha * p * p;
+      const double beta = p * alpha / dbar;
+      alpha *= d / dbar;
+      m_diag[j] = dbar;
+      for (int q = lp[j], end = lp[j] + nnz[j]; q < end; ++q) {
+        double& wr = w[li[q]];
+        wr -= p * lx[q];
+        lx[q] += beta * wr;
+      }
+    }
+  }
+};
+
+// One sample's rank-one term: weight * g g' over the poles idx.
+struct RankOne {
+  double weight = 0.0;
+  std::vector<int> idx;
+  std::vector<double> g;
+};
+
 }  // namespace
 
 struct SurfaceFit::State {
@@ -66,8 +113,12 @@ struct SurfaceFit::State {
   Eigen::SparseMatrix<double> normal;   // data part of the normal equations
   Eigen::SparseMatrix<double> bending;  // thin-plate energy (Gauss quadrature, 3 x 3 points per span)
   Eigen::MatrixXd rhs;                  // n x 3
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  UpdatableLdlt ldlt;
   bool analysed = false;
+  bool factored = false;         // ldlt holds a factorisation of the normal matrix without `pending`
+  std::vector<RankOne> pending;  // terms added since (kept only while updateFactor)
+  Eigen::VectorXd work;          // n, zero between updates
+  SurfaceFitStats stats;
   Eigen::MatrixXd poles;  // n x 3
   std::size_t values = 0;
   Handle(Geom_BSplineSurface) surface;
@@ -98,20 +149,21 @@ struct SurfaceFit::State {
 
   // Adds weight * g g^T to `m` (and weight * g target^T to rhs) for g = the tensor basis row combining
   // derivative rows ru of the u basis and rv of the v basis.
+  // A sample's term (target given) is also kept for the next factor update.
   void accumulate(Eigen::SparseMatrix<double>& m, int fu, const Eigen::RowVectorXd& bu, int fv,
                   const Eigen::RowVectorXd& bv, double weight, const Eigen::Vector3d* target) {
     const int p = o.degree + 1;
-    std::vector<int> idx(p * p);
-    std::vector<double> g(p * p);
+    RankOne t{weight, std::vector<int>(p * p), std::vector<double>(p * p)};
     for (int a = 0; a < p; ++a)
       for (int b = 0; b < p; ++b) {
-        idx[a * p + b] = index(fu + a, fv + b);
-        g[a * p + b] = bu(a) * bv(b);
+        t.idx[a * p + b] = index(fu + a, fv + b);
+        t.g[a * p + b] = bu(a) * bv(b);
       }
     for (int r = 0; r < p * p; ++r) {
-      for (int c = 0; c < p * p; ++c) m.coeffRef(idx[r], idx[c]) += weight * g[r] * g[c];
-      if (target) rhs.row(idx[r]) += weight * g[r] * target->transpose();
+      for (int c = 0; c < p * p; ++c) m.coeffRef(t.idx[r], t.idx[c]) += weight * t.g[r] * t.g[c];
+      if (target) rhs.row(t.idx[r]) += weight * t.g[r] * target->transpose();
     }
+    if (target && factored && o.updateFactor && o.ridge == 0.0) pending.push_back(std::move(t));
   }
 
   void buildBending() {
@@ -197,18 +249,29 @@ void SurfaceFit::setGraphPoles() {
 
 void SurfaceFit::solve(const Eigen::Vector3<bool>& fitted) {
   State& s = *state_;
-  Eigen::SparseMatrix<double> m = s.normal + s.o.lambda * s.bending;
-  double scale = 1e-300;
-  for (int k = 0; k < s.n; ++k) scale = std::max(scale, m.coeff(k, k));
-  for (int k = 0; k < s.n; ++k) m.coeffRef(k, k) += s.o.ridge * scale;
-  if (!s.analysed) s.ldlt.analyzePattern(m);
-  s.analysed = true;
-  s.ldlt.factorize(m);
-  const auto& ldlt = s.ldlt;
-  if (ldlt.info() != Eigen::Success)
-    throw std::runtime_error("SurfaceFit: the normal equations are singular");
+  ++s.stats.solves;
+  if (s.factored && s.o.updateFactor && s.o.ridge == 0.0) {
+    for (const RankOne& t : s.pending)
+      s.ldlt.rankOneUpdate(t.idx.data(), t.g.data(), static_cast<int>(t.idx.size()), t.weight, s.work);
+    s.stats.rankOneUpdates += s.pending.size();
+    s.pending.clear();
+  } else {
+    Eigen::SparseMatrix<double> m = s.normal + s.o.lambda * s.bending;
+    double scale = 1e-300;
+    for (int k = 0; k < s.n; ++k) scale = std::max(scale, m.coeff(k, k));
+    for (int k = 0; k < s.n; ++k) m.coeffRef(k, k) += s.o.ridge * scale;
+    if (!s.analysed) s.ldlt.analyzePattern(m);
+    s.analysed = true;
+    s.ldlt.factorize(m);
+    if (s.ldlt.info() != Eigen::Success)
+      throw std::runtime_error("SurfaceFit: the normal equations are singular");
+    ++s.stats.factorisations;
+    s.factored = true;
+    s.pending.clear();
+    s.work = Eigen::VectorXd::Zero(s.n);
+  }
   for (int c = 0; c < 3; ++c)
-    if (fitted(c)) s.poles.col(c) = ldlt.solve(s.rhs.col(c));
+    if (fitted(c)) s.poles.col(c) = s.ldlt.solve(s.rhs.col(c));
   s.rebuildSurface();
 }
 
@@ -220,5 +283,9 @@ SurfaceSample SurfaceFit::evaluate(double u, double v) const {
   s.surface->D1(std::clamp(u, s.o.u0, s.o.u1), std::clamp(v, s.o.v0, s.o.v1), p, du, dv);
   return {{p.X(), p.Y(), p.Z()}, {du.X(), du.Y(), du.Z()}, {dv.X(), dv.Y(), dv.Z()}};
 }
+
+const Eigen::MatrixXd& SurfaceFit::poles() const { return state_->poles; }
+
+SurfaceFitStats SurfaceFit::stats() const { return state_->stats; }
 
 }  // namespace csfa::internal
