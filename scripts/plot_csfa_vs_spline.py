@@ -56,6 +56,7 @@ def main():
         raise SystemExit(f"{a.dump_dir}: no *{suffix}: run experiments/csfa_vs_spline --dump first")
     for piece in pieces:
         fig, axes = plt.subplots(2, 3, figsize=(16, 9.5))
+        lo, hi = np.full(3, np.inf), np.full(3, -np.inf)  # one scale for all panels of a view
         for col, (key, label) in enumerate(PLANNERS):
             stem = os.path.join(a.dump_dir, f"{piece}_d{a.step}_{key}")
             if not os.path.exists(stem + "_points.csv"):
@@ -71,15 +72,22 @@ def main():
                           f"{row['no_data_probes']} no data")
             for ax, (i, j, names) in zip(axes[:, col], [(0, 1, ("x", "y")), (0, 2, ("x", "z"))]):
                 n = min(len(probes), a.max_path)
-                ax.plot(probes[:n, i], probes[:n, j], color="gold", lw=0.3, zorder=1, label="path")
-                ax.scatter(pts[:, i], pts[:, j], s=0.3, c="tab:blue", marker="x", linewidths=0.3, zorder=2,
+                ax.plot(probes[:n, i], probes[:n, j], color="gold", lw=0.25, alpha=0.7, zorder=1, label="path")
+                ax.scatter(pts[:, i], pts[:, j], s=2.0, c="tab:blue", marker=".", linewidths=0, zorder=2,
                            label="points found")
                 b = probes[:, 3] < 0.5
                 ax.scatter(probes[b, i], probes[b, j], s=1.0, c="tab:red", zorder=3, label="no-data probes")
                 ax.set_xlabel(f"{names[0]} / mm")
                 ax.set_ylabel(f"{names[1]} / mm")
-                ax.set_aspect("equal", adjustable="datalim")
+            both = np.vstack([pts, probes[:, :3]])
+            if len(both):
+                lo, hi = np.minimum(lo, both.min(axis=0)), np.maximum(hi, both.max(axis=0))
             axes[0, col].set_title(title, fontsize=10)
+        pad = 0.03 * (hi - lo).max()
+        for ax, (i, j) in [(ax, ij) for row, ij in zip(axes, [(0, 1), (0, 2)]) for ax in row]:
+            ax.set_xlim(lo[i] - pad, hi[i] + pad)
+            ax.set_ylim(lo[j] - pad, hi[j] + pad)
+            ax.set_aspect("equal", adjustable="box")
         axes[0, 0].legend(loc="upper right", fontsize=7, markerscale=6)
         fig.suptitle(f"{piece}, d = {a.step} mm: CSFA against the global spline raster (top: x-y, bottom: x-z)")
         fig.tight_layout()
