@@ -1,8 +1,8 @@
 // The spline baseline's refit (planner/spline_planner.h): rank-one updates of the last factorisation
-// by the new samples against a full factorisation at every refit, in the same process on the same samples. The workload is the planner's
-// pattern on its largest knot grid (40 x 40 spans, 1849 poles per coordinate): a height field sampled
-// along boustrophedon rows at d = 3 mm, each sample a value and its slopes, a refit after every third
-// sample and at every row end.
+// by the new samples against a full factorisation at every refit, in the same process on the same samples.
+// The workload is the planner's pattern on its largest knot grid (40 x 40 spans, 1849 poles per coordinate):
+// a height field sampled along boustrophedon rows at d = 3 mm, each sample a value and its slopes, a refit
+// after every third sample and at every row end.
 //   build/bin/csfa_spline_bench
 #include <benchmark/benchmark.h>
 
