@@ -21,7 +21,7 @@
 // Scans run in parallel (TBB); each is deterministic, so the table equals a serial run's (--threads 1)
 // apart from the seconds column.
 //
-// Command (from the build folder; about half an hour on two shared cores):
+// Command (from the build folder; about five minutes on two shared cores):
 //   ./experiments/csfa_vs_spline --threads 2 --dump /tmp/csfa-vs-spline --out
 //   ../notebooks-exports/csfa-vs-spline
 #include <tbb/global_control.h>
