@@ -168,10 +168,19 @@ TEST(SplinePlanner, CoversTheFlatPlateWithARaster) {
     const SimulatedScan s = simulateScan(plate, splineScan(form, 5.0));
     EXPECT_GE(s.coverage.coverage, 0.999) << toString(form);
     EXPECT_LE(s.coverage.largestGap, 5.0) << toString(form);
-    // A raster: every move is one step, so the path is probes * d (less the row turns' rounding).
-    const double n = static_cast<double>(s.scan.probes.size());
-    EXPECT_NEAR(s.path.pathLength, (n - 1.0) * 5.0, 0.01 * n * 5.0) << toString(form);
-    EXPECT_EQ(s.path.rearrangements, 0u) << toString(form);
+    // A raster from the start outwards: every move is one step except the (at most three) jumps back
+    // to the start between the quadrants about it, and every target lies one step from an earlier one.
+    const auto& probes = s.scan.probes;
+    std::size_t steps = 0;
+    for (std::size_t k = 1; k < probes.size(); ++k) {
+      if (std::abs((probes[k].target - probes[k - 1].target).norm() - 5.0) < 0.05) ++steps;
+      double nearest = 1e300;
+      for (std::size_t m = 0; m < k; ++m)
+        nearest = std::min(nearest, (probes[k].target - probes[m].target).norm());
+      ASSERT_LT(nearest, 5.05) << toString(form) << ": probe " << k << " is not beside an earlier one";
+    }
+    EXPECT_GE(steps + 3, probes.size() - 1) << toString(form);
+    EXPECT_LE(s.path.rearrangements, 3u) << toString(form);
     ASSERT_TRUE(s.accuracy);
     EXPECT_LE(s.accuracy->pointErrorMm.p99, 0.05) << toString(form);
   }
@@ -186,7 +195,10 @@ TEST(SplinePlanner, FailsToWrapThePipeWithoutCrashing) {
   ASSERT_GE(reference, 0.99);
   for (const SplineForm form : {SplineForm::Height, SplineForm::Parametric}) {
     const SimulatedScan s = simulateScan(pipe, splineScan(form, 5.0));
-    EXPECT_LT(s.coverage.coverage, reference - 0.3) << toString(form);
+    // It cannot wrap: a region wider than ten steps (the pipe's far side) stays unmeasured, and the
+    // coverage stays well below CSFA's (height form about 0.46, parametric about 0.72 at d = 5 mm).
+    EXPECT_LT(s.coverage.coverage, reference - 0.2) << toString(form);
+    EXPECT_GT(s.coverage.largestGap, 10.0 * 5.0) << toString(form);
     EXPECT_GT(s.scan.boundaryProbes, 0u) << toString(form);
     EXPECT_FALSE(s.scan.points.empty()) << toString(form);
   }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"
@@ -54,16 +56,45 @@ struct SplinePlanner::State {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero(), e1 = Eigen::Vector3d::UnitX(),
                   e2 = Eigen::Vector3d::UnitY(), n0 = Eigen::Vector3d::UnitZ();
   Eigen::Vector4d domain = Eigen::Vector4d::Zero();
-  std::size_t nu = 0, nv = 0, cursor = 0;  // raster size and the next node in raster order
+  std::size_t nu = 0, nv = 0, cursor = 0;                  // raster size and the next node in raster order
+  std::vector<std::pair<std::size_t, std::size_t>> order;  // raster order: node (i, j) of the grid
+  std::vector<bool> rowStarts;                             // order[k] begins a row
   std::unique_ptr<internal::SurfaceFit> fit;
   std::size_t sinceFit = 0;  // points added since the last solve
   std::deque<Pending> aside, pending;
   bool begun = false;
 
   Eigen::Vector2d node(std::size_t k) const {
-    const std::size_t j = k / nu, r = k % nu;
-    const std::size_t i = (j % 2 == 0) ? r : nu - 1 - r;  // boustrophedon
+    const auto [i, j] = order[k];
     return {domain(0) + static_cast<double>(i) * o.step, domain(1) + static_cast<double>(j) * o.step};
+  }
+
+  // The raster grows from the start's node outwards: the grid's four quadrants about that node, each
+  // rastered in boustrophedon rows from the start's corner, so every row after a quadrant's first lies
+  // one step beside measured data (a start at a corner of the domain makes this one plain raster).
+  void makeOrder() {
+    const auto nearest = [&](double lo, std::size_t n) {
+      return static_cast<long>(std::clamp(std::lround(-lo / o.step), 0L, static_cast<long>(n) - 1));
+    };
+    const long i0 = nearest(domain(0), nu), j0 = nearest(domain(1), nv);
+    const long nU = static_cast<long>(nu), nV = static_cast<long>(nv);
+    order.clear();
+    rowStarts.clear();
+    for (const long sj : {1L, -1L}) {
+      for (const long si : {1L, -1L}) {
+        const long jFirst = sj > 0 ? j0 : j0 - 1, jEnd = sj > 0 ? nV : -1;
+        const long iFirst = si > 0 ? i0 : i0 - 1, iEnd = si > 0 ? nU : -1;
+        bool outwards = true;
+        for (long j = jFirst; j != jEnd && iFirst != iEnd; j += sj, outwards = !outwards) {
+          const std::size_t rowBegin = order.size();
+          for (long i = iFirst; i != iEnd; i += si)
+            order.emplace_back(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
+          if (!outwards) std::reverse(order.begin() + static_cast<std::ptrdiff_t>(rowBegin), order.end());
+          rowStarts.resize(order.size(), false);
+          rowStarts[rowBegin] = true;
+        }
+      }
+    }
   }
 
   Eigen::Vector2d project(const Eigen::Vector3d& p) const { return {e1.dot(p - origin), e2.dot(p - origin)}; }
@@ -172,6 +203,7 @@ void SplinePlanner::begin(const Hypothesis& first) {
   s.checkDomain(fp);
   s.nu = static_cast<std::size_t>(std::floor((s.domain(2) - s.domain(0)) / s.o.step + 1e-9)) + 1;
   s.nv = static_cast<std::size_t>(std::floor((s.domain(3) - s.domain(1)) / s.o.step + 1e-9)) + 1;
+  s.makeOrder();
   s.makeFit();
   // The start reading pins the thin-plate null space: its point, and its tangent plane as the slope
   // (height form) or as the parameter directions (parametric form, u and v in mm along e1 and e2).
@@ -201,7 +233,7 @@ std::optional<Hypothesis> SplinePlanner::next() {
   }
   while (s.cursor < s.nu * s.nv) {
     const std::size_t k = s.cursor++;
-    if (k % s.nu == 0 && s.sinceFit > 0) s.refit();  // a row starts
+    if (s.rowStarts[k] && s.sinceFit > 0) s.refit();  // a row starts
     const Eigen::Vector2d uv = s.node(k);
     const Hypothesis h = s.predict(uv);
     if (!s.o.workspace.contains(h.point)) {

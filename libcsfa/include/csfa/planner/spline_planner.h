@@ -7,6 +7,12 @@
 // probe and the raster goes on: the method has no notion of where the surface continues other than the
 // spline, which is what holes, closed parts and walls defeat.
 //
+// Raster order: outwards from the start, as an operator who starts at a corner of the rectangle would
+// raster it. The grid is split into the four quadrants about the start's node, and each is rastered in
+// boustrophedon rows from the start's corner outwards, so every target is predicted one step from
+// measured data (or from the start), never across an unmeasured stretch of the domain. A start at a
+// corner gives one plain raster; a start inside gives three jumps back to it.
+//
 // Refitting is incremental: after every `refitEvery` new points and at every row end. A fit only per
 // row would predict the whole first row from the start's tangent plane and every row from data one row
 // back; refitting within the row lets the prediction follow the surface along the row. A refit does not
