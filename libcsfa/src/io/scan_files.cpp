@@ -1,6 +1,7 @@
 #include "csfa/io/scan_files.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -100,30 +101,31 @@ namespace {
 using io_internal::PlyElement;
 using io_internal::PlyFormat;
 
-struct XyzColumns {
-  int x = -1, y = -1, z = -1;
-};
-
-XyzColumns findXyz(const PlyElement& vertex, const std::string& what) {
-  XyzColumns c;
+// Indices of the named vertex properties, in the order asked for; throws naming the first missing one.
+std::vector<int> findColumns(const PlyElement& vertex, const std::vector<std::string>& names,
+                             const std::string& what) {
+  std::vector<int> c(names.size(), -1);
   for (int i = 0; i < int(vertex.properties.size()); ++i) {
     const io_internal::PlyProperty& p = vertex.properties[i];
     if (p.list) throw InputError(what + ": list property in the vertex element");
-    if (p.name == "x") c.x = i;
-    if (p.name == "y") c.y = i;
-    if (p.name == "z") c.z = i;
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (p.name == names[k]) c[k] = i;
   }
-  if (c.x < 0 || c.y < 0 || c.z < 0) throw InputError(what + ": vertices lack x, y or z");
+  for (std::size_t k = 0; k < 3 && k < names.size(); ++k)
+    if (c[k] < 0) throw InputError(what + ": vertices lack x, y or z");
+  for (std::size_t k = 3; k < names.size(); ++k)
+    if (c[k] < 0) throw InputError(what + ": vertices lack the property '" + names[k] + "'");
   return c;
 }
 
 // One vertex per line with exactly one value per property; then as many further non-empty lines as
 // the later elements have records, no more, no fewer.
-std::vector<Eigen::Vector3d> readAsciiVertices(std::istream& in, const std::vector<PlyElement>& elements,
-                                               const std::string& what) {
+// Returns the values of the columns `c` per vertex, vertex after vertex.
+std::vector<double> readAsciiVertices(std::istream& in, const std::vector<PlyElement>& elements,
+                                      const std::vector<int>& c, const std::string& what) {
   const PlyElement& vertex = elements.front();
-  const XyzColumns c = findXyz(vertex, what);
-  std::vector<Eigen::Vector3d> pts(vertex.count);
+  std::vector<double> pts;
+  pts.reserve(vertex.count * c.size());
   std::vector<double> v(vertex.properties.size());
   std::string line, token;
   for (std::size_t i = 0; i < vertex.count; ++i) {
@@ -144,7 +146,7 @@ std::vector<Eigen::Vector3d> readAsciiVertices(std::istream& in, const std::vect
     if (n != v.size())
       throw InputError(what + ": vertex " + std::to_string(i) + " has " + std::to_string(n) +
                        " values, the header declares " + std::to_string(v.size()));
-    pts[i] = {v[c.x], v[c.y], v[c.z]};
+    for (const int k : c) pts.push_back(v[k]);
   }
   std::uint64_t expected = 0;
   for (std::size_t e = 1; e < elements.size(); ++e) expected += elements[e].count;
@@ -156,14 +158,13 @@ std::vector<Eigen::Vector3d> readAsciiVertices(std::istream& in, const std::vect
   return pts;
 }
 
-std::vector<Eigen::Vector3d> readBinaryVertices(std::istream& in, const std::vector<PlyElement>& elements,
-                                                const std::string& what) {
+std::vector<double> readBinaryVertices(std::istream& in, const std::vector<PlyElement>& elements,
+                                       const std::vector<int>& c, const std::string& what) {
   const PlyElement& vertex = elements.front();
-  const XyzColumns c = findXyz(vertex, what);
   std::vector<int> off(vertex.properties.size() + 1, 0);
   for (std::size_t i = 0; i < vertex.properties.size(); ++i)
     off[i + 1] = off[i] + io_internal::plyTypeSize(vertex.properties[i].type);
-  for (const int i : {c.x, c.y, c.z}) {
+  for (const int i : c) {
     const std::string& t = vertex.properties[i].type;
     if (t != "float" && t != "float32" && t != "double" && t != "float64")
       throw InputError(what + ": coordinates must be float or double");
@@ -180,11 +181,12 @@ std::vector<Eigen::Vector3d> readBinaryVertices(std::istream& in, const std::vec
     std::memcpy(&d, p, 8);
     return d;
   };
-  std::vector<Eigen::Vector3d> pts(vertex.count);
+  std::vector<double> pts;
+  pts.reserve(vertex.count * c.size());
   for (std::size_t i = 0; i < vertex.count; ++i) {
     if (!in.read(rec.data(), static_cast<std::streamsize>(rec.size())))
       throw InputError(what + ": truncated at vertex " + std::to_string(i));
-    pts[i] = {get(c.x), get(c.y), get(c.z)};
+    for (const int k : c) pts.push_back(get(k));
   }
   if (elements.size() == 1 && in.peek() != std::char_traits<char>::eof())
     throw InputError(what + ": data after the " + std::to_string(vertex.count) +
@@ -194,7 +196,10 @@ std::vector<Eigen::Vector3d> readBinaryVertices(std::istream& in, const std::vec
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
+namespace {
+// The named vertex properties of an ASCII or binary PLY, per vertex, all finite.
+std::vector<double> readVertexColumns(const std::filesystem::path& path,
+                                      const std::vector<std::string>& names) {
   const std::string what = path.string();
   std::error_code ec;
   const std::uint64_t bytes = std::filesystem::file_size(path, ec);
@@ -204,17 +209,36 @@ std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
   if (h.elements.empty() || h.elements.front().name != "vertex")
     throw InputError(what +
                      (h.elements.empty() ? ": no vertex element" : ": the vertex element must come first"));
-  std::vector<Eigen::Vector3d> pts;
+  const std::vector<int> c = findColumns(h.elements.front(), names, what);
+  std::vector<double> v;
   if (h.format == PlyFormat::kAscii)
-    pts = readAsciiVertices(in, h.elements, what);
+    v = readAsciiVertices(in, h.elements, c, what);
   else if (h.format == PlyFormat::kBinaryLittleEndian)
-    pts = readBinaryVertices(in, h.elements, what);
+    v = readBinaryVertices(in, h.elements, c, what);
   else
     throw InputError(what + ": unsupported PLY format 'binary_big_endian'");
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    if (!pts[i].allFinite())
-      throw InputError(what + ": non-finite coordinate at vertex " + std::to_string(i));
-  return pts;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw InputError(what + ": non-finite " + (i % c.size() < 3 ? "coordinate" : "normal") + " at vertex " +
+                       std::to_string(i / c.size()));
+  return v;
+}
+
+std::vector<Eigen::Vector3d> column3(const std::vector<double>& v, std::size_t stride, std::size_t first) {
+  std::vector<Eigen::Vector3d> out(v.size() / stride);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = {v[i * stride + first], v[i * stride + first + 1], v[i * stride + first + 2]};
+  return out;
+}
+}  // namespace
+
+std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path) {
+  return column3(readVertexColumns(path, {"x", "y", "z"}), 3, 0);
+}
+
+OrientedPointCloud readOrientedPointCloud(const std::filesystem::path& path) {
+  const std::vector<double> v = readVertexColumns(path, {"x", "y", "z", "nx", "ny", "nz"});
+  return {column3(v, 6, 0), column3(v, 6, 3)};
 }
 
 void writePathCsv(const std::filesystem::path& path, const ScanResult& scan) {

@@ -19,6 +19,14 @@ void writePointCloudPly(const std::filesystem::path& path, const std::vector<Eig
 // anything malformed.
 std::vector<Eigen::Vector3d> readPointCloud(const std::filesystem::path& path);
 
+// Positions and normals (x y z nx ny nz) of an ASCII or binary PLY point cloud such as points.ply, in
+// file order. Throws InputError naming the file when a property is missing, malformed or not finite.
+struct OrientedPointCloud {
+  std::vector<Eigen::Vector3d> points;   // mm
+  std::vector<Eigen::Vector3d> normals;  // as stored (unit in a scan's points.ply)
+};
+OrientedPointCloud readOrientedPointCloud(const std::filesystem::path& path);
+
 // path.csv: index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z (one row per probe;
 // result is surface|boundary; measured columns empty for boundary probes).
 void writePathCsv(const std::filesystem::path& path, const ScanResult& scan);

@@ -1,0 +1,77 @@
+#pragma once
+// The post-processing step of the paper ("rasterisation is achieved in post-processing"): from the
+// points and normals a finished scan discovered, an ordered raster path for the NDT pass.
+//
+// How the rows are made. Each point gets a row direction t (the reference direction projected into its
+// tangent plane) and a cross direction c = n x t. Two surface coordinates are fitted by least squares
+// over the k-nearest-neighbour graph of the cloud: u with grad u = t and v with grad v = c (on a
+// developable part along its straight generators both are arc lengths; on a doubly curved part the
+// field is not integrable and v is its best fit, so rows are as parallel as the surface allows). Rows
+// are the lines v = v0 + k d, waypoints the points u = u0 + m d along them (the lattice is anchored at
+// the smallest u and v, so a scan on a grid of pitch d gets its own points back). A waypoint exists
+// where it stands on a discovered point (within d/4 in (u, v)) or lies between discovered points on
+// both sides of it, along the row or across it, within `gapRadius` d; its position is the nearest such
+// point moved in its tangent plane by the (u, v) offset, its normal that point's. A row segment is a
+// run of consecutive existing waypoints (and ends where two of them lie more than 1.5 d apart): it
+// never spans a hole or cut-out, and never reaches beyond the discovered region's edge.
+// Row segments are driven boustrophedon-wise: from the first row's first segment on, the next is the
+// unvisited segment whose nearer end is nearest (ties: lower row, lower u), entered at that end.
+// Each connected part of the cloud (neighbours within `linkRadius` d) is parametrised on its own.
+#include <Eigen/Core>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace csfa {
+
+struct RasterOptions {
+  double spacing = 3.0;                   // pitch d between rows and between waypoints, mm; (0, 1000]
+  std::optional<Eigen::Vector3d> prefer;  // row direction, projected into each tangent plane; finite,
+                                          // non-zero, not along the normal everywhere; default none:
+                                          // the cloud's principal axis (see rasterDirection)
+  double gapRadius = 1.05;  // a waypoint needs a discovered point within this many d: one step (the
+                           // coverage radius) and 5 % for noise and chords; [0.5, 1.5]
+  double linkRadius = 2.0;   // graph neighbours lie within this many d; [1, 5]
+  std::size_t neighbours = 8;  // k of the neighbour graph; [4, 32]
+};
+void validate(const RasterOptions& options);  // throws ParameterError naming the option
+
+template <class Fields>
+void describeFields(RasterOptions& o, Fields&& f) {
+  f("spacing", o.spacing, "Raster pitch d, mm, in (0, 1000] (default: the scan's step)");
+  f("prefer", o.prefer, "Row direction DX,DY,DZ, projected into each tangent plane (default: principal axis)");
+}
+
+// The reference row direction when none is preferred: the principal axis of the points (largest
+// variance); when the two largest variances are within 5 % (a square plate, a bowl) there is no clear
+// principal axis and the world axis x, y or z with the largest extent of the points' box is taken
+// instead (the first of those within 5 % of the largest). Unit, its largest component positive.
+Eigen::Vector3d rasterDirection(const std::vector<Eigen::Vector3d>& points, std::string* source = nullptr);
+
+struct RasterSegment {
+  std::size_t first = 0;  // index of its first waypoint in RasterPath::points
+  std::size_t count = 0;  // waypoints, consecutive ones d apart in (u, v)
+  std::size_t row = 0;    // row index (rows of all connected parts numbered together)
+};
+
+struct RasterPath {
+  std::vector<Eigen::Vector3d> points;   // waypoints in driving order, mm
+  std::vector<Eigen::Vector3d> normals;  // unit, towards the sensor side
+  std::vector<RasterSegment> segments;   // row segments in driving order
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // the reference row direction used (unit)
+  std::string directionSource;                           // "prefer", "principal axis" or "world axis"
+  std::size_t rows = 0;                                  // rows holding at least one waypoint
+  std::size_t parts = 0;                                 // connected parts of the cloud
+  double length = 0.0;           // path length through all waypoints in order, mm
+  std::size_t jumps = 0;         // moves between consecutive waypoints longer than 2 d
+  double jumpLength = 0.0;       // their total length, mm
+  double maxRowSpacing = 0.0;    // largest distance between consecutive waypoints of one segment, mm
+};
+
+// Throws InputError on an empty cloud, sizes that differ, non-finite or zero normals, and
+// ParameterError on bad options (a --prefer along the normal at every point names "prefer").
+RasterPath rasterPath(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
+                      const RasterOptions& options);
+
+}  // namespace csfa

@@ -1,0 +1,374 @@
+#include "csfa/planner/raster_path.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <nanoflann.hpp>
+#include <numeric>
+#include <unordered_map>
+
+#include "csfa/error.h"
+#include "csfa/geometry/tangent_frame.h"
+
+namespace csfa {
+
+void validate(const RasterOptions& o) {
+  if (!(o.spacing > 0.0 && o.spacing <= 1000.0))
+    throw ParameterError("spacing", "must be in (0, 1000] mm, got " + formatNumber(o.spacing));
+  if (o.prefer && (!o.prefer->allFinite() || !(o.prefer->norm() > 0.0)))
+    throw ParameterError("prefer", "must be a finite non-zero direction");
+  if (!(o.gapRadius >= 0.5 && o.gapRadius <= 1.5))
+    throw ParameterError("gap_radius", "must be in [0.5, 1.5] steps, got " + formatNumber(o.gapRadius));
+  if (!(o.linkRadius >= 1.0 && o.linkRadius <= 5.0))
+    throw ParameterError("link_radius", "must be in [1, 5] steps, got " + formatNumber(o.linkRadius));
+  if (o.neighbours < 4 || o.neighbours > 32)
+    throw ParameterError("neighbours", "must be in [4, 32], got " + std::to_string(o.neighbours));
+}
+
+namespace {
+
+// Unit, its largest component positive (a direction's sign fixed so the same cloud gives the same rows).
+Eigen::Vector3d canonical(Eigen::Vector3d v) {
+  v.normalize();
+  Eigen::Index k = 0;
+  v.cwiseAbs().maxCoeff(&k);
+  return v[k] < 0.0 ? Eigen::Vector3d(-v) : v;
+}
+
+struct PointsAdaptor {
+  const std::vector<Eigen::Vector3d>& points;
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][static_cast<int>(dim)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
+                                                   PointsAdaptor, 3, std::size_t>;
+
+using Edge = std::pair<std::size_t, std::size_t>;  // i < j
+
+// Edges to the k nearest neighbours within `radius`, each once, sorted.
+std::vector<Edge> neighbourGraph(const std::vector<Eigen::Vector3d>& p, std::size_t k, double radius) {
+  const PointsAdaptor adaptor{p};
+  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(12));
+  const std::size_t want = std::min(k + 1, p.size());
+  std::vector<std::size_t> idx(want);
+  std::vector<double> dist(want);
+  std::vector<Edge> edges;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t n = tree.knnSearch(p[i].data(), want, idx.data(), dist.data());
+    for (std::size_t m = 0; m < n; ++m)
+      if (idx[m] != i && dist[m] <= radius * radius) edges.emplace_back(std::min(i, idx[m]), std::max(i, idx[m]));
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+// Connected part of every point (numbered by their first point).
+std::vector<std::size_t> components(std::size_t n, const std::vector<Edge>& edges, std::size_t& count) {
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](std::size_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (const auto& [i, j] : edges) {
+    const std::size_t a = find(i), b = find(j);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<std::size_t> label(n), id(n, n);
+  count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t r = find(i);
+    if (id[r] == n) id[r] = count++;
+    label[i] = id[r];
+  }
+  return label;
+}
+
+// Least-squares fields u, v over one part's points (global indices `members`, local edges): u_j - u_i =
+// t_ij . (p_j - p_i), v_j - v_i = c_ij . (p_j - p_i), with t_ij, c_ij the two ends' directions averaged.
+// A tiny ridge term fixes the free constant (the right-hand side has zero sum, so the mean is ~0).
+void fitCoordinates(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& t,
+                    const std::vector<Eigen::Vector3d>& c, const std::vector<std::size_t>& members,
+                    const std::vector<Edge>& edges, std::vector<double>& u, std::vector<double>& v) {
+  const auto n = static_cast<Eigen::Index>(members.size());
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd bu = Eigen::VectorXd::Zero(n), bv = Eigen::VectorXd::Zero(n);
+  for (const auto& [a, b] : edges) {
+    const std::size_t i = members[a], j = members[b];
+    const Eigen::Vector3d delta = p[j] - p[i];
+    const double du = (t[i] + t[j]).normalized().dot(delta), dv = (c[i] + c[j]).normalized().dot(delta);
+    const auto ia = static_cast<Eigen::Index>(a), ib = static_cast<Eigen::Index>(b);
+    triplets.emplace_back(ia, ia, 1.0);
+    triplets.emplace_back(ib, ib, 1.0);
+    triplets.emplace_back(ia, ib, -1.0);
+    triplets.emplace_back(ib, ia, -1.0);
+    bu[ib] += du;
+    bu[ia] -= du;
+    bv[ib] += dv;
+    bv[ia] -= dv;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) triplets.emplace_back(i, i, 1e-9);
+  Eigen::SparseMatrix<double> L(n, n);
+  L.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
+  if (solver.info() != Eigen::Success) throw InputError("raster: the surface coordinates could not be fitted");
+  const Eigen::VectorXd su = solver.solve(bu), sv = solver.solve(bv);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    u[members[static_cast<std::size_t>(i)]] = su[i];
+    v[members[static_cast<std::size_t>(i)]] = sv[i];
+  }
+}
+
+// Where the fitted coordinates stretch (a doubly curved part, near a point where the reference
+// direction runs along the normal), lattice neighbours can lie far apart on the surface: a segment ends
+// where two consecutive waypoints are more than this many d apart.
+constexpr double kMaxStretch = 1.5;
+
+struct Cell {
+  std::int64_t m, k;
+  bool operator==(const Cell& o) const { return m == o.m && k == o.k; }
+};
+struct CellHash {
+  std::size_t operator()(const Cell& c) const {
+    return std::hash<std::int64_t>()(c.m * 73856093 ^ c.k * 19349663);
+  }
+};
+
+struct Piece {
+  std::vector<Eigen::Vector3d> points, normals;
+  std::size_t row = 0;
+};
+
+using CellGrid = std::unordered_map<Cell, std::vector<std::size_t>, CellHash>;
+
+// The discovered point a waypoint at (uq, vq) (lattice cell m, k) stands on, or none (n = u.size()).
+// A waypoint stands on its nearest point within 1/4 d, or, within `gap` d, between points on both
+// sides of it along the row or across it (each within d/2 of the line through it): then the surface
+// runs through it. A waypoint beyond the discovered region's edge (over a hole) has points on one
+// side only and is refused, however near they are.
+std::size_t support(const CellGrid& grid, const std::vector<double>& u, const std::vector<double>& v,
+                    double uq, double vq, std::int64_t m, std::int64_t k, double d, double gap) {
+  const std::size_t none = u.size();
+  std::size_t best = none;
+  double bestDist = std::numeric_limits<double>::infinity();
+  bool below[2] = {false, false}, above[2] = {false, false};  // [0] along u, [1] along v
+  const int reach = static_cast<int>(std::ceil(gap)) + 1;
+  for (int dk = -reach; dk <= reach; ++dk)
+    for (int dm = -reach; dm <= reach; ++dm) {
+      const auto it = grid.find({m + dm, k + dk});
+      if (it == grid.end()) continue;
+      for (const std::size_t i : it->second) {
+        const double du = u[i] - uq, dv = v[i] - vq, dist = std::hypot(du, dv);
+        if (!(dist <= gap * d)) continue;
+        if (dist < bestDist || (dist == bestDist && i < best)) {
+          best = i;
+          bestDist = dist;
+        }
+        if (std::abs(dv) <= 0.5 * d) (du < 0 ? below[0] : above[0]) = true;
+        if (std::abs(du) <= 0.5 * d) (dv < 0 ? below[1] : above[1]) = true;
+      }
+    }
+  if (best == none) return none;
+  if (bestDist <= 0.25 * d || (below[0] && above[0]) || (below[1] && above[1])) return best;
+  return none;
+}
+
+// One part's row segments in row order, then u order; rows numbered from `rowBase`.
+std::vector<Piece> partSegments(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& n,
+                                const std::vector<Eigen::Vector3d>& t, const std::vector<Eigen::Vector3d>& c,
+                                const std::vector<std::size_t>& members, const std::vector<double>& u,
+                                const std::vector<double>& v, double d, double gap, std::size_t rowBase,
+                                std::size_t& rowsUsed) {
+  double u0 = std::numeric_limits<double>::infinity(), v0 = u0;
+  for (const std::size_t i : members) {
+    u0 = std::min(u0, u[i]);
+    v0 = std::min(v0, v[i]);
+  }
+  // Points hashed by their lattice cell; a waypoint looks at the cells around it.
+  CellGrid grid;
+  std::int64_t kMax = 0, mMax = 0;
+  for (const std::size_t i : members) {
+    const Cell cell{std::llround((u[i] - u0) / d), std::llround((v[i] - v0) / d)};
+    grid[cell].push_back(i);
+    kMax = std::max(kMax, cell.k);
+    mMax = std::max(mMax, cell.m);
+  }
+  std::vector<Piece> pieces;
+  rowsUsed = 0;
+  for (std::int64_t k = 0; k <= kMax; ++k) {
+    Piece open;
+    bool rowUsed = false;
+    auto close = [&] {
+      if (!open.points.empty()) pieces.push_back(std::move(open));
+      open = Piece{};
+    };
+    for (std::int64_t m = 0; m <= mMax; ++m) {
+      const double uq = u0 + m * d, vq = v0 + k * d;
+      const std::size_t best = support(grid, u, v, uq, vq, m, k, d, gap);
+      if (best == p.size()) {
+        close();
+        continue;
+      }
+      const Eigen::Vector3d w = p[best] + (uq - u[best]) * t[best] + (vq - v[best]) * c[best];
+      if (!open.points.empty() && (w - open.points.back()).norm() > kMaxStretch * d) close();
+      if (open.points.empty()) open.row = rowBase + rowsUsed;
+      open.points.push_back(w);
+      open.normals.push_back(n[best]);
+      rowUsed = true;
+    }
+    close();
+    if (rowUsed) ++rowsUsed;
+  }
+  return pieces;
+}
+
+// Boustrophedon order: from the first piece on, the nearest unvisited end, entered there.
+void order(std::vector<Piece>& pieces, RasterPath& out) {
+  std::vector<char> done(pieces.size(), 0);
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  for (std::size_t step = 0; step < pieces.size(); ++step) {
+    std::size_t best = 0;
+    bool reverse = false;
+    if (step == 0) {
+      best = 0;
+    } else {
+      double bestDist = std::numeric_limits<double>::infinity();
+      for (std::size_t s = 0; s < pieces.size(); ++s) {
+        if (done[s]) continue;
+        const double a = (pieces[s].points.front() - at).norm(), b = (pieces[s].points.back() - at).norm();
+        if (a < bestDist) {
+          best = s;
+          bestDist = a;
+          reverse = false;
+        }
+        if (b < bestDist) {
+          best = s;
+          bestDist = b;
+          reverse = true;
+        }
+      }
+    }
+    done[best] = 1;
+    Piece& piece = pieces[best];
+    if (reverse) {
+      std::reverse(piece.points.begin(), piece.points.end());
+      std::reverse(piece.normals.begin(), piece.normals.end());
+    }
+    out.segments.push_back({out.points.size(), piece.points.size(), piece.row});
+    out.points.insert(out.points.end(), piece.points.begin(), piece.points.end());
+    out.normals.insert(out.normals.end(), piece.normals.begin(), piece.normals.end());
+    at = piece.points.back();
+  }
+}
+
+void measure(RasterPath& r, double d) {
+  for (std::size_t i = 1; i < r.points.size(); ++i) {
+    const double move = (r.points[i] - r.points[i - 1]).norm();
+    r.length += move;
+    if (move > 2.0 * d) {
+      ++r.jumps;
+      r.jumpLength += move;
+    }
+  }
+  for (const RasterSegment& s : r.segments)
+    for (std::size_t i = s.first + 1; i < s.first + s.count; ++i)
+      r.maxRowSpacing = std::max(r.maxRowSpacing, (r.points[i] - r.points[i - 1]).norm());
+}
+
+}  // namespace
+
+Eigen::Vector3d rasterDirection(const std::vector<Eigen::Vector3d>& points, std::string* source) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= double(std::max<std::size_t>(points.size(), 1));
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& p : points) {
+    cov += (p - mean) * (p - mean).transpose();
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
+  const Eigen::Vector3d ev = eig.eigenvalues();
+  if (ev[1] < 0.95 * ev[2]) {
+    if (source) *source = "principal axis";
+    return canonical(eig.eigenvectors().col(2));
+  }
+  const Eigen::Vector3d extent = hi - lo;
+  int axis = 0;
+  while (extent[axis] < 0.95 * extent.maxCoeff()) ++axis;
+  if (source) *source = "world axis";
+  return Eigen::Vector3d::Unit(axis);
+}
+
+RasterPath rasterPath(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
+                      const RasterOptions& options) {
+  validate(options);
+  if (points.empty()) throw InputError("raster: the scan has no points");
+  if (normals.size() != points.size())
+    throw InputError("raster: " + std::to_string(points.size()) + " points but " +
+                     std::to_string(normals.size()) + " normals");
+  std::vector<Eigen::Vector3d> n(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite() || !normals[i].allFinite() || !(normals[i].norm() > 1e-9))
+      throw InputError("raster: point " + std::to_string(i) + " has a non-finite position or a zero normal");
+    n[i] = normals[i].normalized();
+  }
+  const double d = options.spacing;
+  RasterPath out;
+  out.direction = options.prefer ? Eigen::Vector3d(options.prefer->normalized())
+                                 : rasterDirection(points, &out.directionSource);
+  if (options.prefer) out.directionSource = "prefer";
+
+  // Row and cross directions per point; where the reference is (nearly) along the normal, the
+  // Gram-Schmidt frame's x stands in.
+  std::vector<Eigen::Vector3d> t(points.size()), c(points.size());
+  std::size_t along = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    Eigen::Vector3d a = out.direction - out.direction.dot(n[i]) * n[i];
+    if (a.norm() < 0.1) {
+      ++along;
+      a = tangentFrame(n[i]).x;
+    }
+    t[i] = a.normalized();
+    c[i] = n[i].cross(t[i]);
+  }
+  if (options.prefer && along == points.size())
+    throw ParameterError("prefer", "lies along the surface normal at every point: no row direction");
+
+  const std::vector<Edge> edges = neighbourGraph(points, options.neighbours, options.linkRadius * d);
+  std::size_t partCount = 0;
+  const std::vector<std::size_t> part = components(points.size(), edges, partCount);
+  out.parts = partCount;
+  std::vector<std::vector<std::size_t>> members(partCount);
+  std::vector<std::size_t> local(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    local[i] = members[part[i]].size();
+    members[part[i]].push_back(i);
+  }
+  std::vector<std::vector<Edge>> partEdges(partCount);
+  for (const auto& [i, j] : edges) partEdges[part[i]].emplace_back(local[i], local[j]);
+
+  std::vector<double> u(points.size()), v(points.size());
+  std::vector<Piece> pieces;
+  for (std::size_t q = 0; q < partCount; ++q) {
+    fitCoordinates(points, t, c, members[q], partEdges[q], u, v);
+    std::size_t rows = 0;
+    std::vector<Piece> more = partSegments(points, n, t, c, members[q], u, v, d, options.gapRadius, out.rows, rows);
+    out.rows += rows;
+    for (Piece& piece : more) pieces.push_back(std::move(piece));
+  }
+  order(pieces, out);
+  measure(out, d);
+  return out;
+}
+
+}  // namespace csfa
