@@ -4,7 +4,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/csfaWarnings.cmake)
 add_executable(csfa_bench_report report.cpp)
 set_target_properties(csfa_bench_report PROPERTIES OUTPUT_NAME csfa-bench-report
                                                    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_include_directories(csfa_bench_report PRIVATE ${PCL_INCLUDE_DIRS})
+# The order section switches the shortest order's search (libcsfa/src/planner/internal/open_list.h).
+target_include_directories(csfa_bench_report PRIVATE ${PCL_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/libcsfa/src)
 target_compile_definitions(csfa_bench_report PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(csfa_bench_report PRIVATE csfa::csfa csfa::meshes ${PCL_LIBRARIES} TBB::tbb
                                                 nlohmann_json::nlohmann_json)

@@ -7,6 +7,8 @@
 //                vs PCL KdTreeFLANN (the previous implementation), one thread and all threads.
 //   curvature    jet-fitted principal curvatures (CGAL) per 1e5 mesh vertices vs the normal-based
 //                estimator (curvature/normal_curvatures.h) on the same vertices, normals and radius;
+//   order        the shortest probe order vs lifo on the bowl, and vs its former scan over the open list
+//                (`csfa-bench-report --order` runs this section alone);
 //   sweep        a meshes x steps x leaf widths sweep, serial vs all cores and vs two threads (results
 //                must be identical).
 // Usage: csfa-bench-report [--quick]   (--quick: smaller sizes, for a smoke run)
@@ -29,7 +31,9 @@
 #include "csfa/io/scan_files.h"
 #include "csfa/mesh/sample.h"
 #include "csfa/metrics/coverage.h"
+#include "csfa/scan/simulated_scan.h"
 #include "csfa/scan/sweep.h"
+#include "planner/internal/open_list.h"
 #include "workloads.h"
 
 namespace csfa::bench {
@@ -274,6 +278,44 @@ nlohmann::json curvatureSection(bool quick) {
           {"q995_normals_per_mm", normalCurvatureQuantile(fromNormals, 0.995)}};
 }
 
+// The shortest order against lifo on the bowl (d = 3 mm, Eq. 3 leaf, no metrics): planner + sensor
+// seconds of each, and the shortest order with the scan over the whole open list it used before its
+// grid index (planner/internal/open_list.h); both searches must give the same probes.
+nlohmann::json orderSection(bool quick) {
+  const TriangleMesh bowl = meshes::makePiece("bowl");
+  SimulatedScanOptions o;
+  o.step = 3.0;
+  o.kappa = meshes::pieceInfo("bowl").kappaMax;
+  o.evaluate = false;
+  const int reps = quick ? 1 : 2;
+  auto seconds = [&](ProbeOrder order, internal::NearestSearch search, SimulatedScan* keep) {
+    internal::nearestSearchMode() = search;
+    o.order = order;
+    const double t = best(reps, [&] {
+      SimulatedScan s = simulateScan(bowl, o);
+      if (keep) *keep = std::move(s);
+    });
+    internal::nearestSearchMode() = internal::NearestSearch::Indexed;
+    return t;
+  };
+  SimulatedScan indexed, linear;
+  const double lifo = seconds(ProbeOrder::Lifo, internal::NearestSearch::Indexed, nullptr);
+  const double shortest = seconds(ProbeOrder::Shortest, internal::NearestSearch::Indexed, &indexed);
+  const double scan = seconds(ProbeOrder::Shortest, internal::NearestSearch::Linear, &linear);
+  bool same = indexed.scan.probes.size() == linear.scan.probes.size();
+  for (std::size_t i = 0; same && i < indexed.scan.probes.size(); ++i)
+    same = indexed.scan.probes[i].target == linear.scan.probes[i].target;
+  return {{"bowl",
+           {{"lifo_s", lifo},
+            {"shortest_s", shortest},
+            {"shortest_linear_scan_s", scan},
+            {"shortest_over_lifo", shortest / lifo},
+            {"shortest_linear_scan_over_lifo", scan / lifo},
+            {"index_speedup", scan / shortest},
+            {"probes", indexed.scan.probes.size()},
+            {"identical", same}}}};
+}
+
 bool sameResults(const std::vector<SimulatedScan>& a, const std::vector<SimulatedScan>& b) {
   bool same = a.size() == b.size();
   for (std::size_t i = 0; same && i < a.size(); ++i)
@@ -386,6 +428,10 @@ int main(int argc, char** argv) {
     std::cout << r.dump() << "\n";
     return 0;
   }
+  if (argc > 1 && std::strcmp(argv[1], "--order") == 0) {
+    std::cout << nlohmann::json{{"order", orderSection(false)}}.dump() << "\n";
+    return 0;
+  }
   const double t0 = now();
   nlohmann::json report;
   report["cores"] = std::thread::hardware_concurrency();
@@ -398,6 +444,7 @@ int main(int argc, char** argv) {
   report["ground_truth"] = groundTruthSection(all[1], runs[1], quick);
   report["curvature"] = curvatureSection(quick);
   report["sweep"] = sweepSection(quick);
+  report["order"] = orderSection(quick);
   {
     std::ifstream load("/proc/loadavg");
     double one = 0.0;

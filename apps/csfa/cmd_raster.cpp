@@ -120,7 +120,8 @@ const CommandRegistration kRaster{
       auto c = std::make_shared<RasterCommand>();
       auto binder = std::make_shared<OptionBinder>(sub);
       c->sub = &sub;
-      sub.add_option("--scan", c->scan, "A finished scan folder (its points.ply, ASCII or binary)")->required();
+      sub.add_option("--scan", c->scan, "A finished scan folder (its points.ply, ASCII or binary)")
+          ->required();
       describeFields(c->options, *binder);
       c->mesh.addOptions(sub);
       sub.add_option("--out", c->out, "Output folder")->required();

@@ -2,12 +2,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <deque>
+#include <limits>
+#include <random>
+#include <set>
+#include <tuple>
 
 #include "csfa/error.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/metrics/path_metrics.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/scan/simulated_scan.h"
+#include "planner/internal/open_list.h"
 #include "support/fixtures.h"
 
 namespace csfa {
@@ -168,6 +174,111 @@ TEST(ProbeOrder, PreferKeepsRowsParallelToTheAxisOfACylinder) {
   const auto [along, across] = alongAndAcross(s.scan, Eigen::Vector3d::UnitX());
   EXPECT_GT(along, 0.85);
   EXPECT_GT(along + across, 0.99);
+}
+
+// The shortest order's step as it was first written, over a std::deque: the oracle for the open list.
+std::vector<Hypothesis> referenceNearestToTop(std::deque<Hypothesis>& open, const Eigen::Vector3d& last,
+                                              const std::function<bool(const Eigen::Vector3d&)>& occupied) {
+  std::vector<char> taken(open.size(), 0);
+  std::size_t best = open.size();
+  double bestDistance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = open.size(); i-- > 0;) {
+    const double distance = (open[i].point - last).norm();
+    if (!(distance < bestDistance)) continue;
+    if (occupied(open[i].point)) {
+      taken[i] = 1;
+      continue;
+    }
+    best = i;
+    bestDistance = distance;
+  }
+  std::deque<Hypothesis> kept;
+  std::vector<Hypothesis> dropped;
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    if (taken[i])
+      dropped.push_back(open[i]);
+    else if (i != best)
+      kept.push_back(open[i]);
+  }
+  if (best < open.size()) kept.push_back(open[best]);
+  open.swap(kept);
+  return dropped;
+}
+
+// Random pushes at both ends, pops and shortest steps on points of a small lattice (so that distances
+// tie), with a growing set of occupied points: both searches of the open list leave exactly the
+// oracle's stack and drop exactly its entries, in its order.
+TEST(ShortestOpenList, BothSearchesMatchTheDequeOracleStepForStep) {
+  for (const auto mode : {internal::NearestSearch::Indexed, internal::NearestSearch::Linear}) {
+    internal::nearestSearchMode() = mode;
+    for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+      std::mt19937 rng(seed);
+      std::uniform_int_distribution<int> coord(-12, 12), op(0, 9);
+      std::set<std::tuple<int, int, int>> occupiedCells;
+      auto key = [](const Eigen::Vector3d& p) {
+        return std::make_tuple(int(std::lround(p.x())), int(std::lround(p.y())), int(std::lround(p.z())));
+      };
+      const auto occupied = [&](const Eigen::Vector3d& p) { return occupiedCells.count(key(p)) > 0; };
+      internal::OpenList list;
+      std::deque<Hypothesis> oracle;
+      for (int step = 0; step < 3000; ++step) {
+        const int o = op(rng);
+        const Hypothesis h{Eigen::Vector3d(coord(rng), coord(rng), coord(rng) / 4), Eigen::Vector3d::UnitZ(),
+                           step};
+        if (o <= 3) {
+          list.push_back(h);
+          oracle.push_back(h);
+        } else if (o == 4) {
+          list.push_front(h);
+          oracle.push_front(h);
+        } else if (o <= 6 && !oracle.empty()) {
+          ASSERT_EQ(list.back().parent, oracle.back().parent);
+          list.pop_back();
+          oracle.pop_back();
+        } else if (o == 7) {
+          occupiedCells.insert(key(h.point));
+        } else if (!oracle.empty()) {
+          const Eigen::Vector3d last(coord(rng), coord(rng), 0);
+          const std::vector<Hypothesis> a = list.moveNearestFreeToTop(last, 2.0, occupied);
+          const std::vector<Hypothesis> b = referenceNearestToTop(oracle, last, occupied);
+          ASSERT_EQ(a.size(), b.size()) << "seed " << seed << " step " << step;
+          for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].parent, b[i].parent);
+        }
+        ASSERT_EQ(list.size(), oracle.size());
+        if (!oracle.empty()) ASSERT_EQ(list.back().parent, oracle.back().parent) << "seed " << seed;
+      }
+      // Unwind: the whole stack, top to bottom, is the oracle's.
+      while (!oracle.empty()) {
+        ASSERT_EQ(list.back().parent, oracle.back().parent);
+        list.pop_back();
+        oracle.pop_back();
+      }
+      EXPECT_TRUE(list.empty());
+    }
+  }
+  internal::nearestSearchMode() = internal::NearestSearch::Indexed;
+}
+
+// On real pieces the indexed search and the scan over the whole list give the same scan, probe for
+// probe (targets, outcomes, points) and the same dropped hypotheses.
+TEST(ShortestOpenList, IndexedSearchGivesTheLinearScansScanOnPieces) {
+  for (const auto& [piece, online] : std::vector<std::pair<std::string, bool>>{
+           {"plate_with_voids", false}, {"plate_with_cutout", true}, {"aerofoil", true}, {"saddle", true}}) {
+    internal::nearestSearchMode() = internal::NearestSearch::Linear;
+    const SimulatedScan linear = scanPiece(piece, ProbeOrder::Shortest, online);
+    internal::nearestSearchMode() = internal::NearestSearch::Indexed;
+    const SimulatedScan indexed = scanPiece(piece, ProbeOrder::Shortest, online);
+    const ScanResult &a = linear.scan, &b = indexed.scan;
+    ASSERT_EQ(a.probes.size(), b.probes.size()) << piece;
+    for (std::size_t i = 0; i < a.probes.size(); ++i) {
+      ASSERT_EQ(a.probes[i].target, b.probes[i].target) << piece << " probe " << i;
+      ASSERT_EQ(a.probes[i].outcome, b.probes[i].outcome) << piece << " probe " << i;
+    }
+    EXPECT_EQ(a.points, b.points) << piece;
+    EXPECT_EQ(a.aliased, b.aliased) << piece;
+    EXPECT_EQ(a.hypotheses, b.hypotheses) << piece;
+    EXPECT_GT(a.probes.size(), 1000u);
+  }
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 // The post-processed raster (planner/raster_path.h, `csfa raster`): a boustrophedon on the flat plate,
 // no row segment over a hole, rows along --prefer on a curved part, bad input refused, output replayable.
+#include "csfa/planner/raster_path.h"
+
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,13 +12,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "csfa/error.h"
 #include "csfa/io/ply_format.h"
 #include "csfa/io/scan_files.h"
 #include "csfa/meshes/test_pieces.h"
-#include "csfa/planner/raster_path.h"
 #include "csfa/raycast/embree_scene.h"
 #include "csfa/scan/simulated_scan.h"
 #include "support/fixtures.h"
@@ -236,10 +237,11 @@ TEST(RasterCli, BadInputIsOneLineAndExitTwoWithNothingWritten) {
   const auto empty = testing::freshTempDir("raster_empty");
   const auto noStep = scanFolder("raster_nostep", PlyFormat::Ascii, false);
   const auto nan = testing::freshTempDir("raster_nan");
-  writeText(nan / "points.ply",
-            "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float "
-            "z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n0 0 0 0 0 1\n3 0 nan 0 0 "
-            "1\n");
+  writeText(
+      nan / "points.ply",
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float "
+      "z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n0 0 0 0 0 1\n3 0 nan 0 0 "
+      "1\n");
   const auto out = testing::freshTempDir("raster_bad") / "out";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--scan " + (empty / "missing").string(), "--scan"},

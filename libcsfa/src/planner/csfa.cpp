@@ -11,6 +11,7 @@
 #include "csfa/geometry/tangent_frame.h"
 #include "csfa/planner/online_curvature.h"
 #include "memory/internal/address_space.h"
+#include "planner/internal/open_list.h"
 
 namespace csfa {
 
@@ -144,7 +145,7 @@ constexpr double kShortMovePerStep = 2.02;
 struct CsfaPlanner::State {
   CsfaOptions options;
   std::unique_ptr<VisitedMemory> memory;
-  std::deque<Hypothesis> open;  // a stack, with the bottom used by the scanline orders' extensions
+  internal::OpenList open;  // a stack, with the bottom used by the scanline orders' extensions
   ScanResult result;
   std::size_t budget = 0;
   std::vector<RowFrame> rows;                      // per point, scanline and shortest only
@@ -161,29 +162,12 @@ struct CsfaPlanner::State {
 
 // Shortest order: moves the free open hypothesis nearest to the last probe to the top of the stack
 // (the topmost of equally near ones) and drops the taken ones met on the way, keeping the others' order.
+// The open list finds it through a grid of cells 4 d wide over the open entries
+// (planner/internal/open_list.h), with the answer of a scan over the whole list.
 void CsfaPlanner::State::nearestToTop() {
-  std::vector<char> taken(open.size(), 0);
-  std::size_t best = open.size();
-  double bestDistance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = open.size(); i-- > 0;) {
-    const double distance = (open[i].point - last).norm();
-    if (!(distance < bestDistance)) continue;
-    if (options.rule == AliasRule::Consuming && memory->occupied(open[i].point)) {
-      taken[i] = 1;
-      continue;
-    }
-    best = i;
-    bestDistance = distance;
-  }
-  std::deque<Hypothesis> kept;
-  for (std::size_t i = 0; i < open.size(); ++i) {
-    if (taken[i])
-      drop(open[i].point);
-    else if (i != best)
-      kept.push_back(open[i]);
-  }
-  if (best < open.size()) kept.push_back(open[best]);
-  open.swap(kept);
+  const bool consuming = options.rule == AliasRule::Consuming;
+  const auto taken = [&](const Eigen::Vector3d& q) { return consuming && memory->occupied(q); };
+  for (const Hypothesis& h : open.moveNearestFreeToTop(last, 4.0 * options.step, taken)) drop(h.point);
 }
 
 // Lines 17-23. Lifo pushes the paper's UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y. The scanline orders push
@@ -289,7 +273,7 @@ std::optional<Hypothesis> CsfaPlanner::next() {
 }
 
 void CsfaPlanner::putBack(const std::vector<Hypothesis>& aside) {
-  std::deque<Hypothesis>& open = state_->open;
+  auto& open = state_->open;
   for (auto it = aside.rbegin(); it != aside.rend(); ++it) open.push_back(*it);
 }
 

@@ -63,7 +63,8 @@ std::vector<Edge> neighbourGraph(const std::vector<Eigen::Vector3d>& p, std::siz
   for (std::size_t i = 0; i < p.size(); ++i) {
     const std::size_t n = tree.knnSearch(p[i].data(), want, idx.data(), dist.data());
     for (std::size_t m = 0; m < n; ++m)
-      if (idx[m] != i && dist[m] <= radius * radius) edges.emplace_back(std::min(i, idx[m]), std::max(i, idx[m]));
+      if (idx[m] != i && dist[m] <= radius * radius)
+        edges.emplace_back(std::min(i, idx[m]), std::max(i, idx[m]));
   }
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -119,7 +120,8 @@ void fitCoordinates(const std::vector<Eigen::Vector3d>& p, const std::vector<Eig
   Eigen::SparseMatrix<double> L(n, n);
   L.setFromTriplets(triplets.begin(), triplets.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
-  if (solver.info() != Eigen::Success) throw InputError("raster: the surface coordinates could not be fitted");
+  if (solver.info() != Eigen::Success)
+    throw InputError("raster: the surface coordinates could not be fitted");
   const Eigen::VectorXd su = solver.solve(bu), sv = solver.solve(bv);
   for (Eigen::Index i = 0; i < n; ++i) {
     u[members[static_cast<std::size_t>(i)]] = su[i];
@@ -362,7 +364,8 @@ RasterPath rasterPath(const std::vector<Eigen::Vector3d>& points, const std::vec
   for (std::size_t q = 0; q < partCount; ++q) {
     fitCoordinates(points, t, c, members[q], partEdges[q], u, v);
     std::size_t rows = 0;
-    std::vector<Piece> more = partSegments(points, n, t, c, members[q], u, v, d, options.gapRadius, out.rows, rows);
+    std::vector<Piece> more =
+        partSegments(points, n, t, c, members[q], u, v, d, options.gapRadius, out.rows, rows);
     out.rows += rows;
     for (Piece& piece : more) pieces.push_back(std::move(piece));
   }

@@ -30,9 +30,9 @@ struct RasterOptions {
   std::optional<Eigen::Vector3d> prefer;  // row direction, projected into each tangent plane; finite,
                                           // non-zero, not along the normal everywhere; default none:
                                           // the cloud's principal axis (see rasterDirection)
-  double gapRadius = 1.05;  // a waypoint needs a discovered point within this many d: one step (the
-                           // coverage radius) and 5 % for noise and chords; [0.5, 1.5]
-  double linkRadius = 2.0;   // graph neighbours lie within this many d; [1, 5]
+  double gapRadius = 1.05;     // a waypoint needs a discovered point within this many d: one step (the
+                               // coverage radius) and 5 % for noise and chords; [0.5, 1.5]
+  double linkRadius = 2.0;     // graph neighbours lie within this many d; [1, 5]
   std::size_t neighbours = 8;  // k of the neighbour graph; [4, 32]
 };
 void validate(const RasterOptions& options);  // throws ParameterError naming the option
@@ -40,7 +40,8 @@ void validate(const RasterOptions& options);  // throws ParameterError naming th
 template <class Fields>
 void describeFields(RasterOptions& o, Fields&& f) {
   f("spacing", o.spacing, "Raster pitch d, mm, in (0, 1000] (default: the scan's step)");
-  f("prefer", o.prefer, "Row direction DX,DY,DZ, projected into each tangent plane (default: principal axis)");
+  f("prefer", o.prefer,
+    "Row direction DX,DY,DZ, projected into each tangent plane (default: principal axis)");
 }
 
 // The reference row direction when none is preferred: the principal axis of the points (largest
@@ -56,17 +57,17 @@ struct RasterSegment {
 };
 
 struct RasterPath {
-  std::vector<Eigen::Vector3d> points;   // waypoints in driving order, mm
-  std::vector<Eigen::Vector3d> normals;  // unit, towards the sensor side
-  std::vector<RasterSegment> segments;   // row segments in driving order
+  std::vector<Eigen::Vector3d> points;                   // waypoints in driving order, mm
+  std::vector<Eigen::Vector3d> normals;                  // unit, towards the sensor side
+  std::vector<RasterSegment> segments;                   // row segments in driving order
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // the reference row direction used (unit)
   std::string directionSource;                           // "prefer", "principal axis" or "world axis"
   std::size_t rows = 0;                                  // rows holding at least one waypoint
   std::size_t parts = 0;                                 // connected parts of the cloud
-  double length = 0.0;           // path length through all waypoints in order, mm
-  std::size_t jumps = 0;         // moves between consecutive waypoints longer than 2 d
-  double jumpLength = 0.0;       // their total length, mm
-  double maxRowSpacing = 0.0;    // largest distance between consecutive waypoints of one segment, mm
+  double length = 0.0;                                   // path length through all waypoints in order, mm
+  std::size_t jumps = 0;       // moves between consecutive waypoints longer than 2 d
+  double jumpLength = 0.0;     // their total length, mm
+  double maxRowSpacing = 0.0;  // largest distance between consecutive waypoints of one segment, mm
 };
 
 // Throws InputError on an empty cloud, sizes that differ, non-finite or zero normals, and

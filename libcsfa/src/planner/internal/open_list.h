@@ -1,0 +1,80 @@
+#pragma once
+// The CSFA planner's open list: a stack (push_back / back / pop_back) with a bottom (push_front), as a
+// std::deque of hypotheses was, plus the shortest order's search for the free open hypothesis nearest
+// to a position (CsfaPlanner::State::nearestToTop), answered through a uniform grid over the open
+// entries' points (built at the first search, then updated by every push and removal).
+//
+// Entries carry increasing sequence numbers from bottom to top. Moving an entry to the top leaves a
+// dead slot behind and appends it again; dropping an entry kills its slot. Dead slots are skipped and
+// compacted away once they outnumber the live ones, so the stack order of the live entries is exactly
+// that of the deque the list replaces.
+#include <Eigen/Core>
+#include <cstddef>
+#include <climits>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "csfa/planner/planner.h"
+
+namespace csfa::internal {
+
+// How moveNearestFreeToTop searches: through the k-d tree, or by the scan over the whole list it
+// replaced (kept as the reference the tests compare with, entry for entry).
+enum class NearestSearch { Indexed, Linear };
+// Process-wide choice for new searches; default Indexed. For the equivalence tests.
+NearestSearch& nearestSearchMode();
+
+class OpenList {
+ public:
+  OpenList();
+  ~OpenList();
+  OpenList(OpenList&&) noexcept;
+  OpenList& operator=(OpenList&&) noexcept;
+
+  void push_back(const Hypothesis& h);
+  void push_front(const Hypothesis& h);
+  const Hypothesis& back() const;  // the top; the list must not be empty
+  void pop_back();
+  bool empty() const { return live_ == 0; }
+  std::size_t size() const { return live_; }
+
+  // The shortest order's step. Going down from the top, an entry is a candidate while it is nearer to
+  // `last` than the nearest free one above it; a candidate for which `occupied` holds is taken, the
+  // nearest free one (the topmost of equally near ones) is moved to the top. Returns the taken entries,
+  // bottom first, which leave the list; the others keep their order. `cell` is the grid's cell width
+  // (mm, > 0), taken at the first call.
+  std::vector<Hypothesis> moveNearestFreeToTop(const Eigen::Vector3d& last, double cell,
+                                               const std::function<bool(const Eigen::Vector3d&)>& occupied);
+
+ private:
+  struct Slot {
+    Hypothesis h;
+    std::uint32_t uid = 0;  // index of its point in points_ (kept when the entry moves)
+    bool live = true;
+  };
+  struct Index;
+  Slot& slotOf(std::int64_t seq) { return slots_[static_cast<std::size_t>(seq - frontSeq_)]; }
+  void append(const Hypothesis& h, std::uint32_t uid);
+  void kill(std::int64_t seq);  // the slot leaves the list (and the tree)
+  void trim();                  // dead slots off both ends
+  void compact();
+  // The search itself, both ways: taken sequence numbers ascending, and the chosen one (or, when none
+  // is free, left as it was).
+  void searchLinear(const Eigen::Vector3d& last, const std::function<bool(const Eigen::Vector3d&)>& occupied,
+                    std::vector<std::int64_t>& taken, std::int64_t& best);
+  void searchIndexed(const Eigen::Vector3d& last, double cell, const std::function<bool(const Eigen::Vector3d&)>& occupied,
+                     std::vector<std::int64_t>& taken, std::int64_t& best);
+
+  std::deque<Slot> slots_;
+  std::int64_t frontSeq_ = 0;  // sequence number of slots_.front()
+  std::size_t live_ = 0, dead_ = 0;
+  std::vector<Eigen::Vector3d> points_;  // by uid: every point ever pushed
+  std::vector<std::int64_t> seqOfUid_;   // by uid: the live slot holding it, or kNoSlot
+  std::unique_ptr<Index> index_;         // built at the first indexed search
+  static constexpr std::int64_t kNoSlot = INT64_MIN;  // sequence numbers go negative (push_front)
+};
+
+}  // namespace csfa::internal
