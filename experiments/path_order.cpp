@@ -2,7 +2,9 @@
 // For every piece and order (lifo, scanline, shortest) and memory (the Eq. (3) leaf from the piece's
 // analytic kappa, and --online), one scan at d = 3 mm: probes, path length over probes x d, the
 // re-arrangements (moves longer than 2 d) and their share of the path, coverage, and with --robot the
-// UR10e's scan time, push-backs and transits (base at (-650, 0, -300), the tests' placement).
+// UR10e's scan time, push-backs and transits (base at (-650, 0, -300), the tests' placement) on the
+// --online rows (the Eq. (3) rows over-sample 2.5-3.4 times on the curved pieces, and the robot's time
+// follows the probes).
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
 // Command (from the build folder; a few minutes, the robot runs most of it):
@@ -64,18 +66,21 @@ void write(const std::vector<Row>& rows, const std::filesystem::path& out) {
   csv << "piece,memory,order,probes,path_per_probe_d,rearrangements,rearrangement_share,coverage,"
          "robot_scan_time_s,push_backs,transits\n";
   md << "| piece | memory | order | probes | path / probes·d | moves > 2d | their share | coverage | robot s "
-        "|\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
+        "| push-backs | transits |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const Row& r : rows) {
     std::snprintf(line, sizeof line, "%s,%s,%s,%zu,%.4f,%zu,%.4f,%.6f,%.1f,%zu,%zu\n", r.piece.c_str(),
                   r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe, r.rearrangements,
                   r.rearrangementShare, r.coverage, r.scanSeconds, r.pushBacks, r.transits);
     csv << line;
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s |\n",
-                  r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe,
-                  r.rearrangements, 100 * r.rearrangementShare, 100 * r.coverage,
-                  r.scanSeconds < 0 ? "-" : std::to_string(int(r.scanSeconds + 0.5)).c_str());
+    const bool robot = r.scanSeconds >= 0;
+    std::snprintf(
+        line, sizeof line, "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s | %s | %s |\n",
+        r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe, r.rearrangements,
+        100 * r.rearrangementShare, 100 * r.coverage,
+        robot ? std::to_string(int(r.scanSeconds + 0.5)).c_str() : "-",
+        robot ? std::to_string(r.pushBacks).c_str() : "-", robot ? std::to_string(r.transits).c_str() : "-");
     md << line;
   }
 }
@@ -89,7 +94,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> pieces{
       "flat_plate", "plate_with_voids", "plate_with_cutout", "aerofoil", "bowl", "sphere", "saddle"};
   app.add_option("--out", out, "Output folder");
-  app.add_flag("--robot", robot, "Also drive the UR10e (scan time, push-backs, transits)");
+  app.add_flag("--robot", robot,
+               "Also drive the UR10e on the --online rows (scan time, push-backs, transits)");
   app.add_option("--pieces", pieces, "Pieces to scan");
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
@@ -98,7 +104,7 @@ int main(int argc, char** argv) {
     for (bool online : {false, true})
       for (csfa::ProbeOrder order :
            {csfa::ProbeOrder::Lifo, csfa::ProbeOrder::Scanline, csfa::ProbeOrder::Shortest}) {
-        rows.push_back(run(piece, online, order, robot));
+        rows.push_back(run(piece, online, order, robot && online));
         const Row& r = rows.back();
         std::cerr << piece << " " << r.memory << " " << r.order << ": " << r.pathPerProbe << " x probes·d, "
                   << 100 * r.rearrangementShare << " % in moves > 2d, coverage " << 100 * r.coverage

@@ -9,8 +9,8 @@
 // compacted away once they outnumber the live ones, so the stack order of the live entries is exactly
 // that of the deque the list replaces.
 #include <Eigen/Core>
-#include <cstddef>
 #include <climits>
+#include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -65,15 +65,16 @@ class OpenList {
   // is free, left as it was).
   void searchLinear(const Eigen::Vector3d& last, const std::function<bool(const Eigen::Vector3d&)>& occupied,
                     std::vector<std::int64_t>& taken, std::int64_t& best);
-  void searchIndexed(const Eigen::Vector3d& last, double cell, const std::function<bool(const Eigen::Vector3d&)>& occupied,
+  void searchIndexed(const Eigen::Vector3d& last, double cell,
+                     const std::function<bool(const Eigen::Vector3d&)>& occupied,
                      std::vector<std::int64_t>& taken, std::int64_t& best);
 
   std::deque<Slot> slots_;
   std::int64_t frontSeq_ = 0;  // sequence number of slots_.front()
   std::size_t live_ = 0, dead_ = 0;
-  std::vector<Eigen::Vector3d> points_;  // by uid: every point ever pushed
-  std::vector<std::int64_t> seqOfUid_;   // by uid: the live slot holding it, or kNoSlot
-  std::unique_ptr<Index> index_;         // built at the first indexed search
+  std::vector<Eigen::Vector3d> points_;               // by uid: every point ever pushed
+  std::vector<std::int64_t> seqOfUid_;                // by uid: the live slot holding it, or kNoSlot
+  std::unique_ptr<Index> index_;                      // built at the first indexed search
   static constexpr std::int64_t kNoSlot = INT64_MIN;  // sequence numbers go negative (push_front)
 };
 
