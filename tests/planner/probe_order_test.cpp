@@ -245,7 +245,9 @@ TEST(ShortestOpenList, BothSearchesMatchTheDequeOracleStepForStep) {
           for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].parent, b[i].parent);
         }
         ASSERT_EQ(list.size(), oracle.size());
-        if (!oracle.empty()) ASSERT_EQ(list.back().parent, oracle.back().parent) << "seed " << seed;
+        if (!oracle.empty()) {
+          ASSERT_EQ(list.back().parent, oracle.back().parent) << "seed " << seed;
+        }
       }
       // Unwind: the whole stack, top to bottom, is the oracle's.
       while (!oracle.empty()) {
