@@ -16,7 +16,9 @@
 // never spans a hole or cut-out, and never reaches beyond the discovered region's edge.
 // Row segments are driven boustrophedon-wise: from the first row's first segment on, the next is the
 // unvisited segment whose nearer end is nearest (ties: lower row, lower u), entered at that end.
-// Each connected part of the cloud (neighbours within `linkRadius` d) is parametrised on its own.
+// Each connected part of the cloud (neighbours within `linkRadius` d) is parametrised on its own, by one
+// chart: a surface closed across the rows (a sphere, a pipe scanned all round) has none, its fitted
+// coordinates collapse and the raster covers only a strip of it.
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
