@@ -43,6 +43,29 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
   };
 }
 
+// The crease retries (planner/csfa.h): counts by kind, and one row per retry probe with its target, for
+// a figure of where they happened.
+nlohmann::json retryMetrics(const ScanResult& scan) {
+  std::size_t shorter = 0, tilted = 0, withData = 0;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const RetryRecord& r : scan.retries) {
+    const ProbeRecord& probe = scan.probes[r.probe];
+    const bool surface = probe.outcome == ProbeOutcome::Surface;
+    (r.kind == RetryKind::Shorter ? shorter : tilted) += 1;
+    withData += surface ? 1 : 0;
+    rows.push_back({r.probe, r.kind == RetryKind::Shorter ? "shorter" : "tilted", r.rung, surface,
+                    probe.target.x(), probe.target.y(), probe.target.z()});
+  }
+  return {{"count", scan.retries.size()},
+          {"shorter", shorter},
+          {"tilted", tilted},
+          {"with_data", withData},
+          {"primary_probes", scan.primaryProbes},
+          {"sharp_turns", scan.sharpTurns},
+          {"columns", {"probe", "kind", "rung", "with_data", "x_mm", "y_mm", "z_mm"}},
+          {"rows", rows}};
+}
+
 }  // namespace
 
 nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth) {
@@ -63,6 +86,7 @@ nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth
   metrics["path_length_mm"] = s.path.pathLength;
   metrics["rearrangements"] = s.path.rearrangements;
   metrics["rearrangement_length_mm"] = s.path.rearrangementLength;
+  metrics["retries"] = retryMetrics(s.scan);
   if (s.robot) metrics["robot"] = robotMetrics(s);
   const auto stats = [](const ErrorStats& e) {
     return nlohmann::json{{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"count", e.count}};

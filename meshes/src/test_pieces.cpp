@@ -546,6 +546,183 @@ TriangleMesh torus(double majorRadius, double minorRadius) {
   return std::move(b).finish();
 }
 
+// --- creased pieces ------------------------------------------------------------------------------------
+
+namespace {
+
+// The runs' trims and the profile's points in its plane, from the start to the end of the last run,
+// with a vertex exactly at every sharp crease and fillet arcs sampled to a chord sag under 0.01 mm.
+std::vector<double> profileTrims(const std::vector<ProfileSegment>& segments) {
+  if (segments.empty()) throw ParameterError("a profile needs at least one segment");
+  std::vector<double> trim(segments.size(), 0.0);
+  for (std::size_t i = 0; i + 1 < segments.size(); ++i) {
+    const ProfileSegment& s = segments[i];
+    if (!(std::abs(s.bendDeg) < 180) || !(s.radius >= 0) || !std::isfinite(s.radius))
+      throw ParameterError("profile bend must be in (-180, 180) degrees with a fillet radius >= 0");
+    trim[i] = s.radius * std::tan(std::abs(s.bendDeg) * kPi / 360);
+  }
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    requirePositive(segments[i].length, "profile segment length");
+    const double before = i == 0 ? 0.0 : trim[i - 1];
+    if (!(segments[i].length > before + trim[i]))
+      throw ParameterError("profile segment " + std::to_string(i) + " is shorter than its fillets' trims");
+  }
+  return trim;
+}
+
+std::vector<Eigen::Vector2d> profilePoints(const std::vector<ProfileSegment>& segments, double spacing) {
+  requirePositive(spacing, "profile spacing");
+  const std::vector<double> trim = profileTrims(segments);
+  std::vector<Eigen::Vector2d> points{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d corner = Eigen::Vector2d::Zero();
+  double theta = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const ProfileSegment& s = segments[i];
+    const Eigen::Vector2d h(std::cos(theta), std::sin(theta));
+    const Eigen::Vector2d start = corner + (i == 0 ? 0.0 : trim[i - 1]) * h;
+    corner += s.length * h;
+    const Eigen::Vector2d end = corner - trim[i] * h;
+    const int n = cellsFor((end - start).norm(), spacing);
+    for (int k = 1; k <= n; ++k) points.push_back(start + (end - start) * (static_cast<double>(k) / n));
+    if (i + 1 == segments.size()) break;
+    const double bend = s.bendDeg * kPi / 180;
+    if (s.radius > 0) {
+      // Arc about the centre on the side the profile turns to; +bend turns counter-clockwise.
+      const double side = bend > 0 ? 1.0 : -1.0;
+      const Eigen::Vector2d left(-h.y(), h.x());
+      const Eigen::Vector2d centre = end + side * s.radius * left;
+      const double sagStep = 2 * std::acos(std::max(-1.0, 1 - 0.01 / s.radius));
+      const int m = std::max(cellsFor(s.radius * std::abs(bend), spacing),
+                             static_cast<int>(std::ceil(std::abs(bend) / sagStep)));
+      for (int k = 1; k <= m; ++k) {
+        const double phi = theta + bend * k / m;
+        points.push_back(centre - side * s.radius * Eigen::Vector2d(-std::sin(phi), std::cos(phi)));
+      }
+    }
+    theta += bend;
+  }
+  return points;
+}
+
+}  // namespace
+
+double profileLength(const std::vector<ProfileSegment>& segments) {
+  const std::vector<double> trim = profileTrims(segments);
+  double length = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    length += segments[i].length - trim[i] - (i == 0 ? 0.0 : trim[i - 1]);
+    if (i + 1 < segments.size()) length += segments[i].radius * std::abs(segments[i].bendDeg) * kPi / 180;
+  }
+  return length;
+}
+
+TriangleMesh extrudedProfile(const ExtrudedProfileOptions& o) {
+  requirePositive(o.span, "profile span");
+  const std::vector<Eigen::Vector2d> xz = profilePoints(o.segments, o.spacing);
+  const int nv = cellsFor(o.span, o.spacing);
+  MeshBuilder b;
+  // u along the profile, v along +y: d/du x d/dv is the profile's left normal, +z at the start, which
+  // is the scanned side, so no flip.
+  addLattice(
+      b, static_cast<int>(xz.size()) - 1, nv, false, false,
+      [&](int i, int j) { return Eigen::Vector3d(xz[i].x(), -o.span / 2 + o.span * j / nv, xz[i].y()); },
+      false);
+  return std::move(b).finish();
+}
+
+// Base 120 mm, a concave 90 degree crease up a web of 80 mm, a convex one onto a 60 mm flange: the
+// L-bracket seen from its inside, with a return flange (a Z section).
+ExtrudedProfileOptions lBracketOptions() { return {{{120, 90, 0}, {80, -90, 0}, {60, 0, 0}}, 150, 2}; }
+
+// 300 mm skin with three hat stringers 20 mm high and 25 mm across the top, 80 mm apart, span 200 mm.
+ExtrudedProfileOptions stiffenedPanelOptions() {
+  ExtrudedProfileOptions o;
+  o.span = 200;
+  const double gaps[] = {45, 55, 55, 45};
+  for (int k = 0; k < 3; ++k) {
+    o.segments.push_back({gaps[k], 90, 0});
+    o.segments.push_back({20, -90, 0});
+    o.segments.push_back({25, -90, 0});
+    o.segments.push_back({20, 90, 0});
+  }
+  o.segments.push_back({gaps[3], 0, 0});
+  return o;
+}
+
+// A ramp up (concave 30, convex 30), a step down (convex 60, concave 60), a wall (concave 90, convex
+// 90), and two ridges (concave 60, convex 120, concave 60; concave 75, convex 150, concave 75). A
+// concave bend beyond 90 degrees would put one face over the other, hidden from every sensor pose
+// along its normal near the crease, so none is included.
+ExtrudedProfileOptions creasesOptions() {
+  // Runs of 25-76 mm leave the sensor room in front of every face at its stand-off; the plateau after
+  // the wall holds the box centre, so the default start lies 25 mm from any crease.
+  return {{{30, 30, 0},
+           {30, -30, 0},
+           {40, -60, 0},
+           {30, 60, 0},
+           {45, 90, 0},
+           {25, -90, 0},
+           {50, 60, 0},
+           {25, -120, 0},
+           {25, 60, 0},
+           {45, 75, 0},
+           {20, -150, 0},
+           {20, 75, 0},
+           {76, 0, 0}},
+          100,
+          2};
+}
+
+TriangleMesh filletedBox(const FilletedBoxOptions& o) {
+  requirePositive(o.length, "box length");
+  requirePositive(o.width, "box width");
+  requirePositive(o.height, "box height");
+  for (double r : o.radii)
+    if (!(r >= 0) || !(r < 0.5 * std::min(o.length, o.width)))
+      throw ParameterError("box fillet radius must be in [0, half the smaller side)");
+  // The wall's cross-section counter-clockwise from the middle of the -y side.
+  const std::vector<ProfileSegment> loop = {{o.length / 2, 90, o.radii[0]},
+                                            {o.width, 90, o.radii[1]},
+                                            {o.length, 90, o.radii[2]},
+                                            {o.width, 90, o.radii[3]},
+                                            {o.length / 2, 0, 0}};
+  std::vector<Eigen::Vector2d> xy = profilePoints(loop, o.spacing);
+  xy.pop_back();  // the end is the start
+  for (auto& p : xy) p.y() -= o.width / 2;
+  const int nu = static_cast<int>(xy.size()), nv = cellsFor(o.height, o.spacing);
+  MeshBuilder b;
+  // u counter-clockwise about +z, v up: d/du x d/dv points outwards, to the sensor.
+  const Lattice wall = addLattice(
+      b, nu, nv, true, false,
+      [&](int i, int j) { return Eigen::Vector3d(xy[i].x(), xy[i].y(), o.height * j / nv); }, false);
+  // The top: rings shrinking from the wall's top row to the centre, then a fan.
+  const int rings = cellsFor(0.5 * std::min(o.length, o.width), o.spacing);
+  std::vector<std::vector<Index>> ring(rings);
+  for (int m = 0; m < nu; ++m) ring[0].push_back(wall.id(m, nv));
+  for (int k = 1; k < rings; ++k)
+    for (int m = 0; m < nu; ++m) {
+      const double s = 1.0 - static_cast<double>(k) / rings;
+      ring[k].push_back(b.addVertex(Eigen::Vector3d(s * xy[m].x(), s * xy[m].y(), o.height)));
+    }
+  const Index centre = b.addVertex(Eigen::Vector3d(0, 0, o.height));
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (int k = 0; k + 1 < rings; ++k)
+    for (int m = 0; m < nu; ++m) {
+      const int m1 = (m + 1) % nu;
+      const Index a = ring[k][m], c = ring[k][m1], d = ring[k + 1][m1], e = ring[k + 1][m];
+      const auto& v = b.mesh.vertices;
+      if ((v[a] - v[d]).squaredNorm() <= (v[c] - v[e]).squaredNorm()) {
+        b.addFaceTowards(a, c, d, up);
+        b.addFaceTowards(a, d, e, up);
+      } else {
+        b.addFaceTowards(a, c, e, up);
+        b.addFaceTowards(c, d, e, up);
+      }
+    }
+  for (int m = 0; m < nu; ++m) b.addFaceTowards(ring[rings - 1][m], ring[rings - 1][(m + 1) % nu], centre, up);
+  return std::move(b).finish();
+}
+
 // --- registry ------------------------------------------------------------------------------------------
 
 namespace {
@@ -585,6 +762,20 @@ const std::vector<Piece>& registry() {
     p.push_back(
         {{"torus", "closed torus R 150 mm, r 60 mm scanned from outside (mixed curvature)", 1.0 / 60, 3},
          [] { return torus(); }});
+    p.push_back({{"l_bracket",
+                  "L-bracket 120 mm base, 80 mm web, 60 mm flange, span 150 mm: sharp concave and convex 90 deg",
+                  0.0, 3},
+                 [] { return extrudedProfile(lBracketOptions()); }});
+    p.push_back({{"filleted_box",
+                  "box 120 x 80 x 50 mm open below, vertical edges filleted r 0, 2.5, 5, 15 mm, sharp top edge",
+                  1.0 / 2.5, 3},
+                 [] { return filletedBox(FilletedBoxOptions{}); }});
+    p.push_back({{"stiffened_panel", "300 x 200 mm skin with three hat stringers 20 mm high (sharp 90 deg)",
+                  0.0, 3},
+                 [] { return extrudedProfile(stiffenedPanelOptions()); }});
+    p.push_back({{"creases", "profile with convex 30-150 and concave 30-90 deg sharp creases, span 100 mm",
+                  0.0, 3},
+                 [] { return extrudedProfile(creasesOptions()); }});
     return p;
   }();
   return all;

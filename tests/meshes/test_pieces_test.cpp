@@ -153,7 +153,8 @@ TEST(TestPieces, ListIsInTheDocumentedOrder) {
   const std::vector<std::string> expected = {"flat_plate", "plate_with_voids",       "plate_with_cutout",
                                              "aerofoil",   "pipe_with_hole",         "sphere",
                                              "bowl",       "doubly_curved_aerofoil", "saddle",
-                                             "torus"};
+                                             "torus",      "l_bracket",              "filleted_box",
+                                             "stiffened_panel", "creases"};
   EXPECT_EQ(pieceNames(), expected);
 }
 
@@ -461,6 +462,133 @@ TEST(MeshCommand, ListsEveryPieceAndRejectsUnknownNames) {
   EXPECT_EQ(std::fopen(stl.c_str(), "r"), nullptr) << "no output file on failure";
 }
 #endif
+
+// --- creased pieces ----------------------------------------------------------------------------------
+
+// Signed angles (degrees, + concave, - convex, rounded to 0.1) between the normals of neighbouring faces
+// wherever they turn by more than `minDeg`: the mesh's creases as the sensor side sees them.
+std::set<double> creaseAngles(const TriangleMesh& m, double minDeg) {
+  std::map<std::array<std::uint32_t, 2>, std::vector<std::size_t>> faces;
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = m.faces[f][k], b = m.faces[f][(k + 1) % 3];
+      faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  std::set<double> angles;
+  for (const auto& [edge, fs] : faces) {
+    if (fs.size() != 2) continue;
+    const Eigen::Vector3d n1 = faceNormal(m, fs[0]), n2 = faceNormal(m, fs[1]);
+    const double deg = std::acos(std::clamp(n1.dot(n2), -1.0, 1.0)) * 180 / kPi;
+    if (deg < minDeg) continue;
+    // The far vertex of the second face on the sensor side of the first: the surface turns towards
+    // the sensor (concave).
+    std::uint32_t far = 0;
+    for (auto v : m.faces[fs[1]])
+      if (v != edge[0] && v != edge[1]) far = v;
+    const double side = (m.vertices[far] - m.vertices[edge[0]]).dot(n1);
+    angles.insert(std::round((side > 0 ? deg : -deg) * 10) / 10);
+  }
+  return angles;
+}
+
+std::set<double> bendsOf(const ExtrudedProfileOptions& o) {
+  std::set<double> bends;
+  for (std::size_t i = 0; i + 1 < o.segments.size(); ++i) bends.insert(o.segments[i].bendDeg);
+  return bends;
+}
+
+struct ProfilePiece {
+  std::string name;
+  ExtrudedProfileOptions options;
+};
+
+class CreasedProfile : public ::testing::TestWithParam<int> {
+ protected:
+  static ProfilePiece at(int k) {
+    const ProfilePiece all[] = {{"l_bracket", lBracketOptions()},
+                                {"stiffened_panel", stiffenedPanelOptions()},
+                                {"creases", creasesOptions()}};
+    return all[k];
+  }
+};
+
+TEST_P(CreasedProfile, AreaIsProfileLengthTimesSpanAndCreasesAreTheListedBends) {
+  const ProfilePiece p = at(GetParam());
+  const TriangleMesh& m = piece(p.name);
+  EXPECT_NEAR(surfaceArea(m), profileLength(p.options.segments) * p.options.span, 1e-6 * surfaceArea(m));
+  EXPECT_EQ(boundaryLoops(m), 1u);
+  EXPECT_EQ(creaseAngles(m, 1.0), bendsOf(p.options)) << p.name;
+  // Every vertex on the extrusion of the profile: y within the span, and the rows repeat exactly.
+  for (const auto& v : m.vertices) EXPECT_LE(std::abs(v.y()), p.options.span / 2 + 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(TestPieces, CreasedProfile, ::testing::Values(0, 1, 2));
+
+TEST(CreasedPieces, CreasesPieceSpansConvex30To150AndConcave30To90) {
+  const std::set<double> bends = bendsOf(creasesOptions());
+  for (double b : {30.0, 60.0, 90.0}) EXPECT_TRUE(bends.count(b)) << "concave " << b;
+  for (double b : {-30.0, -60.0, -90.0, -120.0, -150.0}) EXPECT_TRUE(bends.count(b)) << "convex " << b;
+  EXPECT_LE(*bends.rbegin(), 90.0) << "a concave bend past 90 degrees hides a face from the sensor";
+}
+
+TEST(CreasedPieces, LBracketFacesFaceTheScannedSide) {
+  const TriangleMesh& m = piece("l_bracket");
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const Eigen::Vector3d c = centroid(m, f), n = faceNormal(m, f);
+    if (c.x() < 119.9) EXPECT_GT(n.z(), 0.999) << "base";
+    if (c.x() > 120.1) EXPECT_GT(n.z(), 0.999) << "flange";
+    if (std::abs(c.x() - 120) < 1e-6) EXPECT_LT(n.x(), -0.999) << "web faces the base";
+  }
+}
+
+TEST(CreasedPieces, ProfileFilletsTrimTheRunsAndKeepTheCorner) {
+  ExtrudedProfileOptions o{{{50, 90, 10}, {50, 0, 0}}, 20, 1};
+  const double trim = 10;  // r tan(45 deg)
+  EXPECT_NEAR(profileLength(o.segments), 100 - 4 * trim + 10 * kPi / 2, 1e-12);
+  const TriangleMesh m = extrudedProfile(o);
+  // The arc's vertices lie on the circle about (40, 10) in the x-z plane, radius 10.
+  for (const auto& v : m.vertices)
+    if (v.x() > 40 + 1e-9 && v.z() < 10 - 1e-9) EXPECT_NEAR(std::hypot(v.x() - 40, v.z() - 10), 10, 1e-9);
+  EXPECT_TRUE(creaseAngles(m, 30).empty()) << "a fillet leaves no crease";
+  o.segments[0].length = 15;  // shorter than its trim plus the start
+  EXPECT_NO_THROW(extrudedProfile(o));
+  o.segments[0].length = 9;
+  EXPECT_THROW(extrudedProfile(o), ParameterError);
+  o.segments[0] = {50, 180, 0};
+  EXPECT_THROW(extrudedProfile(o), ParameterError);
+  EXPECT_THROW(extrudedProfile({{}, 10, 1}), ParameterError);
+}
+
+TEST(CreasedPieces, FilletedBoxAreaAndCreases) {
+  const FilletedBoxOptions o;
+  const TriangleMesh& m = piece("filleted_box");
+  double perimeter = 2 * (o.length + o.width), top = o.length * o.width;
+  for (double r : o.radii) {
+    perimeter -= r * (2 - kPi / 2);
+    top -= r * r * (1 - kPi / 4);
+  }
+  // Inscribed arcs (chord sag under 0.01 mm) lose well under 0.1 % of the area.
+  EXPECT_NEAR(surfaceArea(m), perimeter * o.height + top, 1e-3 * surfaceArea(m));
+  EXPECT_LT(surfaceArea(m), perimeter * o.height + top);
+  EXPECT_EQ(boundaryLoops(m), 1u) << "open at the bottom only";
+  // The sharp creases: the top edge and the unfilleted vertical edge, both convex 90 degrees.
+  EXPECT_EQ(creaseAngles(m, 30), (std::set<double>{-90.0}));
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const Eigen::Vector3d c = centroid(m, f), n = faceNormal(m, f);
+    if (c.z() > o.height - 1e-9)
+      EXPECT_GT(n.z(), 0.999);
+    else
+      EXPECT_GT(n.dot(Eigen::Vector3d(c.x(), c.y(), 0).normalized()), 0.0) << "walls face outwards";
+  }
+  // The fillets: wall vertices near the (-x, -y) corner lie on the circle of radius 15 about its centre.
+  const Eigen::Vector2d centre(-o.length / 2 + o.radii[3], -o.width / 2 + o.radii[3]);
+  for (const auto& v : m.vertices)
+    if (v.z() < o.height - 1e-9 && v.x() < centre.x() - 1e-9 && v.y() < centre.y() - 1e-9)
+      EXPECT_NEAR((Eigen::Vector2d(v.x(), v.y()) - centre).norm(), o.radii[3], 1e-9);
+  FilletedBoxOptions bad;
+  bad.radii[1] = 40;
+  EXPECT_THROW(filletedBox(bad), ParameterError);
+}
 
 }  // namespace
 }  // namespace csfa::meshes

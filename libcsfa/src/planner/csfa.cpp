@@ -11,6 +11,7 @@
 #include "csfa/geometry/tangent_frame.h"
 #include "csfa/planner/online_curvature.h"
 #include "memory/internal/address_space.h"
+#include "planner/internal/crease_retry.h"
 
 namespace csfa {
 
@@ -68,6 +69,7 @@ void validate(const CsfaOptions& o) {
     throw ParameterError("prefer", "applies to --order scanline or shortest, not lifo");
   if (o.prefer && (!o.prefer->allFinite() || !(o.prefer->norm() > 0.0)))
     throw ParameterError("prefer", "must be a finite non-zero direction");
+  validate(o.retry);
 }
 
 namespace {
@@ -137,6 +139,8 @@ RowFrame inherit(const RowFrame& p, const Eigen::Vector3d& move, bool& rowChange
   return {back ? Eigen::Vector3d(-p.t) : p.t, p.c, p.extension || back};
 }
 
+constexpr double kDegree = 0.017453292519943295;  // rad
+
 // A move the path metrics do not count as a re-arrangement (2 d, with 1 % for chords on curved parts).
 constexpr double kShortMovePerStep = 2.02;
 }  // namespace
@@ -150,6 +154,7 @@ struct CsfaPlanner::State {
   std::vector<RowFrame> rows;                      // per point, scanline and shortest only
   Eigen::Vector3d last = Eigen::Vector3d::Zero();  // target of the last probe (shortest)
   bool haveLast = false;
+  std::unique_ptr<internal::CreaseRetries> retries;  // when options.retry.enabled
 
   void drop(const Eigen::Vector3d& p) {
     ++result.aliased;
@@ -157,7 +162,30 @@ struct CsfaPlanner::State {
   }
   void nearestToTop();
   void pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n);
+  void retryAfterNoData(const Hypothesis& h, const std::optional<internal::RetryTag>& tag);
+  void noteRetry(const internal::RetryTag& tag);
 };
+
+// A probe that returned no data: the next free rung of its ladder (planner/csfa.h, "Crease retries").
+void CsfaPlanner::State::retryAfterNoData(const Hypothesis& h, const std::optional<internal::RetryTag>& tag) {
+  if (!retries || h.parent < 0) return;
+  const Eigen::Vector3d& p = result.points[h.parent];
+  const Eigen::Vector3d& n = result.normals[h.parent];
+  Eigen::Vector3d t = tag ? tag->dir : Eigen::Vector3d(h.point - p);
+  if (!tag) {
+    t -= t.dot(n) * n;
+    if (!(t.norm() > 0.0)) return;
+    t.normalize();
+  }
+  retries->queue(h.parent, p, n, t, tag ? tag->rung + 1 : 1);
+}
+
+// Records the probe just taken as rung `tag.rung` of a ladder.
+void CsfaPlanner::State::noteRetry(const internal::RetryTag& tag) {
+  const bool shorter = tag.rung <= static_cast<int>(options.retry.halvings);
+  result.retries.push_back(
+      {result.probes.size() - 1, shorter ? RetryKind::Shorter : RetryKind::Tilted, tag.rung});
+}
 
 // Shortest order: moves the free open hypothesis nearest to the last probe to the top of the stack
 // (the topmost of equally near ones) and drops the taken ones met on the way, keeping the others' order.
@@ -240,6 +268,8 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   memory.radius = options.exclusionRadius;
   s.memory = makeVisitedMemory(memory);
   s.budget = options.probeBudget;
+  if (options.retry.enabled)
+    s.retries = std::make_unique<internal::CreaseRetries>(options.retry, options.step, options.workspace);
   if (options.rule == AliasRule::Literal && s.budget == 0) s.budget = kLiteralDefaultBudget;
   const double leaves = (options.workspace.extent() / cell).array().ceil().prod();
   std::size_t reserve =
@@ -268,6 +298,13 @@ CsfaPlanner& CsfaPlanner::operator=(CsfaPlanner&&) noexcept = default;
 
 std::optional<Hypothesis> CsfaPlanner::next() {
   State& s = *state_;
+  if (s.retries && !s.retries->empty()) {
+    if (s.budget != 0 && s.result.probes.size() >= s.budget) {
+      s.result.budgetExhausted = true;
+      return std::nullopt;
+    }
+    return s.retries->pop();  // a retry is fresh by construction: no leaf test
+  }
   while (!s.open.empty()) {
     if (s.budget != 0 && s.result.probes.size() >= s.budget) {
       s.result.budgetExhausted = true;
@@ -289,15 +326,24 @@ std::optional<Hypothesis> CsfaPlanner::next() {
 }
 
 void CsfaPlanner::putBack(const std::vector<Hypothesis>& aside) {
-  std::deque<Hypothesis>& open = state_->open;
-  for (auto it = aside.rbegin(); it != aside.rend(); ++it) open.push_back(*it);
+  State& s = *state_;
+  for (auto it = aside.rbegin(); it != aside.rend(); ++it) {
+    if (s.retries && s.retries->isRetry(*it))
+      s.retries->putBack(*it);
+    else
+      s.open.push_back(*it);
+  }
 }
 
 void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
                          const std::optional<Measurement>& reading) {
   State& s = *state_;
+  const std::optional<internal::RetryTag> tag = s.retries ? s.retries->take(h) : std::nullopt;
   const bool consuming = s.options.rule == AliasRule::Consuming;
-  if (consuming) s.memory->occupy(h.point);
+  // A retry's target lies in its parent's leaf or ball, or is tilted away from it: it consumed a ball
+  // of its own when it was queued.
+  if (consuming && !tag) s.memory->occupy(h.point);
+  if (!tag) ++s.result.primaryProbes;
   s.last = h.point;
   s.haveLast = true;
 
@@ -306,14 +352,19 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
   ProbeRecord record{h.point, pose, surface ? ProbeOutcome::Surface : ProbeOutcome::Boundary,
                      surface ? reading->point : Eigen::Vector3d::Zero()};
   s.result.probes.push_back(record);
+  if (tag) s.noteRetry(*tag);
   if (!surface) {
     ++s.result.boundaryProbes;
+    s.retryAfterNoData(h, tag);
     return;
   }
 
   const Eigen::Vector3d& p = reading->point;
   const Eigen::Vector3d& n = reading->normal;
   s.memory->occupy(p);  // Algorithm 2, line 16
+  if (s.retries) s.retries->measured(p);
+  if (h.parent >= 0 && n.dot(s.result.normals[h.parent]) < std::cos(s.options.retry.sharpDeg * kDegree))
+    ++s.result.sharpTurns;
   s.result.points.push_back(p);
   s.result.normals.push_back(n);
   s.result.stepCurvature.push_back(
@@ -323,12 +374,14 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
   s.pushNeighbours(h, p, n);
 }
 
-std::size_t CsfaPlanner::openTargets() const { return state_->open.size(); }
+std::size_t CsfaPlanner::openTargets() const {
+  return state_->open.size() + (state_->retries ? state_->retries->size() : 0);
+}
 const ScanResult& CsfaPlanner::result() const { return state_->result; }
 
 ScanResult CsfaPlanner::takeResult() {
   State& s = *state_;
-  s.result.occupiedLeaves = s.memory->occupiedLeaves();
+  s.result.occupiedLeaves = s.memory->occupiedLeaves() + (s.retries ? s.retries->poseBalls() : 0);
   s.result.memoryBytes = s.memory->bytes();
   if (!s.open.empty() && s.budget != 0 && s.result.probes.size() >= s.budget) s.result.budgetExhausted = true;
   return std::move(s.result);

@@ -98,6 +98,8 @@ void validate(const PlannerSetup& o) {
     throw ParameterError("online", "needs neither kappa, auto_leaf nor leaf: give none of them");
   if (o.online && o.memory)
     throw ParameterError("memory", "does not apply to online, which always uses the proximity memory");
+  if (o.creaseRetry != "auto" && o.creaseRetry != "on" && o.creaseRetry != "off")
+    throw ParameterError("crease_retry", "must be auto, on or off, got '" + o.creaseRetry + "'");
   if (!o.online && !o.leafWidth && !o.kappa && !o.autoLeaf)
     throw ParameterError(
         "kappa", "give kappa (max principal curvature, 1/mm), auto_leaf, leaf (leaf width, mm) or online");
@@ -139,6 +141,10 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.recordDropped = o.recordDropped;
   c.order = o.order;
   c.prefer = o.prefer;
+  c.retry.enabled = o.creaseRetry == "on" || (o.creaseRetry == "auto" && o.online);
+  c.retry.halvings = o.creaseHalvings;
+  c.retry.tiltDeg = o.creaseTilt;
+  c.retry.aperture = o.creaseAperture;
   try {
     validate(c);
   } catch (const ParameterError& e) {

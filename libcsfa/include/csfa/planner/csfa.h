@@ -12,6 +12,33 @@
 //     nothing.
 // Every probe therefore consumes a leaf that was free, so probes <= leaves in the workspace: termination
 // by construction. AliasRule::Literal keeps the printed behaviour, bounded by a probe budget.
+//
+// Crease retries (CreaseRetryOptions, off unless enabled; `--online` enables them by default). At a
+// crease the flood fill's step of d lands where the tri-laser cannot read: past a convex crease a beam
+// misses, before a concave one a beam reads the second face too short or misses behind it, and the
+// fill stopped at the first crease. A probe of a neighbour at the full step (a primary probe) that
+// returns no data starts a ladder of at most K retries from the same parent point p (unit normal n)
+// in the same tangent direction t, each probed only if the one before it returned no data:
+//   rungs 1..H        the step d/2, ..., d/2^H along t with normal n (up to the crease);
+//   rungs H+1, H+2    the half step, the sensor tilted by +theta (towards t) and by -theta: a
+//                     footprint straddling the crease, a point near the crease line;
+//   rungs H+3 ... K   the second face guessed bent by +theta, -theta, +2 theta, -2 theta, ... (convex,
+//                     > 0, up to 135 degrees; concave up to 90: past that one face hides the other):
+//                     the crease guessed one aperture a ahead of p, the sensor along the guessed face's
+//                     normal cos(phi) n + sin(phi) t, aimed a + d/2 along that face.
+// With theta = 30: K = H + 2 + 7. A retry that reads a point ends its ladder: the point is stored
+// and hypothesises its neighbours like any other, so the fill goes on over the second face. A rung
+// whose target lies within r_f = d / 2^(H+1) of a point already measured is skipped, and each retry
+// probed consumes a free ball of radius r_f in pose space (the pose (q, n) taken as the point q + d n),
+// so no pose is retried twice. Bound: primary probes consume free leaves (balls) as above and each
+// starts at most one ladder, so
+//   retry probes <= K x primary probes,  probes <= (K + 1) x primary probes,
+// and every probe consumes a free cell (a leaf or ball of the memory, or a retry's pose ball):
+//   probes <= ScanResult::occupiedLeaves, which counts both.
+// (ScanResult::retries and ::primaryProbes report them; tests/planner/crease_retry_test.cpp checks
+// the bound on several pieces, orders and memories.) Every order and memory takes retries the same
+// way: a pending retry is served before the open list, and never tested against the leaf memory,
+// whose leaf its parent already holds.
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -47,6 +74,21 @@ ProbeOrder parseProbeOrder(
     const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError
 std::string toString(ProbeOrder order);
 
+// The crease retries described at the top of this file.
+struct CreaseRetryOptions {
+  bool enabled = false;      // retry steps that return no data; default off (the online mode: on)
+  std::size_t halvings = 2;  // H: retries at d/2 ... d/2^H before the tilts; default 2; [0, 6]
+  double tiltDeg = 30.0;     // theta, the tilt step of the tilted retries, degrees; 0 = no tilts;
+                             // default 30; [0, 80]
+  double aperture = 5.0;     // a: radius of the sensor's footprint (the tri-laser's beam circle), mm;
+                             // where the tilted retries aim; default 5; (0, 100]
+  double sharpDeg = 30.0;    // a reading whose normal turns more than this from its parent's counts as a
+                             // sharp turn (ScanResult::sharpTurns), degrees; default 30; (0, 180]
+};
+void validate(const CreaseRetryOptions& options);  // throws ParameterError naming the option
+// K: the most retries one failed primary probe can start (H + 2 with tilts, H without); 0 when off.
+std::size_t maxRetriesPerProbe(const CreaseRetryOptions& options);
+
 struct CsfaOptions {
   double step = 3.0;             // step d between neighbouring hypotheses, mm; default 3; (0, 1000]
   double leafWidth = 0.0;        // leaf width w of the octree/hash memory, mm; required for those,
@@ -62,6 +104,7 @@ struct CsfaOptions {
   ProbeOrder order = ProbeOrder::Lifo;  // see ProbeOrder; default lifo
   std::optional<Eigen::Vector3d> prefer;  // row direction, projected into each tangent plane; non-zero,
                                           // finite; scanline and shortest only; default none
+  CreaseRetryOptions retry;               // crease retries; default off
 };
 void validate(const CsfaOptions& options);  // throws ParameterError naming the option
 

@@ -34,6 +34,17 @@ struct ProbeRecord {
   Eigen::Vector3d measured = Eigen::Vector3d::Zero();  // surface point measured (Surface only)
 };
 
+// A probe the crease retries (planner/csfa.h, CreaseRetryOptions) added after a step that failed.
+enum class RetryKind : std::uint8_t {
+  Shorter,  // the same direction at a shorter step, d/2, d/4, ...
+  Tilted,   // the sensor tilted about the crease axis towards the probable second face
+};
+struct RetryRecord {
+  std::size_t probe = 0;  // index into ScanResult::probes (its target and pose say where)
+  RetryKind kind = RetryKind::Shorter;
+  int rung = 1;           // position on the failed step's ladder, 1 = first retry
+};
+
 struct ScanResult {
   std::vector<Eigen::Vector3d> points;   // discovered surface points, in discovery order, mm
   std::vector<Eigen::Vector3d> normals;  // their measured unit normals (sensor side)
@@ -44,10 +55,15 @@ struct ScanResult {
   std::size_t aliased = 0;               // hypotheses dropped because their leaf was already taken
   std::size_t outsideWorkspace = 0;      // hypotheses dropped outside the workspace box
   std::size_t boundaryProbes = 0;        // probes that returned no data
-  std::size_t occupiedLeaves = 0;        // leaves taken at the end
+  std::size_t occupiedLeaves = 0;        // leaves taken at the end, with the crease retries' pose
+                                         // balls (planner/csfa.h): every probe consumed one
   std::size_t memoryBytes = 0;           // memory backend footprint at the end
   bool budgetExhausted = false;          // stopped by the probe budget with targets left
   std::vector<Eigen::Vector3d> dropped;  // aliased hypotheses (only when the planner records them)
+  std::vector<RetryRecord> retries;      // crease retries, in probe order (empty when they are off)
+  std::size_t primaryProbes = 0;         // probes of neighbours at the full step (not retries)
+  std::size_t sharpTurns = 0;            // readings whose normal turned more than the sharp angle from
+                                         // the parent's (CreaseRetryOptions::sharpDeg)
 };
 
 // Ask/tell. The drive loop calls begin() once with the start reading (P1, N1), then alternates

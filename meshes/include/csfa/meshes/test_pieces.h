@@ -1,6 +1,7 @@
 #pragma once
 // Generators for the paper's test pieces (Poole et al. 2021, Figures 4-13), in mm. Every piece is
 // welded, manifold, and oriented so that face normals point to the side the sensor scans from.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -78,5 +79,45 @@ TriangleMesh bowl(double radius = 150);    // Fig. 7a / 8 / 10, hemisphere scann
 TriangleMesh doublyCurvedAerofoil();       // Fig. 13
 TriangleMesh saddle(double radius = 150, double halfWidth = 100);  // z = (x^2 - y^2) / (2R)
 TriangleMesh torus(double majorRadius = 150, double minorRadius = 60);
+
+// --- creased pieces ------------------------------------------------------------------------------------
+// Pieces with creases and fillets (no curvature bound: Eq. (3) has no answer at a sharp crease, so their
+// kappaMax is that of the faces and fillets alone). A bend angle is the angle the surface normal turns
+// through across the crease, signed: positive = concave (the surface turns towards the scanned side),
+// negative = convex.
+
+// A straight run followed by a bend. `length` runs between the virtual corners (where the tangent
+// lines of neighbouring runs meet), so a fillet of radius r trims r tan(|bend| / 2) off both runs.
+struct ProfileSegment {
+  double length = 10;  // mm; > the trims of the fillets at its ends
+  double bendDeg = 0;  // bend at its end, degrees; (-180, 180); ignored on the last run
+  double radius = 0;   // fillet radius of that bend, mm; 0 = sharp crease; >= 0
+};
+
+// A profile in the x-z plane (starting at the origin along +x, scanned from +z), extruded along y.
+struct ExtrudedProfileOptions {
+  std::vector<ProfileSegment> segments;  // at least one
+  double span = 100;                     // extrusion length along y, centred on y = 0, mm; > 0
+  double spacing = 2;                    // target grid spacing, mm; > 0
+};
+TriangleMesh extrudedProfile(const ExtrudedProfileOptions& options);
+// Length of the profile (straight runs and fillet arcs), mm: the piece's area is this times the span.
+double profileLength(const std::vector<ProfileSegment>& segments);
+ExtrudedProfileOptions lBracketOptions();        // one concave and one convex sharp 90 degree crease
+ExtrudedProfileOptions stiffenedPanelOptions();  // skin with three hat stringers (sharp 90 degree)
+ExtrudedProfileOptions creasesOptions();         // convex 30-150 and concave 30-90 degree creases
+
+// A box open at the bottom (z = 0), scanned from outside: a rounded-rectangle wall extruded along z
+// with a flat top at z = height, whose edge onto the walls is a sharp convex 90 degree crease.
+struct FilletedBoxOptions {
+  double length = 120;  // along x, centred, mm; > 0
+  double width = 80;    // along y, centred, mm; > 0
+  double height = 50;   // mm; > 0
+  // Fillet radii of the vertical edges at (+x,-y), (+x,+y), (-x,+y), (-x,-y), mm; 0 = sharp; each
+  // < half of the smaller side.
+  std::array<double, 4> radii = {0, 2.5, 5, 15};
+  double spacing = 2;  // target grid spacing, mm; > 0
+};
+TriangleMesh filletedBox(const FilletedBoxOptions& options);
 
 }  // namespace csfa::meshes
