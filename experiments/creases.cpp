@@ -58,7 +58,8 @@ Row scan(const csfa::TriangleMesh& mesh, const std::string& piece, const std::st
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Coverage of creased and smooth pieces: online with and without crease retries, auto-leaf, Eq. 3"};
+  CLI::App app{
+      "Coverage of creased and smooth pieces: online with and without crease retries, auto-leaf, Eq. 3"};
   std::string out = "notebooks-exports/creases";
   app.add_option("--out", out, "Output folder");
   CLI11_PARSE(app, argc, argv);
@@ -91,12 +92,13 @@ int main(int argc, char** argv) {
     }
     const csfa::CoverageReport& c = r.coverage;
     std::snprintf(line, sizeof line, "%s,%s,%.6f,%.6f,%.4f,%.3f,%zu,%zu,%zu,%zu,%zu,\n", r.piece.c_str(),
-                  r.mode.c_str(), c.coverage, c.rasterCoverage, c.overSampling, c.largestGap, c.points, r.probes,
-                  r.retries, r.retriesWithData, r.sharpTurns);
+                  r.mode.c_str(), c.coverage, c.rasterCoverage, c.overSampling, c.largestGap, c.points,
+                  r.probes, r.retries, r.retriesWithData, r.sharpTurns);
     csv << line;
-    std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.2f | %.3f | %.2f | %zu | %zu | %zu | %zu | %zu |\n",
-                  r.piece.c_str(), r.mode.c_str(), 100 * c.coverage, 100 * c.rasterCoverage, c.overSampling,
-                  c.largestGap, c.points, r.probes, r.retries, r.retriesWithData, r.sharpTurns);
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %.2f | %.2f | %.3f | %.2f | %zu | %zu | %zu | %zu | %zu |\n", r.piece.c_str(),
+                  r.mode.c_str(), 100 * c.coverage, 100 * c.rasterCoverage, c.overSampling, c.largestGap,
+                  c.points, r.probes, r.retries, r.retriesWithData, r.sharpTurns);
     md << line;
   }
   std::cerr << "creases: wrote " << out << "/creases.csv and creases.md\n";

@@ -719,7 +719,8 @@ TriangleMesh filletedBox(const FilletedBoxOptions& o) {
         b.addFaceTowards(c, d, e, up);
       }
     }
-  for (int m = 0; m < nu; ++m) b.addFaceTowards(ring[rings - 1][m], ring[rings - 1][(m + 1) % nu], centre, up);
+  for (int m = 0; m < nu; ++m)
+    b.addFaceTowards(ring[rings - 1][m], ring[rings - 1][(m + 1) % nu], centre, up);
   return std::move(b).finish();
 }
 
@@ -762,20 +763,22 @@ const std::vector<Piece>& registry() {
     p.push_back(
         {{"torus", "closed torus R 150 mm, r 60 mm scanned from outside (mixed curvature)", 1.0 / 60, 3},
          [] { return torus(); }});
-    p.push_back({{"l_bracket",
-                  "L-bracket 120 mm base, 80 mm web, 60 mm flange, span 150 mm: sharp concave and convex 90 deg",
-                  0.0, 3},
-                 [] { return extrudedProfile(lBracketOptions()); }});
-    p.push_back({{"filleted_box",
-                  "box 120 x 80 x 50 mm open below, vertical edges filleted r 0, 2.5, 5, 15 mm, sharp top edge",
-                  1.0 / 2.5, 3},
-                 [] { return filletedBox(FilletedBoxOptions{}); }});
-    p.push_back({{"stiffened_panel", "300 x 200 mm skin with three hat stringers 20 mm high (sharp 90 deg)",
-                  0.0, 3},
-                 [] { return extrudedProfile(stiffenedPanelOptions()); }});
-    p.push_back({{"creases", "profile with convex 30-150 and concave 30-90 deg sharp creases, span 100 mm",
-                  0.0, 3},
-                 [] { return extrudedProfile(creasesOptions()); }});
+    p.push_back(
+        {{"l_bracket",
+          "L-bracket 120 mm base, 80 mm web, 60 mm flange, span 150 mm: sharp concave and convex 90 deg", 0.0,
+          3},
+         [] { return extrudedProfile(lBracketOptions()); }});
+    p.push_back(
+        {{"filleted_box",
+          "box 120 x 80 x 50 mm open below, vertical edges filleted r 0, 2.5, 5, 15 mm, sharp top edge",
+          1.0 / 2.5, 3},
+         [] { return filletedBox(FilletedBoxOptions{}); }});
+    p.push_back(
+        {{"stiffened_panel", "300 x 200 mm skin with three hat stringers 20 mm high (sharp 90 deg)", 0.0, 3},
+         [] { return extrudedProfile(stiffenedPanelOptions()); }});
+    p.push_back(
+        {{"creases", "profile with convex 30-150 and concave 30-90 deg sharp creases, span 100 mm", 0.0, 3},
+         [] { return extrudedProfile(creasesOptions()); }});
     return p;
   }();
   return all;

@@ -150,11 +150,20 @@ INSTANTIATE_TEST_SUITE_P(TestPieces, EveryPiece, ::testing::ValuesIn(pieceNames(
                          [](const auto& param) { return param.param; });
 
 TEST(TestPieces, ListIsInTheDocumentedOrder) {
-  const std::vector<std::string> expected = {"flat_plate", "plate_with_voids",       "plate_with_cutout",
-                                             "aerofoil",   "pipe_with_hole",         "sphere",
-                                             "bowl",       "doubly_curved_aerofoil", "saddle",
-                                             "torus",      "l_bracket",              "filleted_box",
-                                             "stiffened_panel", "creases"};
+  const std::vector<std::string> expected = {"flat_plate",
+                                             "plate_with_voids",
+                                             "plate_with_cutout",
+                                             "aerofoil",
+                                             "pipe_with_hole",
+                                             "sphere",
+                                             "bowl",
+                                             "doubly_curved_aerofoil",
+                                             "saddle",
+                                             "torus",
+                                             "l_bracket",
+                                             "filleted_box",
+                                             "stiffened_panel",
+                                             "creases"};
   EXPECT_EQ(pieceNames(), expected);
 }
 

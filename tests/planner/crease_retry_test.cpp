@@ -2,6 +2,8 @@
 // crease of two half-planes read by an analytic tri-laser, the termination bound with retries on
 // several pieces, orders and memories, the new pieces' coverage targets in the online mode, and no
 // regression on a smooth piece.
+#include "planner/internal/crease_retry.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -13,7 +15,6 @@
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/scan/simulated_scan.h"
-#include "planner/internal/crease_retry.h"
 #include "support/fixtures.h"
 
 namespace csfa {

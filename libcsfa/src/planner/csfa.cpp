@@ -363,8 +363,9 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
   const Eigen::Vector3d& n = reading->normal;
   s.memory->occupy(p);  // Algorithm 2, line 16
   if (s.retries) s.retries->measured(p);
-  if (h.parent >= 0 && n.dot(s.result.normals[h.parent]) < std::cos(s.options.retry.sharpDeg * kDegree))
-    ++s.result.sharpTurns;
+  const bool sharp =
+      h.parent >= 0 && n.dot(s.result.normals[h.parent]) < std::cos(s.options.retry.sharpDeg * kDegree);
+  if (sharp) ++s.result.sharpTurns;
   s.result.points.push_back(p);
   s.result.normals.push_back(n);
   s.result.stepCurvature.push_back(

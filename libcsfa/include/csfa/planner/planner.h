@@ -42,7 +42,7 @@ enum class RetryKind : std::uint8_t {
 struct RetryRecord {
   std::size_t probe = 0;  // index into ScanResult::probes (its target and pose say where)
   RetryKind kind = RetryKind::Shorter;
-  int rung = 1;           // position on the failed step's ladder, 1 = first retry
+  int rung = 1;  // position on the failed step's ladder, 1 = first retry
 };
 
 struct ScanResult {

@@ -56,8 +56,8 @@ struct PlannerSetup {
   std::string creaseRetry = "auto";        // crease retries (planner/csfa.h): auto (default: on with
                                            // online, off otherwise), on or off
   std::size_t creaseHalvings = CreaseRetryOptions{}.halvings;  // H, shorter retries; default 2; [0, 6]
-  double creaseTilt = CreaseRetryOptions{}.tiltDeg;  // tilt step of the tilted retries, deg; default 30;
-                                                     // [0, 80]
+  double creaseTilt = CreaseRetryOptions{}.tiltDeg;       // tilt step of the tilted retries, deg; default 30;
+                                                          // [0, 80]
   double creaseAperture = CreaseRetryOptions{}.aperture;  // the sensor's footprint radius, mm; default 5
                                                           // (the tri-laser's beam circle); (0, 100]
   // The spline baseline only (SplineOptions in planner/spline_planner.h has the meaning and ranges).
@@ -95,7 +95,8 @@ void describeFields(PlannerSetup& o, Fields&& f) {
     "Retry steps with no data shorter, then tilted (creases): auto (on with --online), on or off");
   f("crease_halvings", o.creaseHalvings, "Crease retries at d/2 ... d/2^N before the tilted ones; [0, 6]");
   f("crease_tilt", o.creaseTilt,
-    "Tilted crease retries at +-1, 2, ... times this, degrees (convex to 135, concave to 90; 0: none); [0, 80]");
+    "Tilted crease retries at +-1, 2, ... times this, degrees (convex to 135, concave to 90; 0: none); [0, "
+    "80]");
   f("crease_aperture", o.creaseAperture,
     "Sensor footprint radius the tilted crease retries aim by, mm (the tri-laser's beam radius); (0, 100]");
   f("planner", o.planner, "csfa (the paper's flood fill) or spline (global B-spline raster baseline)");

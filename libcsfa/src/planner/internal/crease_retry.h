@@ -15,9 +15,9 @@ namespace csfa::internal {
 
 // Which ladder a pending retry belongs to and where on it.
 struct RetryTag {
-  std::int64_t parent = -1;                          // index of the parent point in ScanResult::points
-  Eigen::Vector3d dir = Eigen::Vector3d::UnitX();    // unit tangent direction of the failed step
-  int rung = 1;                                      // 1..K
+  std::int64_t parent = -1;                        // index of the parent point in ScanResult::points
+  Eigen::Vector3d dir = Eigen::Vector3d::UnitX();  // unit tangent direction of the failed step
+  int rung = 1;                                    // 1..K
 };
 
 // Rung `rung` (1..K) of the ladder from point p with unit normal n along unit tangent t for step d:
@@ -42,11 +42,11 @@ class CreaseRetries {
              const Eigen::Vector3d& t, int rung);
   bool empty() const { return pending_.empty(); }
   std::size_t size() const { return pending_.size(); }
-  Hypothesis pop();                               // the next pending retry
-  void putBack(const Hypothesis& h);              // a retry taken but not probed goes back in front
+  Hypothesis pop();                                   // the next pending retry
+  void putBack(const Hypothesis& h);                  // a retry taken but not probed goes back in front
   std::optional<RetryTag> take(const Hypothesis& h);  // the tag of a retry being reported, if it is one
   bool isRetry(const Hypothesis& h) const;
-  void measured(const Eigen::Vector3d& p);        // a point any probe measured
+  void measured(const Eigen::Vector3d& p);                            // a point any probe measured
   std::size_t poseBalls() const { return poses_->occupiedLeaves(); }  // retries queued so far
 
  private:
