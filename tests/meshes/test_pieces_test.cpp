@@ -552,8 +552,8 @@ TEST(CreasedPieces, LBracketFacesFaceTheScannedSide) {
 
 TEST(CreasedPieces, ProfileFilletsTrimTheRunsAndKeepTheCorner) {
   ExtrudedProfileOptions o{{{50, 90, 10}, {50, 0, 0}}, 20, 1};
-  const double trim = 10;  // r tan(45 deg)
-  EXPECT_NEAR(profileLength(o.segments), 100 - 4 * trim + 10 * kPi / 2, 1e-12);
+  const double trim = 10;                                                        // r tan(45 deg)
+  EXPECT_NEAR(profileLength(o.segments), 100 - 2 * trim + 10 * kPi / 2, 1e-12);  // one corner
   const TriangleMesh m = extrudedProfile(o);
   // The arc's vertices lie on the circle about (40, 10) in the x-z plane, radius 10.
   for (const auto& v : m.vertices)
