@@ -218,7 +218,7 @@ SimulatedScan scanPiece(const std::string& piece, bool online, ProbeOrder order 
   if (online) {
     o.online = true;
   } else {
-    o.autoLeaf = true;
+    o.kappa = meshes::pieceInfo(piece).kappaMax;  // Eq. (3), the faces' curvature
     o.memory = memory;
     o.creaseRetry = "on";
   }
