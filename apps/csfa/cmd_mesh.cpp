@@ -8,6 +8,7 @@
 
 #include "command.h"
 #include "csfa/error.h"
+#include "csfa/io/staged_folder.h"
 #include "csfa/mesh/load.h"
 #include "csfa/meshes/test_pieces.h"
 
@@ -52,7 +53,17 @@ const CommandRegistration kMesh{
         const meshes::PieceInfo& info = meshes::pieceInfo(a->name);  // throws listing the valid names
         if (a->out.empty()) throw ParameterError("mesh " + a->name + ": --out FILE is required");
         const TriangleMesh mesh = meshes::makePiece(info.name);
-        writeStl(mesh, a->out);
+        // All or nothing: a failed or interrupted write leaves no partial file and an earlier FILE intact.
+        StagedFile file(a->out);
+        try {
+          writeStl(mesh, file.path());
+        } catch (const InputError& e) {  // named after the temporary file: name FILE instead
+          std::string what = e.what();
+          const std::string temp = file.path().string();
+          if (what.rfind(temp, 0) == 0) what.replace(0, temp.size(), a->out);
+          throw InputError(what + " (an earlier file of that name is unchanged)");
+        }
+        file.commit();
         progress("csfa mesh: wrote " + a->out + " (" + info.name + ", " + std::to_string(mesh.faces.size()) +
                  " faces)");
       };

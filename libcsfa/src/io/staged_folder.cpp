@@ -26,6 +26,8 @@ namespace {
 constexpr const char* kManifest = ".csfa-files";
 // Written first into every staging folder: only folders holding it are ever removed as stale.
 constexpr const char* kStagingMarker = ".csfa-staging";
+// Inside every checkpoint folder: only folders holding it are ever removed or written into.
+constexpr const char* kCheckpointMarker = ".csfa-checkpoint";
 // First line of csfa's lock file; a file of that name with other content is not csfa's.
 constexpr const char* kLockTag = "csfa output lock";
 
@@ -219,6 +221,75 @@ void StagedFolder::commit() {
     writeAll(final_ / kManifest, manifest);
     fs::remove_all(staging_, ec);
   }
+  committed_ = true;
+  io_internal::markPendingCleanupCommitted(cleanupId_);
+  if (const auto checkpoint = existingCheckpoint()) fs::remove_all(*checkpoint, ec);
+}
+
+fs::path StagedFolder::checkpointFolder() const {
+  return final_.parent_path() / hiddenName(final_, ".checkpoint");
+}
+
+std::optional<fs::path> StagedFolder::existingCheckpoint() const {
+  const fs::path folder = checkpointFolder();
+  std::error_code ec;
+  if (fs::is_directory(folder, ec) && fs::is_regular_file(folder / kCheckpointMarker, ec)) return folder;
+  return std::nullopt;
+}
+
+fs::path StagedFolder::createCheckpointFolder() {
+  const fs::path folder = checkpointFolder();
+  std::error_code ec;
+  if (existingCheckpoint()) {
+    fs::remove_all(folder, ec);
+    if (ec)
+      throw InputError("--out: cannot remove the old checkpoint " + folder.string() + ": " + ec.message());
+  } else if (fs::exists(fs::symlink_status(folder, ec))) {
+    throw InputError("--out: " + folder.string() +
+                     " exists and is not csfa's checkpoint folder; move it away");
+  }
+  if (!fs::create_directory(folder, ec) || ec)
+    throw InputError("--out: cannot create " + folder.string() + ": " + ec.message());
+  writeAll(folder / kCheckpointMarker, "checkpoint folder of csfa for " + final_.string() + "\n");
+  return folder;
+}
+
+StagedFile::StagedFile(fs::path final) {
+  if (final.empty() || !final.has_filename()) throw InputError("--out: no output file given");
+  final_ = fs::absolute(final).lexically_normal();
+  const fs::path parent = final_.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) throw InputError("--out: " + parent.string() + " is not a folder");
+  if (fs::is_directory(final_, ec)) throw InputError("--out: " + final.string() + " is a folder");
+  std::string pid = std::to_string(::getpid());
+  const std::string base = hiddenName(final_, pid.insert(0, 1, '.').append(1, '-'));
+  std::lock_guard guard(io_internal::pendingCleanupMutex());
+  for (int n = 0;; ++n) {
+    const fs::path candidate = parent / (base + std::to_string(n) + ".partial");
+    const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::close(fd);
+      temp_ = candidate;
+      break;
+    }
+    if (errno != EEXIST)
+      throw InputError("--out: cannot create " + candidate.string() + ": " + std::strerror(errno));
+  }
+  cleanupId_ = io_internal::addPendingCleanup({temp_, fs::path(), false});
+}
+
+StagedFile::~StagedFile() {
+  std::lock_guard guard(io_internal::pendingCleanupMutex());
+  std::error_code ec;
+  if (!committed_) fs::remove(temp_, ec);
+  io_internal::removePendingCleanup(cleanupId_);
+}
+
+void StagedFile::commit() {
+  std::lock_guard guard(io_internal::pendingCleanupMutex());
+  std::error_code ec;
+  fs::rename(temp_, final_, ec);
+  if (ec) throw InputError("--out: cannot move the file into " + final_.string() + ": " + ec.message());
   committed_ = true;
   io_internal::markPendingCleanupCommitted(cleanupId_);
 }

@@ -10,7 +10,7 @@ namespace csfa {
 
 std::optional<Measurement> RecordingSensor::measure(const SensorPose& pose) {
   std::optional<Measurement> m = inner_.measure(pose);
-  log_.push_back({pose, m});
+  log_.push_back({pose, m, inner_.lastVisitedPoses()});
   return m;
 }
 

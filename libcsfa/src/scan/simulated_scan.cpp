@@ -9,6 +9,7 @@
 #include "csfa/error.h"
 #include "csfa/mesh/sample.h"
 #include "csfa/raycast/embree_scene.h"
+#include "csfa/scan/checkpoint.h"
 #include "csfa/scan/drive.h"
 
 namespace csfa {
@@ -111,8 +112,9 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
   out.memory = resolved.options.memory;
   out.workspace = resolved.options.workspace;
   out.start = start;
-  RecordingSensor recorder(sensor);
-  Sensor& probe = o.record ? static_cast<Sensor&>(recorder) : sensor;
+  Sensor& source = o.checkpoint ? o.checkpoint->attach(sensor) : sensor;
+  RecordingSensor recorder(source);
+  Sensor& probe = o.record ? static_cast<Sensor&>(recorder) : source;
   std::unique_ptr<SimulatedUr10e> arm;
   std::optional<RobotInLoop> loop;
   if (o.robot.enabled()) {
@@ -151,7 +153,7 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   const EmbreeScene scene(mesh);
   const std::unique_ptr<Sensor> sensor = makeSensor(scene, o.sensor);
   SimulatedScan out = scanWith(*sensor, start, o, resolved);
-  if (o.evaluate) evaluateScan(mesh, o, out);
+  if (o.evaluate && !out.cancelled) evaluateScan(mesh, o, out);
   return out;
 }
 

@@ -130,6 +130,50 @@ LineSensor::~LineSensor() = default;
 
 double LineSensor::standoff() const { return impl_->rig.options().standoff; }
 
+namespace {
+void putVector(internal::StateWriter& w, const Eigen::Vector3d& v) {
+  for (int k = 0; k < 3; ++k) w.f64(v(k));
+}
+Eigen::Vector3d getVector(internal::StateReader& r) {
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) v(k) = r.f64();
+  return v;
+}
+}  // namespace
+
+std::string LineSensor::saveState() const {
+  internal::StateWriter w;
+  w.tag("line");
+  w.u64(impl_->unit.size());
+  impl_->rig.save(w);
+  w.u64(crossed_);
+  w.u64(impl_->lines.size());
+  for (const StoredLine& s : impl_->lines) {
+    for (const Eigen::Vector3d* v : {&s.origin, &s.axis, &s.u, &s.point, &s.normal}) putVector(w, *v);
+    for (const double c : {s.profile.c0, s.profile.c1, s.profile.c2, s.profile.rms}) w.f64(c);
+  }
+  return w.str();
+}
+
+void LineSensor::restoreState(const std::string& state) {
+  internal::StateReader r(state);
+  r.tag("line");
+  if (r.u64() != impl_->unit.size())
+    throw InputError("sensor state: saved by a line sensor with other beams");
+  impl_->rig.restore(r);
+  crossed_ = r.u64();
+  const std::uint64_t n = r.u64();
+  impl_->lines.clear();
+  impl_->grid.clear();
+  for (std::uint64_t i = 0; i < n; ++i) {
+    StoredLine s;
+    for (Eigen::Vector3d* v : {&s.origin, &s.axis, &s.u, &s.point, &s.normal}) *v = getVector(r);
+    for (double* c : {&s.profile.c0, &s.profile.c1, &s.profile.c2, &s.profile.rms}) *c = r.f64();
+    impl_->store(std::move(s));  // the grid as the readings built it: same lines in the same order
+  }
+  r.finish();
+}
+
 std::optional<Measurement> LineSensor::measure(const SensorPose& pose) {
   visited_.clear();
   lastResidual_ = std::numeric_limits<double>::quiet_NaN();

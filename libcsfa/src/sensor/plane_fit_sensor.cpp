@@ -48,6 +48,22 @@ PlaneFitSensor::~PlaneFitSensor() = default;
 
 double PlaneFitSensor::standoff() const { return impl_->rig.options().standoff; }
 
+std::string PlaneFitSensor::saveState() const {
+  internal::StateWriter w;
+  w.tag("plane-fit");
+  w.u64(impl_->pattern.size());
+  impl_->rig.save(w);
+  return w.str();
+}
+
+void PlaneFitSensor::restoreState(const std::string& state) {
+  internal::StateReader r(state);
+  r.tag("plane-fit");
+  if (r.u64() != impl_->pattern.size()) throw InputError("sensor state: saved by a sensor with other beams");
+  impl_->rig.restore(r);
+  r.finish();
+}
+
 std::optional<Measurement> PlaneFitSensor::measure(const SensorPose& pose) {
   lastResidual_ = std::numeric_limits<double>::quiet_NaN();
   const Eigen::Vector3d axis = pose.axis.normalized();

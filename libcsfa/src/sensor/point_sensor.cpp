@@ -17,6 +17,20 @@ PointSensor::~PointSensor() = default;
 
 double PointSensor::standoff() const { return impl_->rig.options().standoff; }
 
+std::string PointSensor::saveState() const {
+  internal::StateWriter w;
+  w.tag("point");
+  impl_->rig.save(w);
+  return w.str();
+}
+
+void PointSensor::restoreState(const std::string& state) {
+  internal::StateReader r(state);
+  r.tag("point");
+  impl_->rig.restore(r);
+  r.finish();
+}
+
 std::optional<Measurement> PointSensor::measure(const SensorPose& pose) {
   const Eigen::Vector3d axis = pose.axis.normalized();
   const TangentFrame f = tangentFrame(axis);

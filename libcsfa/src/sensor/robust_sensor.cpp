@@ -5,6 +5,7 @@
 #include <string>
 
 #include "csfa/error.h"
+#include "sensor/internal/sensor_state.h"
 
 namespace csfa {
 
@@ -21,6 +22,27 @@ RobustSensor::RobustSensor(std::unique_ptr<Sensor> inner, const RobustOptions& o
     : inner_(std::move(inner)), options_(options) {
   if (!inner_) throw ParameterError("robust measurement needs a sensor to wrap");
   validate(options_);
+}
+
+std::string RobustSensor::saveState() const {
+  internal::StateWriter w;
+  w.tag("robust");
+  w.u64(rejected_);
+  w.u64(remeasured_);
+  w.u64(noDataRereads_);
+  w.bytes(inner_->saveState());
+  return w.str();
+}
+
+void RobustSensor::restoreState(const std::string& state) {
+  internal::StateReader r(state);
+  r.tag("robust");
+  rejected_ = r.u64();
+  remeasured_ = r.u64();
+  noDataRereads_ = r.u64();
+  const std::string inner = r.bytes();
+  r.finish();
+  inner_->restoreState(inner);
 }
 
 bool RobustSensor::consistent(const SensorPose& pose, const Measurement& m) const {

@@ -7,6 +7,7 @@
 
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"
+#include "sensor/internal/sensor_state.h"
 
 namespace csfa {
 
@@ -47,6 +48,24 @@ std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis, double r
 TriLaser::TriLaser(const RayCaster& caster, const TriLaserOptions& options)
     : caster_(caster), options_(options), rng_(options.seed) {
   validate(options_);
+}
+
+std::string TriLaser::saveState() const {
+  internal::StateWriter w;
+  w.tag("trilaser");
+  w.rng(rng_);
+  w.u64(haveSpare_ ? 1 : 0);
+  w.f64(spare_);
+  return w.str();
+}
+
+void TriLaser::restoreState(const std::string& state) {
+  internal::StateReader r(state);
+  r.tag("trilaser");
+  r.rng(rng_);
+  haveSpare_ = r.u64() != 0;
+  spare_ = r.f64();
+  r.finish();
 }
 
 // Box-Muller on the raw 64-bit stream, so readings are identical across standard libraries.

@@ -2,6 +2,7 @@
 // An output folder written all-or-nothing.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace csfa {
@@ -19,6 +20,11 @@ namespace csfa {
 // other run's pid, when another csfa run holds it. Holding the lock, it removes staging folders that
 // killed runs left behind, recognised by csfa's marker file inside them; nothing without the marker
 // is ever deleted.
+//
+// Checkpoints (scan/checkpoint.h) of a run into `final` live in ".NAME.checkpoint" beside it, with
+// csfa's checkpoint marker inside. Unlike the staging folder they outlive the run when it stops
+// uncommitted, by a signal or a kill: that is what they are for. commit() removes it (the published
+// folder supersedes it); a checkpointed run starting afresh replaces it.
 class StagedFolder {
  public:
   explicit StagedFolder(std::filesystem::path final);
@@ -28,11 +34,38 @@ class StagedFolder {
   std::filesystem::path file(const std::string& name) const { return staging_ / name; }
   void commit();
 
+  // ".NAME.checkpoint" beside the output folder, whether or not it exists.
+  std::filesystem::path checkpointFolder() const;
+  // The checkpoint folder if it exists and is csfa's (has the marker); nothing otherwise.
+  std::optional<std::filesystem::path> existingCheckpoint() const;
+  // An empty checkpoint folder with the marker, replacing an earlier csfa one. Throws InputError when
+  // a file or folder of that name exists that csfa did not make.
+  std::filesystem::path createCheckpointFolder();
+
  private:
   void lock();
   void createStaging();
   std::filesystem::path final_, staging_, lockPath_;
   int lockFd_ = -1;
+  std::uint64_t cleanupId_ = 0;
+  bool committed_ = false;
+};
+
+// One output file written all-or-nothing: the bytes go to a hidden ".NAME.<pid>-<n>.partial" beside
+// `final` and replace it by rename() on commit(), so a reader sees the old file or the new one, never
+// a part. Uncommitted (an error, SIGINT/SIGTERM), the temporary file is removed and `final` is
+// untouched. Concurrent writers of one file each publish a complete file; the last rename wins.
+class StagedFile {
+ public:
+  explicit StagedFile(std::filesystem::path final);
+  ~StagedFile();
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+  const std::filesystem::path& path() const { return temp_; }  // where to write
+  void commit();
+
+ private:
+  std::filesystem::path final_, temp_;
   std::uint64_t cleanupId_ = 0;
   bool committed_ = false;
 };

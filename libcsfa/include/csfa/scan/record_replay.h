@@ -16,6 +16,8 @@ namespace csfa {
 struct ReadingRecord {
   SensorPose pose;                     // where the sensor was (origin mm, unit beam direction)
   std::optional<Measurement> reading;  // what it read; nothing = no data
+  std::vector<SensorPose> visited;     // Sensor::lastVisitedPoses() after the reading (empty: one
+                                       // reading at `pose`); not in readings.csv, kept by checkpoints
 };
 
 class RecordingSensor : public Sensor {
@@ -27,6 +29,8 @@ class RecordingSensor : public Sensor {
   double lastResidual() const override { return inner_.lastResidual(); }
   std::size_t rejectedReadings() const override { return inner_.rejectedReadings(); }
   std::size_t remeasuredReadings() const override { return inner_.remeasuredReadings(); }
+  std::string saveState() const override { return inner_.saveState(); }
+  void restoreState(const std::string& state) override { inner_.restoreState(state); }
   const std::vector<ReadingRecord>& log() const { return log_; }
 
  private:
@@ -48,6 +52,10 @@ class ReplaySensor : public Sensor {
   ReplaySensor(std::vector<ReadingRecord> log, const ReplayOptions& options = {});
   std::optional<Measurement> measure(const SensorPose& pose) override;
   double standoff() const override { return options_.standoff; }
+  // The last answered record's visited poses.
+  std::vector<SensorPose> lastVisitedPoses() const override {
+    return next_ > 0 ? log_[next_ - 1].visited : std::vector<SensorPose>{};
+  }
   std::size_t used() const { return next_; }  // records answered so far
   std::size_t size() const { return log_.size(); }
 

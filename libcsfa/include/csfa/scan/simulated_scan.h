@@ -18,6 +18,8 @@
 
 namespace csfa {
 
+class ScanCheckpoint;  // scan/checkpoint.h
+
 // The planner's options (PlannerSetup: step, kappa, leaf, auto-leaf, online, reach, ...) and the
 // simulation's.
 struct SimulatedScanOptions : PlannerSetup {
@@ -33,6 +35,8 @@ struct SimulatedScanOptions : PlannerSetup {
   bool record = false;                         // keep every sensor reading (SimulatedScan::readings)
   ProgressCallback progress;                   // called every 10^5 probes
   const std::atomic<bool>* cancel = nullptr;   // stops the scan when set (SimulatedScan::cancelled)
+  ScanCheckpoint* checkpoint = nullptr;        // when set, the scan reads through it: checkpoints every
+                                               // N probes, and replays a resumed checkpoint first
 };
 
 // Fields by key (as describeFields(PlannerSetup&)): the planner's, then the start, the sensor's and
@@ -90,6 +94,8 @@ struct SimulatedScan {
 // Throws ParameterError / InputError for bad options or a start point that sees no surface.
 SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions& options);
 
+// A cancelled scan is not evaluated (the caller publishes nothing).
+//
 // The part of simulateScan() after the sensor exists, shared with `csfa replay` (a ReplaySensor) and
 // `csfa serve` (a remote sensor): CSFA with `planner`, the robot from options.robot (or `robot` when
 // given, e.g. one that forwards moves to a controller), recording when options.record; no metrics

@@ -58,6 +58,9 @@ class LineSensor final : public Sensor {
   double lastResidual() const override { return lastResidual_; }
   // Readings whose normal came from a second, crossed line at the same position (no parent found).
   std::size_t crossedReadings() const { return crossed_; }
+  // The random streams, the counter and every stored line (so the state grows with the readings).
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
 
  private:
   struct Impl;

@@ -38,6 +38,9 @@ class PlaneFitSensor final : public Sensor {
   double standoff() const override;
   // NaN for three beams (an exact fit), else the RMS distance of the beam points from the plane, mm.
   double lastResidual() const override { return lastResidual_; }
+  // The random streams (beam_model.h).
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
 
  private:
   struct Impl;

@@ -27,6 +27,9 @@ class PointSensor final : public Sensor {
   // controller could stop at the first position that sees nothing; this model always visits all
   // three, so boundary probes are counted at their full cost).
   std::vector<SensorPose> lastVisitedPoses() const override { return visited_; }
+  // The random streams (beam_model.h).
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
 
  private:
   struct Impl;

@@ -56,6 +56,9 @@ class RobustSensor final : public Sensor {
   std::size_t remeasuredReadings() const override { return remeasured_ + inner_->remeasuredReadings(); }
   // Second readings taken because the first had no data (a subset of remeasuredReadings()).
   std::size_t noDataRereads() const { return noDataRereads_; }
+  // The counters and the inner sensor's state.
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
   const Sensor& inner() const { return *inner_; }
   Sensor& inner() { return *inner_; }
 

@@ -5,7 +5,10 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
+
+#include "csfa/error.h"
 
 namespace csfa {
 
@@ -46,6 +49,17 @@ class Sensor {
   virtual std::size_t rejectedReadings() const { return 0; }
   // Readings repeated once because the first was inconsistent or empty, since construction.
   virtual std::size_t remeasuredReadings() const { return 0; }
+
+  // Checkpoint and resume (scan/checkpoint.h): everything readings change inside the sensor (random
+  // streams, remembered lines, counters) as bytes. restoreState() on a sensor built with the same
+  // options puts it where saveState() was taken, so it reads next exactly what the saved one would
+  // have read. Default: a sensor without state (empty bytes; restoring anything else throws).
+  virtual std::string saveState() const { return {}; }
+  // Throws InputError("sensor state: ...") when the bytes are not a state of this kind of sensor.
+  virtual void restoreState(const std::string& state) {
+    if (!state.empty())
+      throw InputError("sensor state: this sensor keeps no state, but the saved one has some");
+  }
 };
 
 }  // namespace csfa

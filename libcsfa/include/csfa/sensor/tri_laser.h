@@ -34,6 +34,9 @@ class TriLaser final : public Sensor {
   std::optional<Measurement> measure(const SensorPose& pose) override;
   double standoff() const override { return options_.standoff; }
   const TriLaserOptions& options() const { return options_; }
+  // The noise stream.
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
 
  private:
   double gaussian();

@@ -10,6 +10,7 @@
 #include "csfa/geometry/tangent_frame.h"
 #include "csfa/raycast/ray_caster.h"
 #include "csfa/sensor/beam_model.h"
+#include "sensor/internal/sensor_state.h"
 
 namespace csfa::internal {
 
@@ -22,6 +23,16 @@ class NormalStream {
  public:
   explicit NormalStream(std::uint64_t seed) : rng_(seed) {}
   double next();
+  void save(StateWriter& w) const {
+    w.rng(rng_);
+    w.u64(haveSpare_ ? 1 : 0);
+    w.f64(spare_);
+  }
+  void restore(StateReader& r) {
+    r.rng(rng_);
+    haveSpare_ = r.u64() != 0;
+    spare_ = r.f64();
+  }
 
  private:
   std::mt19937_64 rng_;
@@ -34,6 +45,8 @@ class UniformStream {
  public:
   explicit UniformStream(std::uint64_t seed) : rng_(seed) {}
   double next() { return static_cast<double>(rng_() >> 11) * (1.0 / 9007199254740992.0); }
+  void save(StateWriter& w) const { w.rng(rng_); }
+  void restore(StateReader& r) { r.rng(rng_); }
 
  private:
   std::mt19937_64 rng_;
@@ -55,6 +68,17 @@ class BeamRig {
   // which misalignment directions are fixed.
   std::optional<std::vector<Eigen::Vector3d>> read(const std::vector<BeamShot>& shots,
                                                    const Eigen::Vector3d& axis, const TangentFrame& frame);
+  // The random streams' positions (everything a reading changes; the misalignment is fixed by the seed).
+  void save(StateWriter& w) const {
+    noise_.save(w);
+    dropout_.save(w);
+    outliers_.save(w);
+  }
+  void restore(StateReader& r) {
+    noise_.restore(r);
+    dropout_.restore(r);
+    outliers_.restore(r);
+  }
 
  private:
   Eigen::Vector3d direction(int laser, const Eigen::Vector3d& axis, const TangentFrame& frame) const;
