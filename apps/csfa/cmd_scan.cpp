@@ -149,9 +149,8 @@ void scanAndPublish(ScanCommand& c, StagedFolder& folder, const TriangleMesh& me
   o.checkpoint = checkpoint;
   const SimulatedScan s = simulateScan(mesh, o);
   if (s.cancelled) {
-    if (checkpoint) checkpoint->write();
     if (checkpoint && !checkpoint->empty())
-      InterruptedWithCheckpoint(interruptSignal(), checkpoint->checkpointedProbes(), c.out);
+      throw InterruptedWithCheckpoint(interruptSignal(), checkpoint->checkpointedProbes(), c.out);
     throwIfInterrupted();  // unwinds: nothing is published
   }
 
@@ -274,7 +273,8 @@ void runResumed(ScanCommand& given, CLI::App& sub) {
                      " is not the one the checkpoint was made with");
   const std::size_t probes = checkpoint.probes();
   progress("scan: " + c.mesh.describe() + ": resuming after " + std::to_string(probes) + " probes");
-  ScanCheckpoint resumed(*where, c.checkpoint.every, checkpoint.run, std::move(checkpoint));
+  std::string description = checkpoint.run;
+  ScanCheckpoint resumed(*where, c.checkpoint.every, std::move(description), std::move(checkpoint));
   installTestStop(resumed);
   scanAndPublish(c, folder, mesh, &resumed,
                  {{"original_command_line", run["command_line"]},

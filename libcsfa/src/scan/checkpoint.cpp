@@ -159,7 +159,8 @@ Checkpoint readCheckpoint(const fs::path& folder) {
   nlohmann::json state;
   try {
     std::error_code ec;
-    state = nlohmann::json::parse(readPrefix(statePath, static_cast<std::size_t>(fs::file_size(statePath, ec))));
+    state =
+        nlohmann::json::parse(readPrefix(statePath, static_cast<std::size_t>(fs::file_size(statePath, ec))));
   } catch (const nlohmann::json::exception&) {
     corrupt(statePath, "not JSON");
   }
@@ -182,14 +183,17 @@ Checkpoint readCheckpoint(const fs::path& folder) {
     corrupt(statePath, "a field is missing or of the wrong type");
   }
   const std::optional<std::string> sensor = fromHex(sensorHex);
-  if (!sensor || hex64(fnv1a(*sensor)) != sensorHash) corrupt(statePath, "the sensor state does not match its hash");
+  if (!sensor || hex64(fnv1a(*sensor)) != sensorHash)
+    corrupt(statePath, "the sensor state does not match its hash");
   out.sensorState = *sensor;
   std::error_code ec;
   const auto size = fs::file_size(logPath, ec);
   if (ec || size < logBytes)
-    corrupt(logPath, std::to_string(ec ? 0 : size) + " bytes, the checkpoint covers " + std::to_string(logBytes));
+    corrupt(logPath,
+            std::to_string(ec ? 0 : size) + " bytes, the checkpoint covers " + std::to_string(logBytes));
   const std::string log = readPrefix(logPath, static_cast<std::size_t>(logBytes));
-  if (log.size() != logBytes || hex64(fnv1a(log)) != logHash) corrupt(logPath, "the readings do not match their hash");
+  if (log.size() != logBytes || hex64(fnv1a(log)) != logHash)
+    corrupt(logPath, "the readings do not match their hash");
   LogReader reader(log);
   while (!reader.done()) {
     std::optional<ReadingRecord> r = reader.next();
@@ -293,7 +297,7 @@ Sensor& ScanCheckpoint::attach(Sensor& live) {
 
 void ScanCheckpoint::write() {
   Impl& m = *impl_;
-  if (m.readings <= m.persisted || m.replaying()) return;
+  if (!m.live || m.readings <= m.persisted || m.replaying()) return;
   const fs::path log = m.folder / kLog, state = m.folder / kState, temp = m.folder / "state.json.tmp";
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw InputError("checkpoint " + log.string() + ": cannot open: " + std::strerror(errno));
@@ -334,6 +338,8 @@ void ScanCheckpoint::write() {
   m.pending.clear();
   m.persisted = m.readings;
 }
+
+void ScanCheckpoint::detach() { impl_->live = nullptr; }
 
 std::size_t ScanCheckpoint::checkpointedProbes() const {
   return impl_->persisted == 0 ? 0 : impl_->persisted - 1;

@@ -132,6 +132,10 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
   out.scan = std::move(r.scan);
   out.robot = std::move(r.robot);
   out.cancelled = r.cancelled;
+  if (o.checkpoint) {
+    if (out.cancelled) o.checkpoint->write();  // a stopped scan keeps every probe it took
+    o.checkpoint->detach();                    // `sensor` may not outlive this call
+  }
   if (o.record) out.readings = recorder.log();
   out.path = pathMetrics(out.scan, resolved.options.step);
   out.sensorMoves = r.sensorMoves;

@@ -82,9 +82,12 @@ class ScanCheckpoint {
   // writes a checkpoint after every `every`-th probe. Call once per scan.
   Sensor& attach(Sensor& live);
 
-  // Writes a checkpoint of everything read so far, unless the last one already holds it (a scan stopped
-  // by a signal keeps all its probes this way). Throws InputError when the folder cannot be written.
+  // Writes a checkpoint of everything read so far, unless the last one already holds it. A scan stopped
+  // by SimulatedScanOptions::cancel calls it before it returns, so it keeps every probe it took.
+  // Throws InputError when the folder cannot be written. Does nothing once detached.
   void write();
+  // Forgets the live sensor (the scan calls it when it ends: its sensor goes with it).
+  void detach();
 
   std::size_t checkpointedProbes() const;  // probes the latest checkpoint holds (written or resumed)
   std::size_t replayedReadings() const;    // readings the resumed checkpoint held (0 for a fresh run)

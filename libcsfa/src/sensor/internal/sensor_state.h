@@ -42,8 +42,8 @@ class StateReader {
   void tag(std::string_view name) {
     const std::string got = bytes();
     if (got != name)
-      throw InputError("sensor state: saved by a '" + got + "' sensor, restored into a '" + std::string(name) +
-                       "' one");
+      throw InputError("sensor state: saved by a '" + got + "' sensor, restored into a '" +
+                       std::string(name) + "' one");
   }
   std::uint64_t u64() {
     std::uint64_t v = 0;
