@@ -179,7 +179,8 @@ TEST(Checkpoint, ScansStoppedAtSeveralPointsResumeToTheUninterruptedScan) {
     o.sensor.beams.faults.dropout = sensor == "point" ? 0.02 : 0.0;
     const SimulatedScan whole = simulateScan(mesh, o);
     ASSERT_GT(whole.scan.probes.size(), 3000u);
-    for (const auto& [stop, last] : std::vector<std::pair<std::size_t, bool>>{{1, true}, {251, false}, {999, true}, {2600, false}}) {
+    for (const auto& [stop, last] :
+         std::vector<std::pair<std::size_t, bool>>{{1, true}, {251, false}, {999, true}, {2600, false}}) {
       SCOPED_TRACE(sensor + " stopped at " + std::to_string(stop));
       expectSameScan(stopAndResume(mesh, o, 250, stop, folder, last), whole);
     }

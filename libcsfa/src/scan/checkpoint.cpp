@@ -307,7 +307,6 @@ void ScanCheckpoint::write() {
     ::close(fd);
     throw;
   }
-  ::fdatasync(fd);
   ::close(fd);
   const std::uint64_t bytes = m.logBytes + m.pending.size();
   const std::uint64_t hash = fnv1a(m.pending, m.logHash);
@@ -328,7 +327,6 @@ void ScanCheckpoint::write() {
     ::close(tfd);
     throw;
   }
-  ::fdatasync(tfd);
   ::close(tfd);
   std::error_code ec;
   fs::rename(temp, state, ec);  // the commit point

@@ -23,6 +23,10 @@
 //    the sensor state (hex) with its hash, and the caller's run description. Bytes of readings.log past
 //    `log_bytes` (a kill during an append) are ignored and cut off on resume, so a kill at any moment
 //    leaves the previous checkpoint valid.
+// Nothing is flushed to the disk (fsync): a killed process loses nothing the kernel already holds,
+// and flushing cost about 14 ms per checkpoint (4 x the bowl's scan time at d = 3 mm, every 1000
+// probes). After a power loss the latest checkpoint may be gone or fail its hashes: refused, never
+// resumed wrongly.
 #include <cstddef>
 #include <filesystem>
 #include <functional>
