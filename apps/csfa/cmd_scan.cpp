@@ -157,8 +157,9 @@ void scanAndPublish(ScanCommand& c, StagedFolder& folder, const TriangleMesh& me
   const nlohmann::json metrics = writeScanFiles(folder, s, o.step, o.evaluate, o.record, c.files.format);
   nlohmann::json run = runJson(o, s, c.mesh.describe());
   describeFields(c.files, OptionsJson(run["options"]));
-  describeFields(c.checkpoint, OptionsJson(run["options"]));
   run["mesh_faces"] = mesh.faces.size();
+  // --checkpoint-every is not in run.json's options: checkpoints change no output (and a sweep
+  // matches its cases by these options).
   if (!resumed.is_null()) {
     run["command_line"] = resumed["original_command_line"];
     run["mesh"] = resumed["original_mesh"];

@@ -91,11 +91,10 @@ struct SimulatedScan {
   double evalSeconds = 0.0;                                  // metrics wall time
 };
 
-// Throws ParameterError / InputError for bad options or a start point that sees no surface.
+// Throws ParameterError / InputError for bad options or a start point that sees no surface. A
+// cancelled scan is not evaluated (its caller publishes nothing).
 SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions& options);
 
-// A cancelled scan is not evaluated (the caller publishes nothing).
-//
 // The part of simulateScan() after the sensor exists, shared with `csfa replay` (a ReplaySensor) and
 // `csfa serve` (a remote sensor): CSFA with `planner`, the robot from options.robot (or `robot` when
 // given, e.g. one that forwards moves to a controller), recording when options.record; no metrics
