@@ -8,7 +8,7 @@
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
 // Command (from the build folder; a few minutes, the robot runs most of it):
-//   ./experiments/path_order --out ../notebooks-exports/path-order [--robot]
+//   ./experiments/path_order --out ../notebooks-exports/path-order [--robot] [--pieces ...] [--orders ...]
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 #include <cstdio>
@@ -97,13 +97,15 @@ int main(int argc, char** argv) {
   app.add_flag("--robot", robot,
                "Also drive the UR10e on the --online rows (scan time, push-backs, transits)");
   app.add_option("--pieces", pieces, "Pieces to scan");
+  std::vector<std::string> orders{"lifo", "scanline", "shortest"};
+  app.add_option("--orders", orders, "Probe orders to run (lifo, scanline, shortest)");
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
   std::vector<Row> rows;
   for (const std::string& piece : pieces)
     for (bool online : {false, true})
-      for (csfa::ProbeOrder order :
-           {csfa::ProbeOrder::Lifo, csfa::ProbeOrder::Scanline, csfa::ProbeOrder::Shortest}) {
+      for (const std::string& name : orders) {
+        const csfa::ProbeOrder order = csfa::parseProbeOrder(name);
         rows.push_back(run(piece, online, order, robot && online));
         const Row& r = rows.back();
         std::cerr << piece << " " << r.memory << " " << r.order << ": " << r.pathPerProbe << " x probes·d, "

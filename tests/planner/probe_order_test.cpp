@@ -205,9 +205,33 @@ std::vector<Hypothesis> referenceNearestToTop(std::deque<Hypothesis>& open, cons
   return dropped;
 }
 
-// Random pushes at both ends, pops and shortest steps on points of a small lattice (so that distances
-// tie), with a growing set of occupied points: both searches of the open list leave exactly the
-// oracle's stack and drop exactly its entries, in its order.
+// The oracle of OpenList::moveBestNearToTop: of the free entries within `slack` of the nearest
+// distance, the least (score, distance, depth from the top) goes to the top; nothing is dropped.
+bool referenceBestNearToTop(std::deque<Hypothesis>& open, const Eigen::Vector3d& last, double nearest,
+                            double slack, const std::function<bool(const Eigen::Vector3d&)>& occupied,
+                            const std::function<double(const Hypothesis&)>& score) {
+  std::size_t best = open.size();
+  double bestScore = 0, bestDistance = 0;
+  for (std::size_t i = open.size(); i-- > 0;) {
+    const double distance = (open[i].point - last).norm();
+    if (!(distance <= nearest + slack) || occupied(open[i].point)) continue;
+    const double v = score(open[i]);
+    if (best == open.size() || v < bestScore || (v == bestScore && distance < bestDistance)) {
+      best = i;
+      bestScore = v;
+      bestDistance = distance;
+    }
+  }
+  if (best == open.size()) return false;
+  const Hypothesis h = open[best];
+  open.erase(open.begin() + static_cast<std::ptrdiff_t>(best));
+  open.push_back(h);
+  return true;
+}
+
+// Random pushes at both ends, pops and shortest steps (the nearest, then the best near it) on points of
+// a small lattice (so that distances and scores tie), with a growing set of occupied points: both
+// searches of the open list leave exactly the oracle's stack and drop exactly its entries, in its order.
 TEST(ShortestOpenList, BothSearchesMatchTheDequeOracleStepForStep) {
   for (const auto mode : {internal::NearestSearch::Indexed, internal::NearestSearch::Linear}) {
     internal::nearestSearchMode() = mode;
@@ -243,6 +267,17 @@ TEST(ShortestOpenList, BothSearchesMatchTheDequeOracleStepForStep) {
           const std::vector<Hypothesis> b = referenceNearestToTop(oracle, last, occupied);
           ASSERT_EQ(a.size(), b.size()) << "seed " << seed << " step " << step;
           for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].parent, b[i].parent);
+          // Then the choice near the nearest, with a score that ties often (lattice points).
+          if (!oracle.empty()) {
+            const auto score = [](const Hypothesis& q) {
+              return double((std::lround(std::abs(q.point.x())) + std::lround(std::abs(q.point.y()))) % 3);
+            };
+            const double nearest = (oracle.back().point - last).norm();
+            const double slack = 0.5 * (step % 4);
+            ASSERT_EQ(list.moveBestNearToTop(last, nearest, slack, occupied, score),
+                      referenceBestNearToTop(oracle, last, nearest, slack, occupied, score))
+                << "seed " << seed << " step " << step;
+          }
         }
         ASSERT_EQ(list.size(), oracle.size());
         if (!oracle.empty()) {

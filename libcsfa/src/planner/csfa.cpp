@@ -138,8 +138,10 @@ RowFrame inherit(const RowFrame& p, const Eigen::Vector3d& move, bool& rowChange
   return {back ? Eigen::Vector3d(-p.t) : p.t, p.c, p.extension || back};
 }
 
-// A move the path metrics do not count as a re-arrangement (2 d, with 1 % for chords on curved parts).
-constexpr double kShortMovePerStep = 2.02;
+// The shortest order looks for a nearer open hypothesis whenever the top of the stack is more than one
+// step away (d, with 1 % for chords on curved parts), and chooses among those within d/4 of the nearest.
+constexpr double kOneStepPerStep = 1.01;
+constexpr double kNearSlackPerStep = 0.25;
 }  // namespace
 
 struct CsfaPlanner::State {
@@ -160,14 +162,31 @@ struct CsfaPlanner::State {
   void pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n);
 };
 
-// Shortest order: moves the free open hypothesis nearest to the last probe to the top of the stack
-// (the topmost of equally near ones) and drops the taken ones met on the way, keeping the others' order.
+// Shortest order: finds the free open hypothesis nearest to the last probe (dropping the taken ones met
+// on the way, keeping the others' order), then moves the best one near it to the top of the stack.
 // The open list finds it through a grid of cells 4 d wide over the open entries
 // (planner/internal/open_list.h), with the answer of a scan over the whole list.
 void CsfaPlanner::State::nearestToTop() {
   const bool consuming = options.rule == AliasRule::Consuming;
   const auto taken = [&](const Eigen::Vector3d& q) { return consuming && memory->occupied(q); };
   for (const Hypothesis& h : open.moveNearestFreeToTop(last, 4.0 * options.step, taken)) drop(h.point);
+  if (open.empty()) return;
+  // Of the free open hypotheses no more than d/4 farther than the nearest, the one with the fewest free
+  // neighbours (of the four pushed in its tangent plane: inside the reach and not yet occupied) goes
+  // first: the frontier of what is left is followed, so no single points or short rows stay behind to
+  // be fetched later by long moves.
+  const double d = options.step;
+  const auto freeNeighbours = [&](const Hypothesis& h) {
+    const TangentFrame f = tangentFrame(h.normal);
+    int free = 0;
+    for (const Eigen::Vector3d& dir : {f.x, Eigen::Vector3d(-f.x), f.y, Eigen::Vector3d(-f.y)}) {
+      const Eigen::Vector3d q = h.point + d * dir;
+      if (options.workspace.contains(q) && !memory->occupied(q)) ++free;
+    }
+    return double(free);
+  };
+  open.moveBestNearToTop(last, (open.back().point - last).norm(), kNearSlackPerStep * d, taken,
+                         freeNeighbours);
 }
 
 // Lines 17-23. Lifo pushes the paper's UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y. The scanline orders push
@@ -258,7 +277,7 @@ std::optional<Hypothesis> CsfaPlanner::next() {
       return std::nullopt;
     }
     if (s.options.order == ProbeOrder::Shortest && s.haveLast &&
-        (s.open.back().point - s.last).norm() > kShortMovePerStep * s.options.step)
+        (s.open.back().point - s.last).norm() > kOneStepPerStep * s.options.step)
       s.nearestToTop();
     if (s.open.empty()) break;
     Hypothesis h = s.open.back();  // Algorithm 2, line 8: the open list is a stack

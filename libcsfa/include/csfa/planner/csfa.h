@@ -40,8 +40,9 @@ enum class ProbeOrder {
   Lifo,      // Algorithm 2: the open list is a stack, pushed -x, +x, -y, +y (default)
   Scanline,  // the paper's scanline variant: rows along a travel direction kept from the parent's (or
              // --prefer), boustrophedon row changes
-  Shortest,  // scanline pushes; when the top of the stack is more than 2 d away, the nearest free open
-             // hypothesis instead
+  Shortest,  // scanline pushes; when the top of the stack is more than one step (1.01 d) away, of the
+             // free open hypotheses no more than d/4 farther than the nearest, the one with the fewest
+             // free neighbours (then the nearest, then the topmost) instead: the frontier is followed
 };
 ProbeOrder parseProbeOrder(
     const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError

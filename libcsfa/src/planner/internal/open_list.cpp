@@ -207,16 +207,62 @@ std::vector<Hypothesis> OpenList::moveNearestFreeToTop(
     dropped.push_back(slotOf(seq).h);
     kill(seq);
   }
-  if (best != kNone) {
-    Slot& s = slotOf(best);
-    s.live = false;  // moved, not dropped: its point stays in the tree
-    --live_;
-    ++dead_;
-    append(s.h, s.uid);
-  }
+  if (best != kNone) moveToTop(best);
   trim();
   if (dead_ > live_ + 4096) compact();
   return dropped;
+}
+
+void OpenList::moveToTop(std::int64_t seq) {
+  Slot& s = slotOf(seq);
+  s.live = false;  // moved, not dropped: its point stays in the grid
+  --live_;
+  ++dead_;
+  append(s.h, s.uid);
+}
+
+bool OpenList::moveBestNearToTop(const Eigen::Vector3d& last, double nearest, double slack,
+                                 const std::function<bool(const Eigen::Vector3d&)>& occupied,
+                                 const Score& score) {
+  const double radius = nearest + slack;
+  std::int64_t best = kNone;
+  double bestScore = 0, bestDistance = 0;
+  auto consider = [&](std::int64_t seq) {
+    const Slot& s = slotOf(seq);
+    const double distance = (s.h.point - last).norm();
+    if (!(distance <= radius) || occupied(s.h.point)) return;
+    const double v = score(s.h);
+    if (best == kNone || v < bestScore ||
+        (v == bestScore && (distance < bestDistance || (distance == bestDistance && seq > best)))) {
+      best = seq;
+      bestScore = v;
+      bestDistance = distance;
+    }
+  };
+  Eigen::Array3d lo = Eigen::Array3d::Zero(), hi = Eigen::Array3d::Zero();
+  if (index_) {
+    lo = ((last.array() - radius) / index_->cell).floor();
+    hi = ((last.array() + radius) / index_->cell).floor();
+  }
+  if (nearestSearchMode() == NearestSearch::Linear || !index_ || (hi - lo + 1.0).prod() > double(live_)) {
+    for (std::int64_t seq = frontSeq_ + static_cast<std::int64_t>(slots_.size()); seq-- > frontSeq_;)
+      if (slotOf(seq).live) consider(seq);
+  } else {
+    for (double x = lo.x(); x <= hi.x(); ++x)
+      for (double y = lo.y(); y <= hi.y(); ++y)
+        for (double z = lo.z(); z <= hi.z(); ++z) {
+          const Eigen::Vector3d centre = (Eigen::Vector3d(x, y, z).array() + 0.5) * index_->cell;
+          const auto it = index_->cells.find(cellKey(centre, index_->cell));
+          if (it == index_->cells.end()) continue;
+          for (const std::uint32_t uid : it->second)
+            if (seqOfUid_[uid] != kNoSlot) consider(seqOfUid_[uid]);
+        }
+  }
+  if (best == kNone) return false;
+  moveToTop(best);
+  trim();
+  if (dead_ > live_ + 4096) compact();
+  return true;
 }
 
 }  // namespace csfa::internal

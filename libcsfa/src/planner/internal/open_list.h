@@ -49,6 +49,14 @@ class OpenList {
   std::vector<Hypothesis> moveNearestFreeToTop(const Eigen::Vector3d& last, double cell,
                                                const std::function<bool(const Eigen::Vector3d&)>& occupied);
 
+  // A choice among the free open entries near `last`: every live entry within `slack` (mm) of the
+  // nearest free one's distance R, for which `occupied` does not hold, is a candidate; the one with the
+  // least (score, distance, depth from the top) is moved to the top. Nothing is dropped. Returns false
+  // when no entry is free within R + slack (the list is then unchanged). The score sees the entry only.
+  using Score = std::function<double(const Hypothesis&)>;
+  bool moveBestNearToTop(const Eigen::Vector3d& last, double nearest, double slack,
+                         const std::function<bool(const Eigen::Vector3d&)>& occupied, const Score& score);
+
  private:
   struct Slot {
     Hypothesis h;
@@ -61,6 +69,7 @@ class OpenList {
   void kill(std::int64_t seq);  // the slot leaves the list (and the tree)
   void trim();                  // dead slots off both ends
   void compact();
+  void moveToTop(std::int64_t seq);
   // The search itself, both ways: taken sequence numbers ascending, and the chosen one (or, when none
   // is free, left as it was).
   void searchLinear(const Eigen::Vector3d& last, const std::function<bool(const Eigen::Vector3d&)>& occupied,
