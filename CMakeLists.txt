@@ -39,6 +39,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 # OpenCASCADE: the B-spline basis and surfaces of the spline-surface baseline planner (private).
 find_package(OpenCASCADE REQUIRED COMPONENTS FoundationClasses ModelingData)
+# FCL: the UR10e's collision model (robot/collision_model.h, private).
+find_package(fcl REQUIRED)
 
 add_subdirectory(libcsfa)
 add_subdirectory(meshes)

@@ -15,7 +15,7 @@ target_compile_definitions(csfa PRIVATE CSFA_VERSION="${PROJECT_VERSION}" ${PCL_
 target_link_libraries(csfa
   PUBLIC Eigen3::Eigen
   PRIVATE ${PCL_LIBRARIES} CGAL::CGAL embree assimp::assimp TBB::tbb nlohmann_json::nlohmann_json
-          TKernel TKMath TKG2d TKG3d TKGeomBase)
+          TKernel TKMath TKG2d TKG3d TKGeomBase fcl)
 csfa_set_warnings(csfa)
 
 include(CMakePackageConfigHelpers)

@@ -24,7 +24,7 @@ namespace {
 nlohmann::json robotMetrics(const SimulatedScan& s) {
   const RobotScanReport& rr = *s.robot;
   std::vector<double> travel(rr.travel.data(), rr.travel.data() + 6);
-  return {
+  nlohmann::json out = {
       {"start_reachable", rr.startReachable},
       {"reachable", rr.reachable},
       {"unreachable", rr.unreachable.size()},
@@ -41,6 +41,13 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
       {"dwell_time_s", rr.dwellSeconds},
       {"scan_time_s", rr.totalSeconds()},
   };
+  if (rr.truth) {
+    out["collisions"] = rr.truth->collisions;
+    out["min_clearance_mm"] = rr.truth->minClearance;
+    out["colliding_moves"] = rr.truth->collidingMoves;
+    out["collision_samples"] = rr.truth->samples;
+  }
+  return out;
 }
 
 }  // namespace

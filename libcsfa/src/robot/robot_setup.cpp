@@ -8,8 +8,12 @@ namespace csfa {
 
 void validate(const RobotSetup& o) {
   if (!o.enabled()) {
-    if (o.base || std::isfinite(o.motion.motionLimit))
-      throw ParameterError(o.base ? "base" : "motion_limit", "needs a robot (robot ur10e)");
+    if (o.base || std::isfinite(o.motion.motionLimit) || o.geometry.floor || o.checkCollisions)
+      throw ParameterError(o.base              ? "base"
+                           : o.geometry.floor  ? "floor"
+                           : o.checkCollisions ? "check_collisions"
+                                               : "motion_limit",
+                           "needs a robot (robot ur10e)");
     return;
   }
   if (o.model != "ur10e") throw ParameterError("robot", "unknown robot '" + o.model + "' (expected ur10e)");
@@ -17,6 +21,7 @@ void validate(const RobotSetup& o) {
   if (!(o.toolOffset >= 0.0 && o.toolOffset <= 1000.0))
     throw ParameterError("tool_offset", "must be in [0, 1000] mm, got " + formatNumber(o.toolOffset));
   validate(o.motion);
+  validate(o.geometry);
 }
 
 Ur10eOptions ur10eOptions(const RobotSetup& o) {

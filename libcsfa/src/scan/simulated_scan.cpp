@@ -82,6 +82,10 @@ void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o, Simul
     out.unreachableArea = out.coverage.area * static_cast<double>(out.unreachableSamples) /
                           static_cast<double>(out.coverage.samples);
   }
+  // The arm's true collisions: the simulated robot sees the mesh, the planner never does.
+  if (out.robot && o.robot.checkCollisions)
+    out.robot->truth = checkMoves(ArmObstacle::fromMesh(mesh), Ur10e(ur10eOptions(o.robot)), out.robot->moves,
+                                  o.robot.geometry);
   out.evalSeconds = seconds(t1);
 }
 

@@ -31,6 +31,7 @@
 
 #include "csfa/geometry/aabb.h"
 #include "csfa/planner/planner.h"
+#include "csfa/robot/collision_model.h"
 #include "csfa/robot/robot.h"
 
 namespace csfa {
@@ -76,6 +77,7 @@ struct RobotScanReport {
   double weightedTravel = 0.0;               // sum of move costs
   double motionSeconds = 0.0;                // sum of move durations, s
   double dwellSeconds = 0.0;                 // probes x dwell, s
+  std::optional<ScanCollisions> truth;       // the moves checked against the true mesh (simulation only)
   double totalSeconds() const { return motionSeconds + dwellSeconds; }
 };
 

@@ -17,7 +17,10 @@ struct RobotSetup {
                                                                  // default 100 (the cradle); [0, 1000]
   JointVector lower = Ur10eOptions().lower;                      // joint limits, rad; default +-360 deg
   JointVector upper = Ur10eOptions().upper;
-  MotionOptions motion;  // least motion, push-back, safe point, timing
+  MotionOptions motion;          // least motion, push-back, safe point, timing
+  ArmGeometry geometry;          // the collision model: link and head radii, floor, contact tolerance
+  bool checkCollisions = false;  // simulation: check every move against the true mesh (slow, see
+                                 // robot/collision_model.h); default off
   bool enabled() const { return !model.empty(); }
 };
 
@@ -37,6 +40,10 @@ void describeFields(RobotSetup& o, Fields&& f) {
   f("dwell", o.motion.dwell, "Time per measurement, s; >= 0");
   f("joint_min", o.lower, "Q or Q1,...,Q6: lower joint limits, rad");
   f("joint_max", o.upper, "Q or Q1,...,Q6: upper joint limits, rad");
+  f("check_collisions", o.checkCollisions,
+    "Check every robot move against the true mesh (metrics: collisions, min_clearance_mm, colliding_moves)");
+  f("head_radius", o.geometry.headRadius, "Cradle and sensor head cylinder radius (collision model), mm");
+  f("floor", o.geometry.floor, "World z of a table plane the arm must not touch, mm (default: none)");
 }
 
 // Throws ParameterError naming the option (robot options without --robot, a missing base, ...).

@@ -1,0 +1,111 @@
+#pragma once
+// The UR10e's body as capsules plus the tri-laser cradle, and the clearance of a move to an obstacle
+// (FCL, kept in src/robot/collision_model.cpp).
+//
+// Body, from the published dimensions (DH table in robot/ur10e.h; UR10e datasheet: base 190 mm wide,
+// joint housings of the shoulder and elbow about 150-180 mm, wrist about 120 mm). Each link is a
+// capsule (segment + radius) on the DH frames:
+//   base column   frame 0 -> frame 1 (d1 along z0), a flat-ended cylinder   radius shoulderRadius
+//   shoulder      frame 1 -> frame 1 + s z1 (s = shoulderOffset, along the joint 2 axis)
+//   upper arm     frame 1 + s z1 -> frame 2 + s z2 (a2)
+//   elbow         frame 2 + s z2 -> frame 2 + e z2 (e = s - elbowOffset)    radius elbowRadius
+//   forearm       frame 2 + e z2 -> frame 3 + e z3 (a3)
+//   wrist 1       frame 3 + e z3 -> frame 4 (= frame 3 + d4 z3)             radius wristRadius
+//   wrist 2       frame 4 -> frame 5 (d5), wrist 3  frame 5 -> frame 6 (d6, the flange)
+// The lateral offsets s = 176 mm and elbowOffset = 137 mm are the physical ones behind d4 = 174.15 mm
+// (the DH table folds them into d4). The cradle and sensor head are one solid cylinder (flat end) from
+// the flange to the TCP, radius headRadius: the sensor reads from the TCP, `standoff` (30 mm) above the
+// surface, so the beams between the head and the part are not part of the body; the head itself must
+// not touch. An optional horizontal floor (table) plane is checked for every body but the base column.
+//
+// A move is the straight line in joint space from one configuration to the next (what a synchronous
+// joint move follows). Sampling: conservative advancement. Any point of the body moves, per unit of the
+// move parameter t in [0, 1], by at most  S = sum_j |dq_j| R_j  mm, where R_j bounds the distance from
+// joint j's axis of any point of the bodies beyond it (the rigid chain length from a point on the axis
+// to the TCP plus the largest radius; configuration independent). At a sample with clearance c the next
+// sample is taken at t + max(c, contactTolerance) / S: no point of the body can have reached the
+// obstacle in between, so a contact is never skipped. A sample whose clearance is below
+// contactTolerance is a contact and ends the check of that move (its minimum clearance is then the
+// contact's); otherwise the last sample is the move's end. FCL is asked for the distance within 10 %
+// (it prunes its BVH: reported d in [d_true, 1.1 d_true]); the advancement steps by d / 1.1.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "csfa/mesh/triangle_mesh.h"
+#include "csfa/robot/robot.h"
+#include "csfa/robot/ur10e.h"
+
+namespace csfa {
+
+struct ArmGeometry {
+  double shoulderRadius = 90.0;   // base column, shoulder and upper arm, mm; default 90; > 0
+  double elbowRadius = 75.0;      // elbow and forearm, mm; default 75; > 0
+  double wristRadius = 60.0;      // wrist 1-3, mm; default 60; > 0
+  double shoulderOffset = 176.0;  // s: upper arm offset along the joint 2 axis, mm; default 176
+  double elbowOffset = 137.0;     // forearm offset back from the upper arm along the joint 3 axis, mm
+  double headRadius = 30.0;       // cradle and sensor head cylinder radius, mm; default 30; (0, 200]
+  std::optional<double> floor;    // world z of a horizontal table plane, mm; default none
+  double contactTolerance = 0.5;  // clearance below this is a contact, mm; default 0.5; > 0
+};
+void validate(const ArmGeometry& geometry);  // throws ParameterError naming the option
+
+struct Capsule {
+  Eigen::Vector3d a, b;  // segment end points in world, mm
+  double radius = 0.0;   // mm
+  bool flat = false;     // a cylinder with flat ends (the head) rather than a capsule
+  bool onFloor = false;  // the base column: stands on the floor, not checked against it
+};
+inline constexpr std::size_t kArmBodies = 9;  // the eight links above and the head
+// The body at configuration q, in world (robot.options(): base and tool).
+std::array<Capsule, kArmBodies> armBodies(const Ur10e& robot, const JointVector& q, const ArmGeometry& geometry);
+// R_j of the header comment, mm.
+JointVector sweepRadii(const Ur10e& robot, const ArmGeometry& geometry);
+// Distance from point p to segment [a, b], mm.
+double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+struct MoveClearance {
+  double minClearance = 0.0;  // smallest sampled clearance of the body, mm (<= 0 reported as 0)
+  bool contact = false;       // some sample came within contactTolerance
+  std::size_t samples = 0;    // configurations checked
+};
+
+// An obstacle for the arm: the true mesh (the simulation's ground truth). Move-only; holds the FCL
+// model.
+class ArmObstacle {
+ public:
+  static ArmObstacle fromMesh(const TriangleMesh& mesh);
+  ArmObstacle(ArmObstacle&&) noexcept;
+  ArmObstacle& operator=(ArmObstacle&&) noexcept;
+  ~ArmObstacle();
+
+  // Smallest distance of the bodies to the obstacle and the floor, mm (0 when touching or inside).
+  double clearance(const std::array<Capsule, kArmBodies>& bodies, const ArmGeometry& geometry) const;
+  double clearance(const Ur10e& robot, const JointVector& q, const ArmGeometry& geometry) const;
+  // The move from -> to sampled by conservative advancement (header comment).
+  MoveClearance checkMove(const Ur10e& robot, const JointVector& from, const JointVector& to,
+                          const ArmGeometry& geometry) const;
+
+ private:
+  struct Impl;
+  explicit ArmObstacle(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// The true collisions of a scan's moves (metrics.json "robot": collisions, min_clearance_mm,
+// colliding_moves). Move i goes from move i-1's configuration to move i's; move 0 (the start) is
+// checked where it stands.
+struct ScanCollisions {
+  std::size_t collisions = 0;                // moves with a contact
+  double minClearance = 0.0;                 // smallest sampled clearance over all moves, mm
+  std::vector<std::size_t> collidingMoves;   // indices into the moves (joints.csv's index column)
+  std::size_t samples = 0;                   // configurations checked
+  double seconds = 0.0;                      // wall time of the check, s
+};
+ScanCollisions checkMoves(const ArmObstacle& obstacle, const Ur10e& robot, const std::vector<RobotMove>& moves,
+                          const ArmGeometry& geometry);
+
+}  // namespace csfa
