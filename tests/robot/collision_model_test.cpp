@@ -23,7 +23,8 @@ TriangleMesh panel(const Eigen::Vector3d& centre, double side, double h) {
   const int n = static_cast<int>(std::ceil(side / h));
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i)
-      m.vertices.push_back(centre + Eigen::Vector3d(-0.5 * side + i * side / n, -0.5 * side + j * side / n, 0));
+      m.vertices.push_back(centre +
+                           Eigen::Vector3d(-0.5 * side + i * side / n, -0.5 * side + j * side / n, 0));
   const auto id = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {

@@ -87,8 +87,11 @@ TEST_F(RobotCli, BaseOutOfReachReportsUnreachableArea) {
 }
 
 TEST_F(RobotCli, BadRobotOptionsAreOneLineErrors) {
-  for (const std::string args : {"--robot ur5 --base 0,0,0", "--robot ur10e", "--robot ur10e --base 1,2",
-                                 "--robot ur10e --base 0,-700,-300 --motion-limit -1", "--base 0,0,0"}) {
+  for (const std::string args :
+       {"--robot ur5 --base 0,0,0", "--robot ur10e", "--robot ur10e --base 1,2",
+        "--robot ur10e --base 0,-700,-300 --motion-limit -1", "--base 0,0,0", "--check-collisions",
+        "--floor -50", "--robot ur10e --base 0,-700,-300 --head-radius 0",
+        "--robot ur10e --base 0,-700,-300 --floor nan"}) {
     const CliResult r = csfa(kPlate + args + " --out " + (dir_ / "bad").string(), dir_);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

@@ -1,13 +1,14 @@
 #include "csfa/robot/collision_model.h"
 
-#include <algorithm>
-#include <cmath>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "csfa/error.h"
@@ -29,9 +30,15 @@ std::array<Eigen::Vector3d, 10> keyPoints(const Ur10e& robot, const JointVector&
   const auto z = [&](int i) { return Eigen::Vector3d(f[i].linear().col(2)); };
   const double s = g.shoulderOffset, e = g.shoulderOffset - g.elbowOffset;
   const Eigen::Isometry3d tcp = f[6] * robot.options().tool;
-  return {f[0].translation(),        f[1].translation(),         f[1].translation() + s * z(1),
-          f[2].translation() + s * z(2), f[2].translation() + e * z(2), f[3].translation() + e * z(3),
-          f[4].translation(),        f[5].translation(),         f[6].translation(),
+  return {f[0].translation(),
+          f[1].translation(),
+          f[1].translation() + s * z(1),
+          f[2].translation() + s * z(2),
+          f[2].translation() + e * z(2),
+          f[3].translation() + e * z(3),
+          f[4].translation(),
+          f[5].translation(),
+          f[6].translation(),
           tcp.translation()};
 }
 
@@ -78,9 +85,15 @@ std::array<Capsule, kArmBodies> armBodies(const Ur10e& robot, const JointVector&
   std::array<Eigen::Vector3d, 10> p;
   for (std::size_t i = 0; i < p.size(); ++i) p[i] = robot.options().base * pb[i];
   const double rs = g.shoulderRadius, re = g.elbowRadius, rw = g.wristRadius;
-  return {Capsule{p[0], p[1], rs, true, true}, Capsule{p[1], p[2], rs}, Capsule{p[2], p[3], rs},
-          Capsule{p[3], p[4], re},              Capsule{p[4], p[5], re}, Capsule{p[5], p[6], rw},
-          Capsule{p[6], p[7], rw},              Capsule{p[7], p[8], rw}, Capsule{p[8], p[9], g.headRadius, true}};
+  return {Capsule{p[0], p[1], rs, true, true},
+          Capsule{p[1], p[2], rs},
+          Capsule{p[2], p[3], rs},
+          Capsule{p[3], p[4], re},
+          Capsule{p[4], p[5], re},
+          Capsule{p[5], p[6], rw},
+          Capsule{p[6], p[7], rw},
+          Capsule{p[7], p[8], rw},
+          Capsule{p[8], p[9], g.headRadius, true}};
 }
 
 JointVector sweepRadii(const Ur10e& robot, const ArmGeometry& g) {
@@ -139,7 +152,7 @@ double ArmObstacle::clearance(const std::array<Capsule, kArmBodies>& bodies, con
     fcl::CollisionObjectd body(shapeOf(c), placementOf(c));
     fcl::DistanceRequestd request;
     request.gjk_solver_type = fcl::GST_INDEP;  // FCL's own GJK: several times faster than libccd here
-    request.rel_err = kRelErr;                  // prune the BVH: the distance is within kRelErr of true
+    request.rel_err = kRelErr;                 // prune the BVH: the distance is within kRelErr of true
     fcl::DistanceResultd result;
     const double d = fcl::distance(&body, impl_->object.get(), request, result);
     best = std::min(best, d);
@@ -168,8 +181,8 @@ MoveClearance ArmObstacle::checkMove(const Ur10e& robot, const JointVector& from
   return out;
 }
 
-ScanCollisions checkMoves(const ArmObstacle& obstacle, const Ur10e& robot, const std::vector<RobotMove>& moves,
-                          const ArmGeometry& geometry) {
+ScanCollisions checkMoves(const ArmObstacle& obstacle, const Ur10e& robot,
+                          const std::vector<RobotMove>& moves, const ArmGeometry& geometry) {
   const auto t0 = std::chrono::steady_clock::now();
   ScanCollisions out;
   out.minClearance = std::numeric_limits<double>::infinity();

@@ -61,7 +61,8 @@ struct Capsule {
 };
 inline constexpr std::size_t kArmBodies = 9;  // the eight links above and the head
 // The body at configuration q, in world (robot.options(): base and tool).
-std::array<Capsule, kArmBodies> armBodies(const Ur10e& robot, const JointVector& q, const ArmGeometry& geometry);
+std::array<Capsule, kArmBodies> armBodies(const Ur10e& robot, const JointVector& q,
+                                          const ArmGeometry& geometry);
 // R_j of the header comment, mm.
 JointVector sweepRadii(const Ur10e& robot, const ArmGeometry& geometry);
 // Distance from point p to segment [a, b], mm.
@@ -99,13 +100,13 @@ class ArmObstacle {
 // colliding_moves). Move i goes from move i-1's configuration to move i's; move 0 (the start) is
 // checked where it stands.
 struct ScanCollisions {
-  std::size_t collisions = 0;                // moves with a contact
-  double minClearance = 0.0;                 // smallest sampled clearance over all moves, mm
-  std::vector<std::size_t> collidingMoves;   // indices into the moves (joints.csv's index column)
-  std::size_t samples = 0;                   // configurations checked
-  double seconds = 0.0;                      // wall time of the check, s
+  std::size_t collisions = 0;               // moves with a contact
+  double minClearance = 0.0;                // smallest sampled clearance over all moves, mm
+  std::vector<std::size_t> collidingMoves;  // indices into the moves (joints.csv's index column)
+  std::size_t samples = 0;                  // configurations checked
+  double seconds = 0.0;                     // wall time of the check, s
 };
-ScanCollisions checkMoves(const ArmObstacle& obstacle, const Ur10e& robot, const std::vector<RobotMove>& moves,
-                          const ArmGeometry& geometry);
+ScanCollisions checkMoves(const ArmObstacle& obstacle, const Ur10e& robot,
+                          const std::vector<RobotMove>& moves, const ArmGeometry& geometry);
 
 }  // namespace csfa
