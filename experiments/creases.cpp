@@ -1,8 +1,8 @@
 // Parts with creases and fillets, with no curvature input (planner/csfa.h, "Crease retries").
 // Scans every built-in test piece, the smooth ones of the paper and the creased ones (l_bracket,
 // filleted_box, stiffened_panel, creases), in four modes at d = 3 mm with the tri-laser:
-//   online            `csfa scan --online`: proximity memory, crease retries on (the default)
-//   online-noretry    the same with --crease-retry off: the online mode before the retries
+//   online            `csfa scan --online --crease-retry on`: proximity memory, crease retries
+//   online-noretry    the same with --crease-retry off (the default): the online mode without retries
 //   auto-leaf         `--auto-leaf`: Eq. (3) leaf from the mesh's robust curvature (no retries)
 //   eq3               `--kappa <the piece's kappaMax>`: Eq. (3) leaf from the analytic curvature of
 //                     the faces and fillets (a sharp crease has none; no retries)
@@ -37,6 +37,7 @@ Row scan(const csfa::TriangleMesh& mesh, const std::string& piece, const std::st
   csfa::SimulatedScanOptions o;
   o.step = 3.0;
   if (mode == "online" || mode == "online-noretry") o.online = true;
+  if (mode == "online") o.creaseRetry = "on";
   if (mode == "online-noretry") o.creaseRetry = "off";
   if (mode == "auto-leaf") o.autoLeaf = true;
   if (mode == "eq3") o.kappa = csfa::meshes::pieceInfo(piece).kappaMax;

@@ -217,6 +217,7 @@ SimulatedScan scanPiece(const std::string& piece, bool online, ProbeOrder order 
   o.step = 3.0;
   if (online) {
     o.online = true;
+    o.creaseRetry = "auto";
   } else {
     o.kappa = meshes::pieceInfo(piece).kappaMax;  // Eq. (3), the faces' curvature
     o.memory = memory;

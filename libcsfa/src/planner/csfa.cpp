@@ -142,7 +142,6 @@ RowFrame inherit(const RowFrame& p, const Eigen::Vector3d& move, bool& rowChange
 
 constexpr double kDegree = 0.017453292519943295;  // rad
 
-
 // The shortest order looks for a nearer open hypothesis whenever the top of the stack is more than one
 // step away (d, with 1 % for chords on curved parts), and chooses among those within d/4 of the nearest.
 constexpr double kOneStepPerStep = 1.01;

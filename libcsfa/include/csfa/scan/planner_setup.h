@@ -53,8 +53,10 @@ struct PlannerSetup {
   bool recordDropped = false;                           // keep aliased hypotheses (diagnostics, tests)
   ProbeOrder order = CsfaOptions().order;  // lifo (default), scanline or shortest (planner/csfa.h)
   std::optional<Eigen::Vector3d> prefer;   // row direction for scanline/shortest; default none
-  std::string creaseRetry = "auto";        // crease retries (planner/csfa.h): auto (default: on with
-                                           // online, off otherwise), on or off
+  std::string creaseRetry = "off";         // crease retries (planner/csfa.h): off (default), on, or
+                                           // auto (on with online, off otherwise). Off by default: on
+                                           // parts with rims every rim probe starts a ladder, whose
+                                           // tilted rungs move the sensor far (path 3-5 x longer)
   std::size_t creaseHalvings = CreaseRetryOptions{}.halvings;  // H, shorter retries; default 2; [0, 6]
   double creaseTilt = CreaseRetryOptions{}.tiltDeg;       // tilt step of the tilted retries, deg; default 30;
                                                           // [0, 80]
@@ -92,7 +94,7 @@ void describeFields(PlannerSetup& o, Fields&& f) {
     "Probe order: lifo (Algorithm 2's stack, default), scanline (boustrophedon rows) or shortest");
   f("prefer", o.prefer, "DX,DY,DZ: row direction for scanline/shortest, projected into each tangent plane");
   f("crease_retry", o.creaseRetry,
-    "Retry steps with no data shorter, then tilted (creases): auto (on with --online), on or off");
+    "Retry steps with no data shorter, then tilted (creases): off (default), on, or auto (on with --online)");
   f("crease_halvings", o.creaseHalvings, "Crease retries at d/2 ... d/2^N before the tilted ones; [0, 6]");
   f("crease_tilt", o.creaseTilt,
     "Tilted crease retries at +-1, 2, ... times this, degrees (convex to 135, concave to 90; 0: none); [0, "
