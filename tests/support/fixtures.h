@@ -1,5 +1,7 @@
 #pragma once
 // Small meshes built once and shared by tests, and an analytic sensor oracle.
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -70,9 +72,11 @@ inline TriangleMesh gridPlane(double h, int n, double z = 0.0) {
   return heightField(n, n, 2 * h / n, {-h, -h}, [z](double, double) { return z; });
 }
 
-// A fresh empty folder under the system temp folder.
+// A fresh empty folder under the system temp folder, one per test process: ctest runs the tests of one
+// suite in parallel processes, and a shared name would let one process's set-up delete another's files.
 inline std::filesystem::path freshTempDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("csfa_test_" + name);
+  auto dir = std::filesystem::temp_directory_path() /
+             ("csfa_test_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
