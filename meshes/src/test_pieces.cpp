@@ -736,49 +736,52 @@ struct Piece {
 const std::vector<Piece>& registry() {
   static const std::vector<Piece> all = [] {
     std::vector<Piece> p;
-    p.push_back({{"flat_plate", "200 x 200 mm flat plate, z = 0, normals +z (reference case)", 0.0, 3},
+    p.push_back({{"flat_plate", "200 x 200 mm flat plate, z = 0, normals +z (reference case)", 0.0, 3, false},
                  [] { return flatPlate(200, 200, 2); }});
     p.push_back({{"plate_with_voids",
-                  "300 x 200 mm plate with five circular voids of radius 6-30 mm (Fig. 6)", 0.0, 3},
+                  "300 x 200 mm plate with five circular voids of radius 6-30 mm (Fig. 6)", 0.0, 3, false},
                  [] { return plateWithVoids(); }});
-    p.push_back({{"plate_with_cutout", "300 x 300 mm U-shaped plate, 100 x 180 mm notch (Fig. 12)", 0.0, 3},
-                 [] { return plateWithCutout(); }});
+    p.push_back(
+        {{"plate_with_cutout", "300 x 300 mm U-shaped plate, 100 x 180 mm notch (Fig. 12)", 0.0, 3, false},
+         [] { return plateWithCutout(); }});
     p.push_back({{"aerofoil", "NACA 0012 upper surface, chord 400 mm (0.1c-0.9c), span 300 mm (Fig. 4)",
-                  aerofoilKappaMax(aerofoilSegmentOptions()), 3},
+                  aerofoilKappaMax(aerofoilSegmentOptions()), 3, false},
                  [] { return aerofoilSegment(); }});
-    p.push_back({{"pipe_with_hole",
-                  "pipe R 60 mm, length 300 mm, scanned outside, 25 mm radius hole (Fig. 5)", 1.0 / 60, 3},
-                 [] { return pipeWithHole(); }});
-    p.push_back({{"sphere", "sphere R 150 mm scanned from outside (Fig. 7b)", 1.0 / 150, 3},
+    p.push_back(
+        {{"pipe_with_hole", "pipe R 60 mm, length 300 mm, scanned outside, 25 mm radius hole (Fig. 5)",
+          1.0 / 60, 3, false},
+         [] { return pipeWithHole(); }});
+    p.push_back({{"sphere", "sphere R 150 mm scanned from outside (Fig. 7b)", 1.0 / 150, 3, false},
                  [] { return sphere(); }});
-    p.push_back({{"bowl", "hemispherical bowl R 150 mm scanned from inside (Figs. 7a, 8, 10)", 1.0 / 150, 3},
-                 [] { return bowl(); }});
+    p.push_back(
+        {{"bowl", "hemispherical bowl R 150 mm scanned from inside (Figs. 7a, 8, 10)", 1.0 / 150, 3, false},
+         [] { return bowl(); }});
     p.push_back({{"doubly_curved_aerofoil",
                   "NACA 0012 upper surface, chord 300 mm, span 300 mm bent to R 300 mm (Fig. 13)",
-                  aerofoilKappaMax(doublyCurvedAerofoilOptions()), 3},
+                  aerofoilKappaMax(doublyCurvedAerofoilOptions()), 3, false},
                  [] { return doublyCurvedAerofoil(); }});
     p.push_back({{"saddle", "saddle z = (x^2 - y^2) / 300 over 200 x 200 mm (doubly curved, negative K)",
-                  1.0 / 150, 3},
+                  1.0 / 150, 3, false},
                  [] { return saddle(); }});
-    p.push_back(
-        {{"torus", "closed torus R 150 mm, r 60 mm scanned from outside (mixed curvature)", 1.0 / 60, 3},
-         [] { return torus(); }});
+    p.push_back({{"torus", "closed torus R 150 mm, r 60 mm scanned from outside (mixed curvature)", 1.0 / 60,
+                  3, false},
+                 [] { return torus(); }});
     p.push_back(
         {{"l_bracket",
           "L-bracket 120 mm base, 80 mm web, 60 mm flange, span 150 mm: sharp concave and convex 90 deg", 0.0,
-          3},
+          3, true},
          [] { return extrudedProfile(lBracketOptions()); }});
     p.push_back(
         {{"filleted_box",
           "box 120 x 80 x 50 mm open below, vertical edges filleted r 0, 2.5, 5, 15 mm, sharp top edge",
-          1.0 / 2.5, 3},
+          1.0 / 2.5, 3, true},
          [] { return filletedBox(FilletedBoxOptions{}); }});
-    p.push_back(
-        {{"stiffened_panel", "300 x 200 mm skin with three hat stringers 20 mm high (sharp 90 deg)", 0.0, 3},
-         [] { return extrudedProfile(stiffenedPanelOptions()); }});
-    p.push_back(
-        {{"creases", "profile with convex 30-150 and concave 30-90 deg sharp creases, span 100 mm", 0.0, 3},
-         [] { return extrudedProfile(creasesOptions()); }});
+    p.push_back({{"stiffened_panel", "300 x 200 mm skin with three hat stringers 20 mm high (sharp 90 deg)",
+                  0.0, 3, true},
+                 [] { return extrudedProfile(stiffenedPanelOptions()); }});
+    p.push_back({{"creases", "profile with convex 30-150 and concave 30-90 deg sharp creases, span 100 mm",
+                  0.0, 3, true},
+                 [] { return extrudedProfile(creasesOptions()); }});
     return p;
   }();
   return all;

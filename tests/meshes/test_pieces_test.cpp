@@ -533,6 +533,13 @@ TEST_P(CreasedProfile, AreaIsProfileLengthTimesSpanAndCreasesAreTheListedBends) 
 
 INSTANTIATE_TEST_SUITE_P(TestPieces, CreasedProfile, ::testing::Values(0, 1, 2));
 
+// `creased` (which makes the main job scan a piece online with crease retries) is set exactly on the
+// pieces whose mesh has an edge where the surface turns by 30 degrees or more.
+TEST(CreasedPieces, TheCreasedFlagMarksExactlyThePiecesWithSharpCreases) {
+  for (const PieceInfo& info : pieces())
+    EXPECT_EQ(info.creased, !creaseAngles(piece(info.name), 30.0).empty()) << info.name;
+}
+
 TEST(CreasedPieces, CreasesPieceSpansConvex30To150AndConcave30To90) {
   const std::set<double> bends = bendsOf(creasesOptions());
   for (double b : {30.0, 60.0, 90.0}) EXPECT_TRUE(bends.count(b)) << "concave " << b;

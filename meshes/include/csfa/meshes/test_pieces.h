@@ -14,6 +14,8 @@ struct PieceInfo {
   std::string description;  // one line, with the paper figure
   double kappaMax = 0.0;    // largest principal curvature magnitude of the scanned surface, 1/mm
   double defaultStep = 3;   // step d the paper (or the toolkit) uses on it, mm
+  bool creased = false;     // has sharp creases (kappaMax then covers the faces and fillets only): the
+                            // Eq. (3) leaf stops at the first one; scan with --online --crease-retry on
 };
 
 // Every built-in piece, in a fixed order.
