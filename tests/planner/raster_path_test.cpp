@@ -172,7 +172,8 @@ struct CliRun {
 };
 
 CliRun runCli(const std::string& args) {
-  const std::string errFile = (std::filesystem::temp_directory_path() / "csfa_raster_err.txt").string();
+  // One file per test process: ctest runs this suite's tests in parallel processes.
+  static const std::string errFile = (testing::freshTempDir("raster_cli") / "err.txt").string();
   const std::string cmd = std::string(CSFA_CLI_PATH) + " raster " + args + " >/dev/null 2>" + errFile;
   const int status = std::system(cmd.c_str());
   std::ifstream in(errFile);
