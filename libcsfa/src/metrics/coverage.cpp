@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <nanoflann.hpp>
 #include <string>
 
 #include "csfa/error.h"
 #include "csfa/mesh/sample.h"
+#include "metrics/internal/point_kd_tree.h"
 
 namespace csfa {
 
@@ -31,17 +31,8 @@ namespace {
 
 // nanoflann k-d tree over double points (no float rounding: the nearest point is the exact nearest).
 // Queries are independent, so they run in parallel blocks; each answer depends only on its query.
-struct PointsAdaptor {
-  const std::vector<Eigen::Vector3d>& points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][static_cast<int>(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
-                                                   PointsAdaptor, 3, std::size_t>;
+using internal::KdTree;
+using internal::PointsAdaptor;
 
 // Built in the constructor (nanoflann 1.4 builds the index there); not movable, so kept in place.
 struct Tree {

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <nanoflann.hpp>
 #include <numeric>
 #include <unordered_map>
 
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"
+#include "metrics/internal/point_kd_tree.h"
 
 namespace csfa {
 
@@ -38,17 +38,8 @@ Eigen::Vector3d canonical(Eigen::Vector3d v) {
   return v[k] < 0.0 ? Eigen::Vector3d(-v) : v;
 }
 
-struct PointsAdaptor {
-  const std::vector<Eigen::Vector3d>& points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][static_cast<int>(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
-                                                   PointsAdaptor, 3, std::size_t>;
+using internal::KdTree;
+using internal::PointsAdaptor;
 
 using Edge = std::pair<std::size_t, std::size_t>;  // i < j
 
