@@ -154,11 +154,11 @@ std::string bendName(const ::testing::TestParamInfo<double>& p) {
   return std::string(p.param > 0 ? "Convex" : "Concave") +
          std::to_string(static_cast<int>(std::abs(p.param)));
 }
-// Convex 30-150 and concave 30 degrees.
+// Convex 30-150 and concave 30 degrees, and the right angles: there the shorter rung reads a point
+// whose own step towards the crease falls in the failed step's ball, so the ladder must go on from
+// that point (planner/csfa.h) or the fill never crosses.
 INSTANTIATE_TEST_SUITE_P(Bends, AnalyticCrease, ::testing::Values(30.0, 150.0, -30.0), bendName);
-// The 90 degree creases of the mesh pieces are crossed (l_bracket, creases), but not those of this
-// oracle: no point on the second face yet, cause not found. Run with --gtest_also_run_disabled_tests.
-INSTANTIATE_TEST_SUITE_P(DISABLED_RightAngles, AnalyticCrease, ::testing::Values(90.0, -90.0), bendName);
+INSTANTIATE_TEST_SUITE_P(RightAngles, AnalyticCrease, ::testing::Values(90.0, -90.0), bendName);
 
 TEST(CreaseRetry, LadderRungsAreTheDocumentedOnes) {
   CreaseRetryOptions o;
@@ -268,8 +268,9 @@ TEST_P(NewPieceOnline, CoversAtLowOverSampling) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CreasedPieces, NewPieceOnline, ::testing::Values("l_bracket"));
-// Missed so far (measured: filleted_box 97.35 %, stiffened_panel 95.14 %, creases 97.41 %, over-sampling
-// <= 0.97): a band of a few mm along the creases stays uncovered. Run with
+// Missed so far (measured: filleted_box 98.08 %, stiffened_panel 96.94 %, creases 97.77 %, over-sampling
+// <= 1.0): what stays uncovered lies within about 2 mm of the crease lines (the band table of
+// experiments/creases), where no reading of the 5 mm beam circle falls. Run with
 // --gtest_also_run_disabled_tests to see them fail.
 INSTANTIATE_TEST_SUITE_P(DISABLED_CreasedPiecesMissed, NewPieceOnline,
                          ::testing::Values("filleted_box", "stiffened_panel", "creases"));

@@ -376,6 +376,15 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
                     : std::numeric_limits<double>::quiet_NaN());
 
   s.pushNeighbours(h, p, n);
+  // A shorter rung read its point: the crease still lies ahead along the ladder's direction, and the
+  // new point's own step that way may never be probed (it falls in the failed step's leaf or ball). The
+  // same ladder goes on from the new point with its next rung: the next halving, then the tilts.
+  if (tag && tag->rung <= static_cast<int>(s.options.retry.halvings)) {
+    Eigen::Vector3d t = tag->dir - tag->dir.dot(n) * n;
+    if (t.norm() > 0.0)
+      s.retries->queue(static_cast<std::int64_t>(s.result.points.size()) - 1, p, n, t.normalized(),
+                       tag->rung + 1);
+  }
 }
 
 std::size_t CsfaPlanner::openTargets() const {
