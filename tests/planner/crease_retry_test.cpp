@@ -269,7 +269,7 @@ TEST_P(NewPieceOnline, CoversAtLowOverSampling) {
 
 INSTANTIATE_TEST_SUITE_P(CreasedPieces, NewPieceOnline, ::testing::Values("l_bracket"));
 // Missed so far (measured: filleted_box 98.08 %, stiffened_panel 96.94 %, creases 97.77 %, over-sampling
-// <= 1.0): what stays uncovered lies within about 2 mm of the crease lines (the band table of
+// <= 1.18): what stays uncovered lies within about 2 mm of the crease lines (the band table of
 // experiments/creases), where no reading of the 5 mm beam circle falls. Run with
 // --gtest_also_run_disabled_tests to see them fail.
 INSTANTIATE_TEST_SUITE_P(DISABLED_CreasedPiecesMissed, NewPieceOnline,
