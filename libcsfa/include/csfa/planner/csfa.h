@@ -27,7 +27,11 @@
 //                     the crease guessed one aperture a ahead of p, the sensor along the guessed face's
 //                     normal cos(phi) n + sin(phi) t, aimed a + d/2 along that face.
 // With theta = 30: K = H + 2 + 7. A retry that reads a point ends its ladder: the point is stored
-// and hypothesises its neighbours like any other, so the fill goes on over the second face. A rung
+// and hypothesises its neighbours like any other, so the fill goes on over the second face. Except a
+// shorter rung's point (still before the crease): its own step along t mostly falls in the failed
+// step's leaf or ball and is never probed, so the same ladder goes on from that point (its normal, t
+// projected into its tangent plane) with the next rung, the next halving or the tilts; rungs keep
+// increasing, so a failed primary step still starts at most K retries in all. A rung
 // whose target lies within r_f = d / 2^(H+1) of a point already measured is skipped, and each retry
 // probed consumes a free ball of radius r_f in pose space (the pose (q, n) taken as the point q + d n),
 // so no pose is retried twice. Bound: primary probes consume free leaves (balls) as above and each
