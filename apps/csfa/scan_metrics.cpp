@@ -1,5 +1,7 @@
 #include "scan_metrics.h"
 
+#include <cmath>
+
 #include "csfa/planner/online_curvature.h"
 
 namespace csfa::cli {
@@ -35,12 +37,15 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
       {"transits", rr.transits},
       {"transits_without_safe_point", rr.transitsWithoutSafePoint},
       {"unwinds", rr.unwinds},
+      {"convex_rejections", rr.convexRejections},
       {"joint_travel_rad", travel},
       {"joint_travel_total_rad", rr.travel.sum()},
       {"motion_time_s", rr.motionSeconds},
       {"dwell_time_s", rr.dwellSeconds},
       {"scan_time_s", rr.totalSeconds()},
   };
+  // The push-back threshold the scan ran with (resolved from the step when --motion-limit is not given).
+  out["motion_limit_rad"] = std::isfinite(rr.motionLimit) ? nlohmann::json(rr.motionLimit) : nlohmann::json();
   if (rr.truth) {
     out["collisions"] = rr.truth->collisions;
     out["min_clearance_mm"] = rr.truth->minClearance;

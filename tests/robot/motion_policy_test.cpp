@@ -71,6 +71,7 @@ void expectMovesReachTargets(const Ur10e& robot, const RobotScanReport& report, 
 
 TEST(RobotScan, UnconstrainedRobotReproducesThePlainScan) {
   PlateSetup s;
+  s.robot.motionLimit = 0.0;  // none
   SimulatedScanOptions noRobot = s.scan;
   noRobot.robot = {};
   SimulatedScan plain = simulateScan(s.mesh, noRobot);
@@ -104,7 +105,7 @@ TEST(RobotScan, UnconstrainedRobotReproducesThePlainScan) {
 
 TEST(RobotScan, MotionLimitPushesBackAndTransitsThroughTheSafePoint) {
   PlateSetup s;
-  s.motion.motionLimit = 0.02;  // rad: about a 6 mm step at ~700 mm reach; backtracking exceeds it
+  s.robot.motionLimit = 0.02;  // rad: about a 6 mm step at ~700 mm reach; backtracking exceeds it
   s.motion.candidates = 4;
   const SimulatedScan out = simulateScan(s.mesh, s.scan);
   const SimulatedScan& r = out;
@@ -117,7 +118,7 @@ TEST(RobotScan, MotionLimitPushesBackAndTransitsThroughTheSafePoint) {
   for (std::size_t i = 1; i < r.robot->moves.size(); ++i) {
     const RobotMove& m = r.robot->moves[i];
     if (m.kind == MoveKind::Step || m.kind == MoveKind::PushBackPick) {
-      EXPECT_LE(m.cost, s.motion.motionLimit + 1e-12);
+      EXPECT_LE(m.cost, *s.robot.motionLimit + 1e-12);
     }
     if (m.kind == MoveKind::Transit) {
       ++transits;
@@ -174,7 +175,7 @@ TEST(RobotScan, BaseFarAwayReportsInsteadOfFailing) {
 
 TEST(RobotScan, FilesHaveOneRowPerMoveAndTarget) {
   PlateSetup s;
-  s.motion.motionLimit = 0.02;
+  s.robot.motionLimit = 0.02;
   SimulatedScanOptions o = s.scan;
   o.evaluate = false;
   const SimulatedScan r = simulateScan(s.mesh, o);

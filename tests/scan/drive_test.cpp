@@ -126,7 +126,7 @@ TEST(Drive, TheRobotIsToldEveryMoveBeforeTheSensorMeasures) {
   o.evaluate = false;
   o.robot.model = "ur10e";
   o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650.0, 0.0, -300.0));
-  o.robot.motion.motionLimit = 0.02;
+  o.robot.motionLimit = 0.02;
   o.robot.motion.candidates = 4;
   const SimulatedScan reference = simulateScan(mesh, o);
   ASSERT_TRUE(reference.robot);

@@ -13,19 +13,22 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// The least-cost configuration among `sols` from `from`; sols must be non-empty.
+// The configuration among `sols` (non-empty) minimising motion from `from` plus the centring term
+// (MotionOptions::centring), and its motion alone.
 std::pair<JointVector, double> leastMotion(const std::vector<JointVector>& sols, const JointVector& from,
-                                           const JointVector& weights) {
+                                           const MotionOptions& m, const Ur10eOptions& limits) {
   std::size_t best = 0;
-  double bestCost = std::numeric_limits<double>::infinity();
+  double bestScore = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < sols.size(); ++i) {
-    const double c = motionCost(from, sols[i], weights);
-    if (c < bestCost) {  // strict: ties keep the first (IK branch order), deterministic
-      bestCost = c;
+    const double centring =
+        m.centring > 0.0 ? m.centring * centringCost(sols[i], m.weights, limits.lower, limits.upper) : 0.0;
+    const double score = motionCost(from, sols[i], m.weights) + centring;
+    if (score < bestScore) {  // strict: ties keep the first (IK branch order), deterministic
+      bestScore = score;
       best = i;
     }
   }
-  return {sols[best], bestCost};
+  return {sols[best], motionCost(from, sols[best], m.weights)};
 }
 
 bool positive(const JointVector& v) { return v.allFinite() && (v.array() > 0.0).all(); }
@@ -40,6 +43,8 @@ void validate(const MotionOptions& o) {
   if (!o.weights.allFinite() || (o.weights.array() < 0.0).any() || !(o.weights.sum() > 0.0))
     throw ParameterError("joint_weights", "must be finite, >= 0 and not all zero");
   if (!(o.motionLimit > 0.0)) throw ParameterError("motion_limit", "must be > 0 rad");
+  if (!(o.centring >= 0.0) || !std::isfinite(o.centring))
+    throw ParameterError("joint_centring", "must be finite and >= 0");
   if (o.candidates < 1) throw ParameterError("motion_candidates", "must be >= 1");
   if (!(o.retractHeight >= 0.0) || !std::isfinite(o.retractHeight))
     throw ParameterError("retract", "must be >= 0 mm");
@@ -51,6 +56,24 @@ void validate(const MotionOptions& o) {
 
 double motionCost(const JointVector& from, const JointVector& to, const JointVector& weights) {
   return weights.dot((to - from).cwiseAbs());
+}
+
+double centringCost(const JointVector& q, const JointVector& weights, const JointVector& lower,
+                    const JointVector& upper) {
+  double u = 0.0;
+  for (int j = 0; j < 6; ++j) {
+    const double c = 0.5 * (lower[j] + upper[j]), h = 0.5 * (upper[j] - lower[j]);
+    u += weights[j] * (q[j] - c) * (q[j] - c) / h;
+  }
+  return u;
+}
+
+double convexRuleMotion(const SensorPose& from, const SensorPose& to) {
+  return (to.origin - from.origin).dot(-from.axis.normalized());
+}
+
+bool convexRuleAdmits(const SensorPose& from, const SensorPose& to, double standoff) {
+  return std::abs(convexRuleMotion(from, to)) <= standoff;
 }
 
 double moveSeconds(const JointVector& from, const JointVector& to, const JointVector& speed,
@@ -92,9 +115,11 @@ bool MotionPolicy::start(const SensorPose& pose) {
   const std::vector<JointVector> sols = robot_.kinematics().solveAxis(pose.origin, pose.axis, m_.home);
   report_.startReachable = !sols.empty();
   if (!report_.startReachable) return false;
-  const RobotMove first{leastMotion(sols, m_.home, m_.weights).first, MoveKind::Start, 0.0, 0.0, -1};
+  const RobotMove first{leastMotion(sols, m_.home, m_, robot_.kinematics().options()).first, MoveKind::Start,
+                        0.0, 0.0, -1};
   robot_.execute(first);
   report_.moves.push_back(first);
+  at_ = pose;
   return true;
 }
 
@@ -115,8 +140,17 @@ std::optional<MotionPolicy::Candidate> MotionPolicy::evaluate(const Hypothesis& 
   const JointVector q = robot_.configuration();
   const std::vector<JointVector> sols = robot_.kinematics().solveAxis(pose.origin, pose.axis, q);
   if (sols.empty()) return std::nullopt;
-  const auto [best, cost] = leastMotion(sols, q, m_.weights);
+  const auto [best, cost] = leastMotion(sols, q, m_, robot_.kinematics().options());
   return Candidate{h, pose, best, cost};
+}
+
+bool MotionPolicy::admissible(const Candidate& c) {
+  if (c.cost > m_.motionLimit) return false;
+  if (m_.convexRule && at_ && !convexRuleAdmits(*at_, c.pose, standoff_)) {
+    ++report_.convexRejections;
+    return false;
+  }
+  return true;
 }
 
 std::optional<MotionPolicy::Candidate> MotionPolicy::popCandidates(Planner& planner,
@@ -131,7 +165,7 @@ std::optional<MotionPolicy::Candidate> MotionPolicy::popCandidates(Planner& plan
       planner.report(*h, poseFor(*h, standoff_), std::nullopt);
       continue;
     }
-    if (c->cost <= m_.motionLimit) return c;
+    if (admissible(*c)) return c;
     aside.push_back(std::move(*c));
   }
   return std::nullopt;
@@ -146,7 +180,7 @@ void MotionPolicy::transit(Candidate& pick) {
     ++report_.transitsWithoutSafePoint;
     return;
   }
-  move(leastMotion(safe, q, m_.weights).first, MoveKind::SafePoint, -1);
+  move(leastMotion(safe, q, m_, robot_.kinematics().options()).first, MoveKind::SafePoint, -1);
   // From the safe point the least-motion configuration of the target may differ.
   pick = evaluate(pick.h).value_or(pick);
 }
@@ -184,12 +218,14 @@ std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
   if (kind == MoveKind::PushBackPick) ++report_.pushBackPicks;
   move(pick->q, kind, probe);
   report_.targets.push_back(pick->pose);
+  at_ = pick->pose;
   ++report_.reachable;
   return Pick{pick->h, pick->pose};
 }
 
 RobotScanReport MotionPolicy::finish() {
   report_.dwellSeconds = static_cast<double>(report_.reachable) * m_.dwell;
+  report_.motionLimit = m_.motionLimit;
   return std::move(report_);
 }
 

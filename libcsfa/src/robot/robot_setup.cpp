@@ -1,6 +1,7 @@
 #include "csfa/robot/robot_setup.h"
 
 #include <cmath>
+#include <limits>
 
 #include "csfa/error.h"
 
@@ -8,7 +9,7 @@ namespace csfa {
 
 void validate(const RobotSetup& o) {
   if (!o.enabled()) {
-    if (o.base || std::isfinite(o.motion.motionLimit) || o.geometry.floor || o.checkCollisions)
+    if (o.base || o.motionLimit || o.geometry.floor || o.checkCollisions)
       throw ParameterError(o.base              ? "base"
                            : o.geometry.floor  ? "floor"
                            : o.checkCollisions ? "check_collisions"
@@ -20,6 +21,8 @@ void validate(const RobotSetup& o) {
   if (!o.base) throw ParameterError("base", "is required with a robot: X,Y,Z[,RX,RY,RZ]");
   if (!(o.toolOffset >= 0.0 && o.toolOffset <= 1000.0))
     throw ParameterError("tool_offset", "must be in [0, 1000] mm, got " + formatNumber(o.toolOffset));
+  if (o.motionLimit && !(*o.motionLimit >= 0.0 && std::isfinite(*o.motionLimit)))
+    throw ParameterError("motion_limit", "must be >= 0 rad (0: none), got " + formatNumber(*o.motionLimit));
   validate(o.motion);
   validate(o.geometry);
 }
@@ -32,6 +35,23 @@ Ur10eOptions ur10eOptions(const RobotSetup& o) {
   robot.upper = o.upper;
   validate(robot);
   return robot;
+}
+
+double defaultMotionLimit(double step, double kappa, double standoff, double toolOffset) {
+  const DhTable dh = ur10eDh();
+  const double a2 = std::abs(dh.a[1]), a3 = std::abs(dh.a[2]);
+  const double gt = 2.0 * std::hypot(a2, a3) / (a2 * a3);  // rad per mm of tool travel
+  const double gr = 1.0 + (dh.d[5] + toolOffset) * gt;     // rad per rad of tool rotation
+  return 1.5 * std::sqrt(2.0) * step * ((1.0 + standoff * kappa) * gt + kappa * gr);
+}
+
+MotionOptions motionOptions(const RobotSetup& o, double step, std::optional<double> kappa, double standoff) {
+  MotionOptions m = o.motion;
+  if (o.motionLimit)
+    m.motionLimit = *o.motionLimit > 0.0 ? *o.motionLimit : std::numeric_limits<double>::infinity();
+  else
+    m.motionLimit = defaultMotionLimit(step, kappa.value_or(0.0), standoff, o.toolOffset);
+  return m;
 }
 
 }  // namespace csfa

@@ -7,12 +7,25 @@
 //     dropped. It hypothesises no neighbours: the surface beyond it is what the robot cannot scan.
 //   * Least motion: of all configurations (8 IK branches x the 2 pi turns within the limits, the free
 //     roll about the tool axis solved through q6 for the axial tool), the one minimising the weighted
-//     joint motion  cost = sum_j w_j |q_j - q_j(current)|  (MotionOptions::weights) is taken.
+//     joint motion  cost = sum_j w_j |q_j - q_j(current)|  (MotionOptions::weights) plus the joint
+//     centring term  lambda sum_j w_j (q_j - c_j)^2 / h_j  (MotionOptions::centring = lambda; c_j, h_j:
+//     centre and half-width of joint j's range) is taken. The centring term costs nothing at the centre
+//     and 2 lambda w_j per rad of further travel at a limit: where two configurations move about as
+//     much (near the wrist singularity, where branches meet) the one nearer the middle of the ranges
+//     wins, so that the wrist does not wind up towards a limit and then unwind by a full turn. The
+//     motion limit below and RobotMove::cost are the motion alone.
 //   * Motion threshold, push-back: a hypothesis whose least cost exceeds MotionOptions::motionLimit is
 //     set aside and the next one popped, up to MotionOptions::candidates (K) hypotheses. The first one
 //     within the limit is probed (a "push-back pick"); the ones set aside go back on the open list in
 //     their original order, *beneath* the up-to-four hypotheses that the probe just taken adds (they
 //     move deeper by the new hypotheses: the robot finishes the patch it is on before coming back).
+//   * Convex-part rule (MotionOptions::convexRule, the paper's Section 3): a move is admissible as a
+//     step only if it also needs no more motion along the current point's normal than the stand-off,
+//     |(o' - o) . n| <= s (o, o': sensor origins, n: the surface normal at the current target, s: the
+//     stand-off; convexRuleMotion()). On a convex part the motion is a descent, and the bound keeps o'
+//     above the current point's tangent plane: o and o' both lie in that half-space, which holds no
+//     part of a convex part, so the straight path between them cannot touch it. A move that fails the
+//     rule is set aside like one over the limit.
 //   * Only large motions left (K candidates, or the whole open list, all over the limit): the smallest is
 //     taken and the robot travels through a safe retract point: tool pointing down (-z) above the centre
 //     of the workspace box, MotionOptions::retractHeight above its top. If the safe point itself is out
@@ -42,7 +55,11 @@ struct MotionOptions {
   JointVector weights = JointVector::Ones();  // w_j of the motion cost sum_j w_j |dq_j|; default 1 each
                                               // (plain joint-space L1, rad); >= 0, not all zero
   double motionLimit = std::numeric_limits<double>::infinity();  // push-back threshold on the cost, rad;
-                                                                 // default none (inf); > 0
+                                                                 // default none (inf); > 0 (a scan
+                                                                 // resolves RobotSetup::motionLimit)
+  double centring = 0.2;    // lambda of the joint-centring term lambda sum_j w_j (q_j - c_j)^2 / h_j, rad;
+                            // default 0.2; >= 0 (0: least motion alone)
+  bool convexRule = false;  // also require |(o' - o) . n| <= stand-off of a step (convex parts); default off
   std::size_t candidates = 8;    // K: hypotheses tried from the top of the open list before the
                                  // smallest motion is taken via the safe point; default 8; >= 1
   double retractHeight = 100.0;  // safe point height above the workspace box top, mm; default 100; >= 0
@@ -57,6 +74,15 @@ void validate(const MotionOptions& options);  // throws ParameterError naming th
 
 // Weighted joint motion between two configurations.
 double motionCost(const JointVector& from, const JointVector& to, const JointVector& weights);
+// The joint-centring term sum_j w_j (q_j - c_j)^2 / h_j for joint ranges [lower, upper] (c_j their
+// centre, h_j their half-width), rad: 0 at the centre, w_j h_j at a limit.
+double centringCost(const JointVector& q, const JointVector& weights, const JointVector& lower,
+                    const JointVector& upper);
+// The convex-part rule's motion: the signed displacement of the sensor origin from `from` to `to`
+// along the surface normal at `from` (-from.axis), mm; negative is towards the surface's side.
+double convexRuleMotion(const SensorPose& from, const SensorPose& to);
+// The rule itself: |convexRuleMotion(from, to)| <= standoff.
+bool convexRuleAdmits(const SensorPose& from, const SensorPose& to, double standoff);
 // Duration of one synchronous move with trapezoidal per-joint profiles, s.
 double moveSeconds(const JointVector& from, const JointVector& to, const JointVector& speed,
                    const JointVector& acceleration);
@@ -72,6 +98,8 @@ struct RobotScanReport {
   std::size_t transitsWithoutSafePoint = 0;  // transits that went direct: the safe point is out of reach
   std::size_t unwinds = 0;                   // moves in which a joint turns by more than pi (a joint
                                              // at its limit unwinding, or an IK branch change)
+  std::size_t convexRejections = 0;          // candidates set aside by the convex-part rule
+  double motionLimit = 0.0;                  // the push-back threshold the scan ran with, rad (inf: none)
   bool startReachable = false;
   JointVector travel = JointVector::Zero();  // total |dq| per joint, rad
   double weightedTravel = 0.0;               // sum of move costs
@@ -106,6 +134,7 @@ class MotionPolicy {
     double cost = 0.0;
   };
   std::optional<Candidate> evaluate(const Hypothesis& h) const;
+  bool admissible(const Candidate& c);
   void move(const JointVector& to, MoveKind kind, std::int64_t probe);
   // Pops up to K candidates: the first within the limit, or nothing with `aside` holding the rest.
   std::optional<Candidate> popCandidates(Planner& planner, std::vector<Candidate>& aside);
@@ -115,6 +144,7 @@ class MotionPolicy {
   MotionOptions m_;
   double standoff_;
   Eigen::Vector3d safeOrigin_;
+  std::optional<SensorPose> at_;  // the pose of the last target (or the start): the convex rule's "from"
   RobotScanReport report_;
 };
 

@@ -21,6 +21,10 @@ struct RobotSetup {
   ArmGeometry geometry;          // the collision model: link and head radii, floor, contact tolerance
   bool checkCollisions = false;  // simulation: check every move against the true mesh (slow, see
                                  // robot/collision_model.h); default off
+
+  // Push-back threshold, rad; default: defaultMotionLimit() from the step, --kappa and the arm; 0 = none;
+  // >= 0. motionOptions() resolves it into motion.motionLimit.
+  std::optional<double> motionLimit;
   bool enabled() const { return !model.empty(); }
 };
 
@@ -29,11 +33,16 @@ template <class Fields>
 void describeFields(RobotSetup& o, Fields&& f) {
   f("robot", o.model, "Drive a robot through the scan (Section 3): ur10e");
   f("base", o.base, "X,Y,Z[,RX,RY,RZ]: robot base in world, mm, rotation vector in rad");
-  f("motion_limit", o.motion.motionLimit,
-    "Push back targets whose least joint motion exceeds this, rad (default: none)");
+  f("motion_limit", o.motionLimit,
+    "Push back targets whose least joint motion exceeds this, rad; 0 = none (default: 1.5 x one step's "
+    "motion, from the step, --kappa and the arm)");
   f("motion_candidates", o.motion.candidates,
     "Targets tried from the top of the open list before a transit; >= 1");
   f("joint_weights", o.motion.weights, "W or W1,...,W6: weights of the joint motion cost sum w_j |dq_j|");
+  f("joint_centring", o.motion.centring,
+    "Weight of the joint-centring term sum w_j (q_j - c_j)^2 / h_j in the configuration choice; >= 0");
+  f("convex_rule", o.motion.convexRule,
+    "Convex parts: a step must also move the sensor no more than the stand-off along the normal");
   f("tool_offset", o.toolOffset, "Tri-laser TCP distance along the flange z axis, mm; [0, 1000]");
   f("retract", o.motion.retractHeight, "Safe point height above the workspace top, mm; >= 0");
   f("joint_acceleration", o.motion.acceleration, "A or A1,...,A6: joint acceleration limits, rad/s^2; > 0");
@@ -49,5 +58,25 @@ void describeFields(RobotSetup& o, Fields&& f) {
 // Throws ParameterError naming the option (robot options without --robot, a missing base, ...).
 void validate(const RobotSetup& setup);
 Ur10eOptions ur10eOptions(const RobotSetup& setup);
+
+// The default push-back threshold: 1.5 x the joint motion of one step of the scan,
+//   limit = 1.5 sqrt(2) d [ (1 + s kappa) G_t + kappa G_r ]  rad,
+// d the step, kappa the part's curvature (0 if not known), s the stand-off. A step moves the target at
+// most sqrt(2) d along the surface (a diagonal neighbour) and turns its normal by at most kappa sqrt(2) d;
+// the sensor origin then moves (1 + s kappa) times as far. G_t = 2 sqrt(a2^2 + a3^2) / (|a2| |a3|) =
+// 1 / 209 mm is the joint motion per mm of the tool moving at fixed orientation, with the elbow at a
+// right angle: along the arm, the elbow turns by R / (|a2| |a3|) per mm (R = sqrt(a2^2 + a3^2), the
+// shoulder-wrist distance) and the shoulder and the wrist pitch joint share as much again to keep the
+// direction and the orientation; across the arm the base turns by 1 / R per mm, and the wrist the
+// same back, less. G_r = 1 + (d6 + tool offset) G_t is the motion per rad of turning the tool: the wrist
+// turns, and the arm moves the wrist back by the (d6 + tool offset) lever. The margin 1.5 lets every
+// ordinary step through and pushes back moves of about two steps or more. (With a2, a3, d6 of the
+// UR10e and the 100 mm cradle: 0.0305 rad at d = 3 mm on a flat part; 0.262 rad at d = 3 mm,
+// kappa = 1/60 mm, s = 30 mm.)
+double defaultMotionLimit(double step, double kappa, double standoff, double toolOffset);
+// setup.motion with motionLimit resolved: setup.motionLimit if given (0: none), else the default for
+// the scan's step, curvature (unset: 0) and stand-off.
+MotionOptions motionOptions(const RobotSetup& setup, double step, std::optional<double> kappa,
+                            double standoff);
 
 }  // namespace csfa
