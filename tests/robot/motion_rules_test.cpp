@@ -51,7 +51,9 @@ TEST(ConvexRule, OnASphereTheDescentAlongTheNormalIsBoundedByTheStandoff) {
     const SensorPose a = onSphere(r, at, s, false);
     for (double t = -kPi; t <= kPi; t += 0.5 * kDeg) {
       const SensorPose b = onSphere(r, at + t, s, false);
-      if (convexRuleAdmits(a, b, s)) EXPECT_GE(segmentDistanceToOrigin(a.origin, b.origin), r) << t / kDeg;
+      if (convexRuleAdmits(a, b, s)) {
+        EXPECT_GE(segmentDistanceToOrigin(a.origin, b.origin), r) << t / kDeg;
+      }
     }
   }
   // A step of the scan (d = 6 mm) on this sphere is admitted; the far side of the sphere is not.
