@@ -146,6 +146,7 @@ constexpr double kDegree = 0.017453292519943295;  // rad
 // step away (d, with 1 % for chords on curved parts), and chooses among those within d/4 of the nearest.
 constexpr double kOneStepPerStep = 1.01;
 constexpr double kNearSlackPerStep = 0.25;
+constexpr double kKeepTop = 5.0;  // above any count of the four neighbours
 }  // namespace
 
 struct CsfaPlanner::State {
@@ -163,7 +164,7 @@ struct CsfaPlanner::State {
     ++result.aliased;
     if (options.recordDropped) result.dropped.push_back(p);
   }
-  void nearestToTop();
+  void nearestToTop(bool nearTop);
   void pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n);
   void retryAfterNoData(const Hypothesis& h, const std::optional<internal::RetryTag>& tag);
   void noteRetry(const internal::RetryTag& tag);
@@ -194,10 +195,11 @@ void CsfaPlanner::State::noteRetry(const internal::RetryTag& tag) {
 // on the way, keeping the others' order), then moves the best one near it to the top of the stack.
 // The open list finds it through a grid of cells 4 d wide over the open entries
 // (planner/internal/open_list.h), with the answer of a scan over the whole list.
-void CsfaPlanner::State::nearestToTop() {
+void CsfaPlanner::State::nearestToTop(bool nearTop) {
   const bool consuming = options.rule == AliasRule::Consuming;
   const auto taken = [&](const Eigen::Vector3d& q) { return consuming && memory->occupied(q); };
-  for (const Hypothesis& h : open.moveNearestFreeToTop(last, 4.0 * options.step, taken)) drop(h.point);
+  if (!nearTop)
+    for (const Hypothesis& h : open.moveNearestFreeToTop(last, 4.0 * options.step, taken)) drop(h.point);
   if (open.empty()) return;
   // Of the free open hypotheses no more than d/4 farther than the nearest, the one with the fewest free
   // neighbours (of the four pushed in its tangent plane: inside the reach and not yet occupied) goes
@@ -213,8 +215,23 @@ void CsfaPlanner::State::nearestToTop() {
     }
     return double(free);
   };
-  open.moveBestNearToTop(last, (open.back().point - last).norm(), kNearSlackPerStep * d, taken,
-                         freeNeighbours);
+  if (!nearTop) {
+    open.moveBestNearToTop(last, (open.back().point - last).norm(), kNearSlackPerStep * d, taken,
+                           freeNeighbours);
+    return;
+  }
+  // The top is one step on: it stays first unless a free hypothesis as near has fewer free neighbours
+  // (a row's last point, a hypothesis beyond the rim); that one would otherwise be left behind and
+  // fetched later by a long move. Ties keep the stack's order, so rows run on as the stack has them.
+  const Eigen::Vector3d top = open.back().point;
+  if (taken(top)) return;  // next() drops it and looks again
+  const double topScore = freeNeighbours(open.back());
+  const auto fewerThanTop = [&](const Hypothesis& h) {
+    const double v = freeNeighbours(h);
+    if (v < topScore) return v;
+    return h.point == top ? kKeepTop : kKeepTop + 1.0;
+  };
+  open.moveBestNearToTop(last, (top - last).norm(), kNearSlackPerStep * d, taken, fewerThanTop);
 }
 
 // Lines 17-23. Lifo pushes the paper's UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y. The scanline orders push
@@ -313,9 +330,8 @@ std::optional<Hypothesis> CsfaPlanner::next() {
       s.result.budgetExhausted = true;
       return std::nullopt;
     }
-    if (s.options.order == ProbeOrder::Shortest && s.haveLast &&
-        (s.open.back().point - s.last).norm() > kOneStepPerStep * s.options.step)
-      s.nearestToTop();
+    if (s.options.order == ProbeOrder::Shortest && s.haveLast)
+      s.nearestToTop((s.open.back().point - s.last).norm() <= kOneStepPerStep * s.options.step);
     if (s.open.empty()) break;
     Hypothesis h = s.open.back();  // Algorithm 2, line 8: the open list is a stack
     s.open.pop_back();

@@ -69,7 +69,9 @@ enum class ProbeOrder {
              // --prefer), boustrophedon row changes
   Shortest,  // scanline pushes; when the top of the stack is more than one step (1.01 d) away, of the
              // free open hypotheses no more than d/4 farther than the nearest, the one with the fewest
-             // free neighbours (then the nearest, then the topmost) instead: the frontier is followed
+             // free neighbours (then the nearest, then the topmost) instead: the frontier is followed;
+             // when the top is one step on, a free hypothesis as near (+ d/4) with fewer free
+             // neighbours than the top goes first (a row's end, a point beyond the rim)
 };
 ProbeOrder parseProbeOrder(
     const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError
