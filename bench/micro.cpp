@@ -35,7 +35,7 @@ void memoryTraceBench(benchmark::State& state, MemoryBackend backend) {
     auto memory = makeVisitedMemory({r.options.leafWidth, r.options.workspace, backend});
     benchmark::DoNotOptimize(replay(*memory, r.calls));
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probes.size()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probeCount()));
   state.SetLabel("items = CSFA steps");
 }
 BENCHMARK_CAPTURE(memoryTraceBench, Memory_Octree, MemoryBackend::Octree)->Unit(benchmark::kMillisecond);
@@ -45,11 +45,13 @@ void castBench(benchmark::State& state, bool three) {
   const Recorded& r = bowl();
   static const EmbreeScene scene(r.part.mesh);
   const TriLaserOptions o;
+  std::vector<SensorPose> poses;  // rebuilt from the compact records once, outside the timing
+  for (const ProbeRecord& probe : r.scan.probeRecords()) poses.push_back(probe.pose);
   for (auto _ : state) {
     std::size_t hits = 0;
-    for (const ProbeRecord& probe : r.scan.probes) {
+    for (const SensorPose& pose : poses) {
       Ray rays[3];
-      beams(probe.pose, o, rays);
+      beams(pose, o, rays);
       if (three) {
         std::optional<RayHit> h[3];
         scene.intersect3(rays, h);
@@ -60,7 +62,7 @@ void castBench(benchmark::State& state, bool three) {
     }
     benchmark::DoNotOptimize(hits);
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probes.size()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probeCount()));
   state.SetLabel("items = sensor poses");
 }
 BENCHMARK_CAPTURE(castBench, RayCast_Intersect3, true)->Unit(benchmark::kMillisecond);
@@ -72,7 +74,7 @@ void scanBench(benchmark::State& state) {
   std::size_t steps = 0;
   for (auto _ : state) {
     TriLaser sensor(scene, {});
-    steps += scanOnce(sensor, startOf(r.part), r.options).probes.size();
+    steps += scanOnce(sensor, startOf(r.part), r.options).probeCount();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(steps));
   state.SetLabel("items = CSFA steps");

@@ -11,15 +11,22 @@
 //                (`csfa-bench-report --order` runs this section alone);
 //   sweep        a meshes x steps x leaf widths sweep, serial vs all cores and vs two threads (results
 //                must be identical).
-// Usage: csfa-bench-report [--quick]   (--quick: smaller sizes, for a smoke run)
-//        csfa-bench-report --scale-run FOLDER [SIDE_MM STEP_MM]   (the 10^7-point plate, see scaleRun)
+//   scale        (with --scale) the 10^7-point plate by `csfa scan` in a child process: wall time,
+//                peak memory and phases (see scaleSection).
+// Usage: csfa-bench-report [--quick] [--scale]   (--quick: smaller sizes, for a smoke run)
+//        csfa-bench-report --scale-run FOLDER [SIDE_MM STEP_MM]   (the scale section alone, into FOLDER)
+#include <fcntl.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -27,8 +34,10 @@
 
 #include "csfa/curvature/normal_curvatures.h"
 #include "csfa/curvature/principal_curvatures.h"
+#include "csfa/error.h"
 #include "csfa/io/ply_format.h"
 #include "csfa/io/scan_files.h"
+#include "csfa/mesh/load.h"
 #include "csfa/mesh/sample.h"
 #include "csfa/metrics/coverage.h"
 #include "csfa/scan/simulated_scan.h"
@@ -75,21 +84,24 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
       TriLaser sensor(scene, sensorOptions);
       result = scanOnce(sensor, startOf(part), options);
     });
-    const std::size_t steps = result.probes.size();
+    const std::size_t steps = result.probeCount();
     std::size_t hitCount = 0;
+    std::vector<SensorPose> poses;  // rebuilt from the compact records once, outside the timing
+    poses.reserve(steps);
+    for (const ProbeRecord& probe : result.probeRecords()) poses.push_back(probe.pose);
     auto castThree = [&] {
-      for (const ProbeRecord& probe : result.probes) {
+      for (const SensorPose& pose : poses) {
         Ray rays[3];
-        beams(probe.pose, sensorOptions, rays);
+        beams(pose, sensorOptions, rays);
         std::optional<RayHit> hits[3];
         scene.intersect3(rays, hits);
         hitCount += hits[0].has_value() + hits[1].has_value() + hits[2].has_value();
       }
     };
     auto castEach = [&] {
-      for (const ProbeRecord& probe : result.probes) {
+      for (const SensorPose& pose : poses) {
         Ray rays[3];
-        beams(probe.pose, sensorOptions, rays);
+        beams(pose, sensorOptions, rays);
         for (const Ray& r : rays) hitCount += scene.intersect(r).has_value();
       }
     };
@@ -145,7 +157,7 @@ nlohmann::json memorySection(const std::vector<ScanRun>& runs, bool quick) {
   nlohmann::json out = nlohmann::json::object();
   for (const ScanRun& run : runs) {
     const auto calls = memoryTrace(run.result, run.options.step, run.options.workspace);
-    const std::size_t steps = run.result.probes.size();
+    const std::size_t steps = run.result.probeCount();
     double ns[2] = {0, 0};
     std::size_t bytes[2] = {0, 0};
     const MemoryBackend backends[2] = {MemoryBackend::Octree, MemoryBackend::Hash};
@@ -302,9 +314,9 @@ nlohmann::json orderSection(bool quick) {
   const double lifo = seconds(ProbeOrder::Lifo, internal::NearestSearch::Indexed, nullptr);
   const double shortest = seconds(ProbeOrder::Shortest, internal::NearestSearch::Indexed, &indexed);
   const double scan = seconds(ProbeOrder::Shortest, internal::NearestSearch::Linear, &linear);
-  bool same = indexed.scan.probes.size() == linear.scan.probes.size();
-  for (std::size_t i = 0; same && i < indexed.scan.probes.size(); ++i)
-    same = indexed.scan.probes[i].target == linear.scan.probes[i].target;
+  bool same = indexed.scan.probeCount() == linear.scan.probeCount();
+  for (std::size_t i = 0; same && i < indexed.scan.probeCount(); ++i)
+    same = indexed.scan.probe(i).target == linear.scan.probe(i).target;
   return {{"bowl",
            {{"lifo_s", lifo},
             {"shortest_s", shortest},
@@ -312,7 +324,7 @@ nlohmann::json orderSection(bool quick) {
             {"shortest_over_lifo", shortest / lifo},
             {"shortest_linear_scan_over_lifo", scan / lifo},
             {"index_speedup", scan / shortest},
-            {"probes", indexed.scan.probes.size()},
+            {"probes", indexed.scan.probeCount()},
             {"identical", same}}}};
 }
 
@@ -352,7 +364,7 @@ nlohmann::json sweepSection(bool quick) {
   else
     parallel = two;
   std::size_t probes = 0;
-  for (const SimulatedScan& s : serial) probes += s.scan.probes.size();
+  for (const SimulatedScan& s : serial) probes += s.scan.probeCount();
   return {{"runs", cases.size()},
           {"probes", probes},
           {"serial_s", serialSeconds},
@@ -363,53 +375,70 @@ nlohmann::json sweepSection(bool quick) {
           {"identical", sameResults(serial, parallel) && sameResults(serial, two)}};
 }
 
-// The scale target: a 3.2 m x 3.2 m plate scanned at a 1 mm step (about 10^7 points), evaluated and
-// written (points.ply, path.csv, path.ply) to `folder`. Run under /usr/bin/time -v for the peak memory.
-nlohmann::json scaleRun(const std::string& folder, double side, double step) {
+// The scale target (`scale`): a 3.2 m x 3.2 m plate (50 mm mesh spacing) scanned at a 1 mm step with
+// the online leaf, about 10^7 points, by the real command in a child process:
+//   csfa scan --mesh FOLDER/plate.stl --step 1 --online --start 0,0,0 --format binary --quiet
+//             --out FOLDER/out
+// wall_s is that process from exec to exit: loading the mesh, the Embree scene, the scan (planner,
+// tri-laser, visited memory, result storage), evaluation against the ground truth (coverage over 4e6
+// samples, point and normal accuracy) and writing every file of the folder (points.ply and path.ply
+// binary, path.csv, metrics.json, run.json) through the staged folder. peak_rss_mb is its peak resident
+// set (wait4's ru_maxrss). The phases come from run.json (scan, evaluate) and the rest of the wall.
+nlohmann::json scaleSection(const std::string& folder, double side, double step) {
+  namespace fs = std::filesystem;
+  const fs::path dir(folder);
+  fs::create_directories(dir);
+  writeStl(meshes::flatPlate(side, side, 50), dir / "plate.stl");
+  const fs::path cli = fs::read_symlink("/proc/self/exe").parent_path() / "csfa";
+  if (!fs::exists(cli)) throw std::runtime_error(cli.string() + " not found (the scale run needs the CLI)");
+  std::vector<std::string> args{cli.string(), "scan",
+                                "--mesh",     (dir / "plate.stl").string(),
+                                "--step",     formatNumber(step),
+                                "--online",   "--start",
+                                "0,0,0",      "--format",
+                                "binary",     "--quiet",
+                                "--out",      (dir / "out").string()};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const double t0 = now();
+  const pid_t child = ::fork();
+  if (child < 0) throw std::runtime_error("fork failed");
+  if (child == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, STDOUT_FILENO);  // the metrics line; read from metrics.json instead
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  if (::wait4(child, &status, 0, &usage) != child) throw std::runtime_error("wait4 failed");
+  const double wall = now() - t0;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("the scale scan failed (" + args[0] + " scan ... exit " +
+                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  const auto readJson = [](const fs::path& f) {
+    std::ifstream in(f);
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json metrics = readJson(dir / "out" / "metrics.json");
+  const nlohmann::json run = readJson(dir / "out" / "run.json");
+  const double scanS = run["timing_s"]["scan"], evalS = run["timing_s"]["evaluate"];
   nlohmann::json out;
-  double t = now();
-  const TriangleMesh plate = meshes::flatPlate(side, side, 50);
-  SimulatedScanOptions o;
-  o.step = step;
-  o.leafWidth = leafWidthFlat(step);
-  o.start = Eigen::Vector3d(0, 0, 0);
-  const SimulatedScan s = simulateScan(plate, o);
-  out["scan_s"] = s.scanSeconds;
-  out["evaluate_s"] = s.evalSeconds;
-  out["simulate_total_s"] = now() - t;
-  t = now();
-  std::filesystem::create_directories(folder);
-  writePointCloudPly(std::filesystem::path(folder) / "points.ply", s.scan.points, s.scan.normals);
-  out["write_points_s"] = now() - t;
-  t = now();
-  writePathCsv(std::filesystem::path(folder) / "path.csv", s.scan);
-  writePathPly(std::filesystem::path(folder) / "path.ply", s.scan);
-  out["write_path_s"] = now() - t;
-  // The same files as little-endian binary PLY (csfa scan --format binary).
-  const std::filesystem::path dir(folder);
-  t = now();
-  writePointCloudPly(dir / "points_binary.ply", s.scan.points, s.scan.normals, PlyFormat::Binary);
-  out["write_points_binary_s"] = now() - t;
-  t = now();
-  writePathPly(dir / "path_binary.ply", s.scan, PlyFormat::Binary);
-  out["write_path_ply_binary_s"] = now() - t;
-  t = now();
-  const std::size_t readBack = readPointCloud(dir / "points_binary.ply").size();
-  out["read_points_binary_s"] = now() - t;
-  t = now();
-  if (readPointCloud(dir / "points.ply").size() != readBack)
-    throw std::runtime_error("binary and ASCII PLY differ");
-  out["read_points_ascii_s"] = now() - t;
-  for (const char* f : {"points.ply", "points_binary.ply", "path.ply", "path_binary.ply"})
-    out[std::string("bytes_") + f] = std::filesystem::file_size(dir / f);
-  out["points"] = s.scan.points.size();
-  out["probes"] = s.scan.probes.size();
-  out["coverage"] = s.coverage.coverage;
-  out["ground_truth_samples"] = s.coverage.samples;
-  out["memory_bytes"] = s.scan.memoryBytes;
-  out["result_bytes"] = s.scan.probes.capacity() * sizeof(ProbeRecord) +
-                        (s.scan.points.capacity() + s.scan.normals.capacity()) * sizeof(Eigen::Vector3d);
-  out["bytes_per_probe_record"] = sizeof(ProbeRecord);
+  out["points"] = metrics["points"];
+  out["probes"] = metrics["probes"];
+  out["coverage"] = metrics["coverage"];
+  out["wall_s"] = wall;
+  out["peak_rss_mb"] = double(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
+  out["phases_s"] = {{"scan", scanS}, {"evaluate", evalS}, {"load_and_files", wall - scanS - evalS}};
+  out["steps_per_s"] = double(metrics["probes"]) / scanS;
+  out["bytes_per_probe_record"] = sizeof(CompactProbe);
+  out["bytes_per_full_probe_record"] = sizeof(ProbeRecord);
+  for (const char* f : {"points.ply", "path.ply", "path.csv"})
+    out[std::string("bytes_") + f] = fs::file_size(dir / "out" / f);
+  out["side_mm"] = side;
+  out["step_mm"] = step;
+  out["command"] = args;
   return out;
 }
 
@@ -418,16 +447,15 @@ nlohmann::json scaleRun(const std::string& folder, double side, double step) {
 
 int main(int argc, char** argv) {
   using namespace csfa::bench;
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;  // [--quick] [--scale]
   if (argc > 2 && std::strcmp(argv[1], "--scale-run") == 0) {
-    const double t = now();
-    nlohmann::json r =
-        scaleRun(argv[2], argc > 3 ? std::atof(argv[3]) : 3200.0, argc > 4 ? std::atof(argv[4]) : 1.0);
-    r["total_s"] = now() - t;
+    nlohmann::json r = {{"scale", scaleSection(argv[2], argc > 3 ? std::atof(argv[3]) : 3200.0,
+                                               argc > 4 ? std::atof(argv[4]) : 1.0)}};
     r["cores"] = std::thread::hardware_concurrency();
     std::cout << r.dump() << "\n";
     return 0;
   }
+  const bool withScale = argc > 1 && std::strcmp(argv[argc - 1], "--scale") == 0;
   if (argc > 1 && std::strcmp(argv[1], "--order") == 0) {
     std::cout << nlohmann::json{{"order", orderSection(false)}}.dump() << "\n";
     return 0;
@@ -445,6 +473,12 @@ int main(int argc, char** argv) {
   report["curvature"] = curvatureSection(quick);
   report["sweep"] = sweepSection(quick);
   report["order"] = orderSection(quick);
+  if (withScale) {  // about half a minute more and 2 GB of files in a temporary folder
+    const std::filesystem::path tmp =
+        std::filesystem::temp_directory_path() / ("csfa-bench-scale-" + std::to_string(::getpid()));
+    report["scale"] = scaleSection(tmp.string(), quick ? 800.0 : 3200.0, 1.0);
+    std::filesystem::remove_all(tmp);
+  }
   {
     std::ifstream load("/proc/loadavg");
     double one = 0.0;

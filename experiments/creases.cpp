@@ -45,10 +45,10 @@ Row scan(const csfa::TriangleMesh& mesh, const std::string& piece, const std::st
   try {
     const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
     row.coverage = s.coverage;
-    row.probes = s.scan.probes.size();
+    row.probes = s.scan.probeCount();
     row.retries = s.scan.retries.size();
     for (const auto& r : s.scan.retries)
-      row.retriesWithData += s.scan.probes[r.probe].outcome == csfa::ProbeOutcome::Surface ? 1 : 0;
+      row.retriesWithData += s.scan.probe(r.probe).outcome == csfa::ProbeOutcome::Surface ? 1 : 0;
     row.sharpTurns = s.scan.sharpTurns;
   } catch (const csfa::Error& e) {
     row.error = e.what();

@@ -122,7 +122,7 @@ void dump(const Row& r, const std::filesystem::path& dir) {
     points << line;
   }
   probes << "x,y,z,surface\n";
-  for (const csfa::ProbeRecord& p : r.scan.scan.probes) {
+  for (const csfa::ProbeRecord& p : r.scan.scan.probeRecords()) {
     std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%d\n", p.target.x(), p.target.y(), p.target.z(),
                   p.outcome == csfa::ProbeOutcome::Surface ? 1 : 0);
     probes << line;

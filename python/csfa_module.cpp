@@ -6,9 +6,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "csfa/error.h"
 #include "csfa/mesh/load.h"
@@ -51,13 +53,22 @@ py::array rows3(const std::vector<Eigen::Vector3d>& v, py::handle owner) {
   return view(v.empty() ? nullptr : v.front().data(), v.size(), 3, sizeof(Eigen::Vector3d), owner);
 }
 
-// A field of every probe record, as a view with the record's stride.
+// A field of every probe record, copied into a new array (the records are stored compactly, see
+// ProbeList, and rebuilt on reading; cols 0 = one value per probe).
 template <class Field>
-py::array probeField(const std::vector<ProbeRecord>& probes, Field field, std::size_t cols,
-                     py::handle owner) {
-  using T = std::remove_cv_t<std::remove_pointer_t<decltype(field(probes.front()))>>;
-  const T* first = probes.empty() ? nullptr : field(probes.front());
-  return view(first, probes.size(), cols, sizeof(ProbeRecord), owner);
+py::array probeField(const ScanResult& scan, Field field, std::size_t cols) {
+  using T = std::remove_cv_t<std::remove_pointer_t<decltype(field(std::declval<const ProbeRecord&>()))>>;
+  const std::size_t n = scan.probeCount(), width = cols == 0 ? 1 : cols;
+  std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(n)};
+  if (cols != 0) shape.push_back(static_cast<py::ssize_t>(cols));
+  py::array_t<T> out(shape);
+  T* at = out.mutable_data();
+  for (const ProbeRecord& p : scan.probeRecords()) {
+    const T* v = field(p);
+    std::copy(v, v + width, at);
+    at += width;
+  }
+  return out;
 }
 
 py::object jsonToPython(const nlohmann::json& j) {
@@ -152,7 +163,9 @@ void bindMesh(py::module_& m) {
 }
 
 void bindScanResult(py::module_& m) {
-  py::class_<ScanHandle>(m, "ScanResult", "A simulated scan; the arrays are read-only views of its memory")
+  py::class_<ScanHandle>(
+      m, "ScanResult",
+      "A simulated scan; points and normals are read-only views of its memory, the probe arrays copies")
       .def_property_readonly(
           "points",
           [](py::object self) { return rows3(self.cast<const ScanHandle&>().scan.scan.points, self); })
@@ -162,35 +175,34 @@ void bindScanResult(py::module_& m) {
       .def_property_readonly("probe_targets",
                              [](py::object self) {
                                return probeField(
-                                   self.cast<const ScanHandle&>().scan.scan.probes,
-                                   [](const ProbeRecord& p) { return p.target.data(); }, 3, self);
+                                   self.cast<const ScanHandle&>().scan.scan,
+                                   [](const ProbeRecord& p) { return p.target.data(); }, 3);
                              })
       .def_property_readonly("probe_measured",
                              [](py::object self) {
                                return probeField(
-                                   self.cast<const ScanHandle&>().scan.scan.probes,
-                                   [](const ProbeRecord& p) { return p.measured.data(); }, 3, self);
+                                   self.cast<const ScanHandle&>().scan.scan,
+                                   [](const ProbeRecord& p) { return p.measured.data(); }, 3);
                              })
       .def_property_readonly("probe_origins",
                              [](py::object self) {
                                return probeField(
-                                   self.cast<const ScanHandle&>().scan.scan.probes,
-                                   [](const ProbeRecord& p) { return p.pose.origin.data(); }, 3, self);
+                                   self.cast<const ScanHandle&>().scan.scan,
+                                   [](const ProbeRecord& p) { return p.pose.origin.data(); }, 3);
                              })
       .def_property_readonly("probe_axes",
                              [](py::object self) {
                                return probeField(
-                                   self.cast<const ScanHandle&>().scan.scan.probes,
-                                   [](const ProbeRecord& p) { return p.pose.axis.data(); }, 3, self);
+                                   self.cast<const ScanHandle&>().scan.scan,
+                                   [](const ProbeRecord& p) { return p.pose.axis.data(); }, 3);
                              })
       .def_property_readonly(
           "probe_outcomes",
           [](py::object self) {
             static_assert(sizeof(ProbeOutcome) == sizeof(std::int32_t));
             return probeField(
-                self.cast<const ScanHandle&>().scan.scan.probes,
-                [](const ProbeRecord& p) { return reinterpret_cast<const std::int32_t*>(&p.outcome); }, 0,
-                self);
+                self.cast<const ScanHandle&>().scan.scan,
+                [](const ProbeRecord& p) { return reinterpret_cast<const std::int32_t*>(&p.outcome); }, 0);
           },
           "csfa.SURFACE or csfa.BOUNDARY per probe")
       .def_property_readonly(
@@ -223,7 +235,7 @@ void bindScanResult(py::module_& m) {
       .def_property_readonly("scan_seconds", [](const ScanHandle& h) { return h.scan.scanSeconds; })
       .def("__repr__", [](const ScanHandle& h) {
         return "<csfa.ScanResult " + std::to_string(h.scan.scan.points.size()) + " points, " +
-               std::to_string(h.scan.scan.probes.size()) + " probes>";
+               std::to_string(h.scan.scan.probeCount()) + " probes>";
       });
 }
 

@@ -15,6 +15,7 @@ namespace {
 struct BenchArgs {
   bool json = false;
   bool quick = false;
+  bool scale = false;
 };
 
 void run(const BenchArgs& a) {
@@ -28,7 +29,9 @@ void run(const BenchArgs& a) {
   const std::string path = report.string();
   std::vector<char*> argv{const_cast<char*>(path.c_str())};
   std::string quickFlag = "--quick";
+  std::string scaleFlag = "--scale";
   if (a.quick) argv.push_back(quickFlag.data());
+  if (a.scale) argv.push_back(scaleFlag.data());
   argv.push_back(nullptr);
   ::execv(path.c_str(), argv.data());
   throw InputError("csfa bench: cannot run " + path);
@@ -40,6 +43,9 @@ const CommandRegistration kBench{
       auto a = std::make_shared<BenchArgs>();
       sub.add_flag("--json", a->json, "Print the measurements as one JSON object");
       sub.add_flag("--quick", a->quick, "Small sizes only (a smoke run of a few seconds)");
+      sub.add_flag(
+          "--scale", a->scale,
+          "Also the scale run: a 10^7-point scan by csfa scan, files included (about half a minute)");
       return [a] { run(*a); };
     }};
 

@@ -42,12 +42,12 @@ void run(const PiecesArgs& a) {
     char row[256];
     std::snprintf(row, sizeof row, "%-24s %9zu %8.3f%% %8.2f %9.2f %9zu %9zu %8.2f  %s\n", info.name.c_str(),
                   s.scan.points.size(), 100.0 * s.coverage.coverage, s.coverage.largestGap,
-                  s.coverage.overSampling, s.scan.aliased, s.scan.probes.size(), s.scanSeconds, mode);
+                  s.coverage.overSampling, s.scan.aliased, s.scan.probeCount(), s.scanSeconds, mode);
     std::fputs(row, stdout);
     std::fflush(stdout);
     std::snprintf(row, sizeof row, "%s,%zu,%.6f,%.4f,%.4f,%zu,%zu,%.3f,%s\n", info.name.c_str(),
                   s.scan.points.size(), s.coverage.coverage, s.coverage.largestGap, s.coverage.overSampling,
-                  s.scan.aliased, s.scan.probes.size(), s.scanSeconds, mode);
+                  s.scan.aliased, s.scan.probeCount(), s.scanSeconds, mode);
     csv += row;
     if (folder) writePointCloudPly(folder->file(info.name + ".ply"), s.scan.points, s.scan.normals);
   }

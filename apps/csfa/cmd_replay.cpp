@@ -44,6 +44,7 @@ void run(ReplayCommand& c) {
   const std::size_t logged = log.size();
   ReplaySensor sensor(std::move(log), c.replay);
   o.cancel = &interruptRequested();  // Ctrl-C / SIGTERM: the drive loop stops before the next probe
+  streamInto(o, folder, c.files);
   SimulatedScan s = scanWith(sensor, start, o, resolved);
   if (s.cancelled) throwIfInterrupted();  // unwinds: nothing is published
   if (sensor.used() < logged)

@@ -147,6 +147,7 @@ void scanAndPublish(ScanCommand& c, StagedFolder& folder, const TriangleMesh& me
   };
   o.cancel = &interruptRequested();  // Ctrl-C / SIGTERM: the drive loop stops before the next probe
   o.checkpoint = checkpoint;
+  streamInto(o, folder, c.files);
   const SimulatedScan s = simulateScan(mesh, o);
   if (s.cancelled) {
     if (checkpoint && !checkpoint->empty())

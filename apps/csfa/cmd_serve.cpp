@@ -33,6 +33,7 @@ void serve(ServeCommand& c, LineChannel& channel, StagedFolder& folder) {
   const ResolvedPlanner resolved = resolvePlanner(o, nullptr);
   const Hypothesis start{*o.start, o.startNormal->normalized(), -1};
   o.cancel = &interruptRequested();  // Ctrl-C / SIGTERM: the drive loop stops before the next probe
+  streamInto(o, folder, c.files);
   SimulatedScan s = scanWith(session, start, o, resolved, robot.get());
   if (s.cancelled) throwIfInterrupted();  // unwinds: nothing is published
   const nlohmann::json metrics = writeScanFiles(folder, s, o.step, false, true, c.files.format);

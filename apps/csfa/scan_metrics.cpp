@@ -56,7 +56,7 @@ nlohmann::json retryMetrics(const ScanResult& scan) {
   std::size_t shorter = 0, tilted = 0, withData = 0;
   nlohmann::json rows = nlohmann::json::array();
   for (const RetryRecord& r : scan.retries) {
-    const ProbeRecord& probe = scan.probes[r.probe];
+    const ProbeRecord probe = scan.probe(r.probe);
     const bool surface = probe.outcome == ProbeOutcome::Surface;
     (r.kind == RetryKind::Shorter ? shorter : tilted) += 1;
     withData += surface ? 1 : 0;

@@ -61,6 +61,10 @@ nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s
   return metrics;
 }
 
+void streamInto(SimulatedScanOptions& o, const StagedFolder& folder, const ScanFileOptions& files) {
+  o.stream = {files.streamAbove, files.streamAbove != 0 ? folder.file("").string() : std::string()};
+}
+
 void reportScan(const SimulatedScan& s, bool groundTruth) {
   char line[256];
   if (groundTruth)

@@ -21,6 +21,9 @@ nlohmann::json runJson(SimulatedScanOptions options, const SimulatedScan& s, con
 nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step,
                               bool groundTruth, bool readings, PlyFormat format = PlyFormat::Ascii);
 
+// Streams the scan's probe records into `folder` beyond files.streamAbove of them (0: all in memory).
+void streamInto(SimulatedScanOptions& options, const StagedFolder& folder, const ScanFileOptions& files);
+
 // The one-line summary on stderr.
 void reportScan(const SimulatedScan& s, bool groundTruth);
 

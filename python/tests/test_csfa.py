@@ -212,8 +212,9 @@ def test_arrays_are_views_of_the_result(plate_scan):
     assert p.__array_interface__["data"][0] == r.points.__array_interface__["data"][0]
     assert p.dtype == np.float64 and r.normals.shape == p.shape
     t = r.probe_targets
-    assert not t.flags.owndata and t.strides[1] == 8 and t.strides[0] > 24  # a field of the probe records
-    assert t.__array_interface__["data"][0] == r.probe_targets.__array_interface__["data"][0]
+    # Rebuilt from the compact probe records on every read: a copy, the same each time.
+    assert t.dtype == np.float64 and t.shape == (len(r.probe_outcomes), 3)
+    assert np.array_equal(t, r.probe_targets) and np.array_equal(r.probe_origins, r.probe_origins)
     assert set(np.unique(r.probe_outcomes)) <= {csfa.SURFACE, csfa.BOUNDARY}
     assert (r.probe_outcomes == csfa.BOUNDARY).sum() == r.metrics["boundary_probes"]
     assert np.allclose(np.linalg.norm(r.normals, axis=1), 1.0)

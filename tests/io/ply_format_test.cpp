@@ -54,9 +54,14 @@ TEST(PlyFormat, BinaryPathHoldsTargetsColoursAndEdges) {
   const fs::path dir = testing::freshTempDir("ply_format_path");
   ScanResult scan;
   const auto targets = randomPoints(5, 3);
-  for (std::size_t i = 0; i < targets.size(); ++i)
-    scan.probes.push_back(
-        {targets[i], {}, i % 2 ? ProbeOutcome::Boundary : ProbeOutcome::Surface, targets[i]});
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const bool surface = i % 2 == 0;
+    scan.addProbe({targets[i], {}, surface ? ProbeOutcome::Surface : ProbeOutcome::Boundary, targets[i]}, -1);
+    if (surface) {
+      scan.points.push_back(targets[i]);
+      scan.normals.push_back(Eigen::Vector3d::UnitZ());
+    }
+  }
   writePathPly(dir / "path.ply", scan, PlyFormat::Binary);
   const auto read = readPointCloud(dir / "path.ply");
   ASSERT_EQ(read.size(), targets.size());

@@ -109,7 +109,7 @@ void compareOnScan(const std::string& piece, double step, double kappa) {
   const SimulatedScan h = simulateScan(mesh, o);
   ASSERT_EQ(h.scan.points.size(), s.scan.points.size());
   EXPECT_TRUE(h.scan.points == s.scan.points);
-  EXPECT_EQ(h.scan.probes.size(), s.scan.probes.size());
+  EXPECT_EQ(h.scan.probeCount(), s.scan.probeCount());
   EXPECT_EQ(h.scan.aliased, s.scan.aliased);
   EXPECT_EQ(h.scan.occupiedLeaves, s.scan.occupiedLeaves);
 }

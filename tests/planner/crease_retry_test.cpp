@@ -102,8 +102,8 @@ CsfaOptions creaseOptions(bool retries) {
 void expectBounded(const ScanResult& r, const CreaseRetryOptions& o, const std::string& what) {
   const std::size_t k = maxRetriesPerProbe(o);
   EXPECT_LE(r.retries.size(), k * r.primaryProbes) << what;
-  EXPECT_EQ(r.probes.size(), r.primaryProbes + r.retries.size()) << what;
-  EXPECT_LE(r.probes.size(), r.occupiedLeaves) << what << ": a probe without a free cell";
+  EXPECT_EQ(r.probeCount(), r.primaryProbes + r.retries.size()) << what;
+  EXPECT_LE(r.probeCount(), r.occupiedLeaves) << what << ": a probe without a free cell";
   for (std::size_t i = 0; i < r.retries.size(); ++i) {
     EXPECT_GE(r.retries[i].rung, 1) << what;
     EXPECT_LE(r.retries[i].rung, static_cast<int>(k)) << what;

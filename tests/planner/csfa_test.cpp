@@ -29,7 +29,7 @@ TEST(Csfa, FlatSquareIsAnExactLattice) {
   }
   // The ring of nodes just outside the square is probed once each and reads no data.
   EXPECT_EQ(r.boundaryProbes, 4u * 21u);
-  EXPECT_EQ(r.probes.size(), r.points.size() + r.boundaryProbes);
+  EXPECT_EQ(r.probeCount(), r.points.size() + r.boundaryProbes);
   EXPECT_FALSE(r.budgetExhausted);
 }
 
@@ -38,9 +38,9 @@ TEST(Csfa, FirstStepsFollowTheStackOrder) {
   PlaneSensor sensor(30.0);
   const ScanResult r =
       testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
-  ASSERT_GE(r.probes.size(), 3u);
-  EXPECT_NEAR((r.probes[1].target - Eigen::Vector3d(0, 3, 0)).norm(), 0.0, 1e-12);
-  EXPECT_NEAR((r.probes[2].target - Eigen::Vector3d(0, 6, 0)).norm(), 0.0, 1e-12);
+  ASSERT_GE(r.probeCount(), 3u);
+  EXPECT_NEAR((r.probe(1).target - Eigen::Vector3d(0, 3, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((r.probe(2).target - Eigen::Vector3d(0, 6, 0)).norm(), 0.0, 1e-12);
 }
 
 TEST(Csfa, ProbesNeverExceedLeavesAndDroppedHypothesesAreNearKnownPoints) {
@@ -72,7 +72,7 @@ TEST(Csfa, ProbesNeverExceedLeavesAndDroppedHypothesesAreNearKnownPoints) {
   const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d(0, 0, 60), Eigen::Vector3d::UnitZ()}, o);
 
   // Termination by construction: every probe took a leaf that was free.
-  EXPECT_LE(r.probes.size(), r.occupiedLeaves);
+  EXPECT_LE(r.probeCount(), r.occupiedLeaves);
   EXPECT_GT(r.points.size(), 4.0 * M_PI * 60 * 60 / 9.0);  // at least one point per d^2 of area
   ASSERT_GT(r.aliased, 0u);
   ASSERT_EQ(r.dropped.size(), r.aliased);
@@ -80,7 +80,7 @@ TEST(Csfa, ProbesNeverExceedLeavesAndDroppedHypothesesAreNearKnownPoints) {
   // Every dropped hypothesis is within d of a discovered point or a boundary probe target, up to the
   // sensor noise (3 sigma of the axis point ~ 0.02 mm).
   std::vector<Eigen::Vector3d> known = r.points;
-  for (const auto& p : r.probes)
+  for (const auto& p : r.probeRecords())
     if (p.outcome == ProbeOutcome::Boundary) known.push_back(p.target);
   double worst = 0.0;
   for (const auto& q : r.dropped) {
@@ -97,7 +97,7 @@ TEST(Csfa, LiteralRuleIsBoundedByItsBudget) {
   o.rule = AliasRule::Literal;
   o.probeBudget = 300;
   const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, o);
-  EXPECT_EQ(r.probes.size(), 300u);
+  EXPECT_EQ(r.probeCount(), 300u);
   EXPECT_TRUE(r.budgetExhausted);
 }
 
@@ -112,7 +112,7 @@ TEST(Csfa, LiteralRuleReprobesWhatTheConsumingRuleSkips) {
   const ScanResult c =
       testing::scanOnce(b, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, planeOptions(3.0, 30.0));
   EXPECT_FALSE(l.budgetExhausted);
-  EXPECT_GT(l.probes.size(), c.probes.size());
+  EXPECT_GT(l.probeCount(), c.probeCount());
   EXPECT_GE(l.points.size(), c.points.size());
 }
 

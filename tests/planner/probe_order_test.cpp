@@ -72,26 +72,26 @@ TEST(ProbeOrder, ScanlineOnAFlatSquareIsAPureBoustrophedon) {
   const PathMetrics m = pathMetrics(r, 3.0);
   EXPECT_EQ(m.boundaryProbes, 4u * 21u);
   std::size_t last = 0;
-  for (std::size_t i = 0; i < r.probes.size(); ++i)
-    if (r.probes[i].outcome == ProbeOutcome::Surface) last = i;
+  for (std::size_t i = 0; i < r.probeCount(); ++i)
+    if (r.probe(i).outcome == ProbeOutcome::Surface) last = i;
   std::size_t longer = 0;
   for (std::size_t i = 1; i <= last; ++i) {
-    const double move = (r.probes[i].target - r.probes[i - 1].target).norm();
+    const double move = (r.probe(i).target - r.probe(i - 1).target).norm();
     EXPECT_LE(move, 6.0 + 1e-9) << i;
     if (move > 3.0 + 1e-9) ++longer;
   }
   EXPECT_EQ(longer, 2u * 20u);
-  EXPECT_GT(r.probes.size() - last, 21u);  // the last row's outer ring, at least
+  EXPECT_GT(r.probeCount() - last, 21u);  // the last row's outer ring, at least
 }
 
 TEST(ProbeOrder, LifoIsTheStackOrderAndTheOthersCutItsPath) {
   const ScanResult lifo = planeScan(ProbeOrder::Lifo, Eigen::Vector3d::Zero());
   const ScanResult line = planeScan(ProbeOrder::Scanline, Eigen::Vector3d::Zero());
   const ScanResult shortest = planeScan(ProbeOrder::Shortest, Eigen::Vector3d::Zero());
-  EXPECT_NEAR((lifo.probes[1].target - Eigen::Vector3d(0, 3, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((lifo.probe(1).target - Eigen::Vector3d(0, 3, 0)).norm(), 0.0, 1e-12);
   for (const ScanResult* r : {&line, &shortest}) {
     EXPECT_EQ(r->points.size(), lifo.points.size());
-    EXPECT_EQ(r->probes.size(), lifo.probes.size());
+    EXPECT_EQ(r->probes.size(), lifo.probeCount());
   }
   const double lifoPath = pathMetrics(lifo, 3.0).pathLength;
   // Greedy nearest-first is not always shorter than the scanline's raster (it is not here, by 0.5 %),
@@ -126,8 +126,7 @@ TEST_P(EveryOrder, KeepsTheTerminationBoundAndTheCoverageOfLifo) {
   for (ProbeOrder order : {ProbeOrder::Lifo, ProbeOrder::Scanline, ProbeOrder::Shortest}) {
     const SimulatedScan s = scanPiece(c.piece, order, c.online);
     EXPECT_FALSE(s.scan.budgetExhausted);
-    EXPECT_LE(s.scan.probes.size(), s.scan.occupiedLeaves)
-        << toString(order);  // every probe took a free cell
+    EXPECT_LE(s.scan.probeCount(), s.scan.occupiedLeaves) << toString(order);  // every probe took a free cell
     EXPECT_NEAR(s.coverage.coverage, lifo.coverage.coverage, 0.001) << toString(order);
   }
 }
@@ -306,15 +305,15 @@ TEST(ShortestOpenList, IndexedSearchGivesTheLinearScansScanOnPieces) {
     internal::nearestSearchMode() = internal::NearestSearch::Indexed;
     const SimulatedScan indexed = scanPiece(piece, ProbeOrder::Shortest, online);
     const ScanResult &a = linear.scan, &b = indexed.scan;
-    ASSERT_EQ(a.probes.size(), b.probes.size()) << piece;
-    for (std::size_t i = 0; i < a.probes.size(); ++i) {
-      ASSERT_EQ(a.probes[i].target, b.probes[i].target) << piece << " probe " << i;
-      ASSERT_EQ(a.probes[i].outcome, b.probes[i].outcome) << piece << " probe " << i;
+    ASSERT_EQ(a.probeCount(), b.probeCount()) << piece;
+    for (std::size_t i = 0; i < a.probeCount(); ++i) {
+      ASSERT_EQ(a.probe(i).target, b.probe(i).target) << piece << " probe " << i;
+      ASSERT_EQ(a.probe(i).outcome, b.probe(i).outcome) << piece << " probe " << i;
     }
     EXPECT_EQ(a.points, b.points) << piece;
     EXPECT_EQ(a.aliased, b.aliased) << piece;
     EXPECT_EQ(a.hypotheses, b.hypotheses) << piece;
-    EXPECT_GT(a.probes.size(), 1000u);
+    EXPECT_GT(a.probeCount(), 1000u);
   }
 }
 

@@ -170,7 +170,8 @@ TEST(SplinePlanner, CoversTheFlatPlateWithARaster) {
     EXPECT_LE(s.coverage.largestGap, 5.0) << toString(form);
     // A raster from the start outwards: every move is one step except the (at most three) jumps back
     // to the start between the quadrants about it, and every target lies one step from an earlier one.
-    const auto& probes = s.scan.probes;
+    const auto records = s.scan.probeRecords();
+    const std::vector<ProbeRecord> probes(records.begin(), records.end());
     std::size_t steps = 0;
     for (std::size_t k = 1; k < probes.size(); ++k) {
       if (std::abs((probes[k].target - probes[k - 1].target).norm() - 5.0) < 0.05) ++steps;

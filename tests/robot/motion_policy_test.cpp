@@ -62,7 +62,7 @@ struct PlateSetup {
 void expectMovesReachTargets(const Ur10e& robot, const RobotScanReport& report, const ScanResult& scan) {
   for (const RobotMove& m : report.moves) {
     if (m.probe < 0) continue;
-    const SensorPose& p = scan.probes[static_cast<std::size_t>(m.probe)].pose;
+    const SensorPose& p = scan.probe(static_cast<std::size_t>(m.probe)).pose;
     const Eigen::Isometry3d t = robot.toolPose(m.q);
     EXPECT_LT((t.translation() - p.origin).norm(), 1e-6);
     EXPECT_LT((t.linear().col(2) - p.axis).norm(), 1e-9);
@@ -80,13 +80,13 @@ TEST(RobotScan, UnconstrainedRobotReproducesThePlainScan) {
   EXPECT_TRUE(r.robot->unreachable.empty());
   EXPECT_EQ(r.robot->transits, 0u);
   EXPECT_EQ(r.robot->pushBacks, 0u);
-  ASSERT_EQ(withRobot.scan.probes.size(), plain.scan.probes.size());
-  for (std::size_t i = 0; i < plain.scan.probes.size(); ++i)
-    EXPECT_EQ(withRobot.scan.probes[i].target, plain.scan.probes[i].target) << i;
+  ASSERT_EQ(withRobot.scan.probeCount(), plain.scan.probeCount());
+  for (std::size_t i = 0; i < plain.scan.probeCount(); ++i)
+    EXPECT_EQ(withRobot.scan.probe(i).target, plain.scan.probe(i).target) << i;
   EXPECT_EQ(withRobot.scan.points.size(), plain.scan.points.size());
   EXPECT_DOUBLE_EQ(r.unreachableArea, 0.0);
-  EXPECT_EQ(r.robot->reachable, plain.scan.probes.size());
-  EXPECT_EQ(r.robot->moves.size(), plain.scan.probes.size() + 1);  // + the start configuration
+  EXPECT_EQ(r.robot->reachable, plain.scan.probeCount());
+  EXPECT_EQ(r.robot->moves.size(), plain.scan.probeCount() + 1);  // + the start configuration
   expectMovesReachTargets(s.arm(), *r.robot, withRobot.scan);
   // Bookkeeping: travel, time and dwell add up from the moves.
   double seconds = 0, cost = 0;
@@ -152,7 +152,7 @@ TEST(RobotScan, JointLimitsLeaveUnreachableSurfaceRecorded) {
   const double uncovered = (1.0 - out.coverage.rawCoverage) * out.coverage.area;
   EXPECT_LE(r.unreachableArea, uncovered + 1e-6);
   EXPECT_GT(r.unreachableArea, 0.5 * uncovered);
-  EXPECT_EQ(out.scan.probes.size(), r.robot->reachable + r.robot->unreachable.size());
+  EXPECT_EQ(out.scan.probeCount(), r.robot->reachable + r.robot->unreachable.size());
   const Ur10e robot = s.arm();
   for (const RobotMove& m : r.robot->moves) EXPECT_TRUE(m.q[0] >= q1 - 0.05 && m.q[0] <= q1 + 0.05);
   expectMovesReachTargets(robot, *r.robot, out.scan);

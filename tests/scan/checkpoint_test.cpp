@@ -126,13 +126,13 @@ SimulatedScanOptions saddleScan() {
 
 void expectSameScan(const SimulatedScan& a, const SimulatedScan& b) {
   ASSERT_EQ(a.scan.points.size(), b.scan.points.size());
-  ASSERT_EQ(a.scan.probes.size(), b.scan.probes.size());
+  ASSERT_EQ(a.scan.probeCount(), b.scan.probeCount());
   for (std::size_t i = 0; i < a.scan.points.size(); ++i) {
     EXPECT_TRUE((a.scan.points[i].array() == b.scan.points[i].array()).all()) << i;
     EXPECT_TRUE((a.scan.normals[i].array() == b.scan.normals[i].array()).all()) << i;
   }
-  for (std::size_t i = 0; i < a.scan.probes.size(); ++i)
-    EXPECT_TRUE((a.scan.probes[i].target.array() == b.scan.probes[i].target.array()).all()) << i;
+  for (std::size_t i = 0; i < a.scan.probeCount(); ++i)
+    EXPECT_TRUE((a.scan.probe(i).target.array() == b.scan.probe(i).target.array()).all()) << i;
   EXPECT_EQ(a.readings.size(), b.readings.size());
   EXPECT_EQ(a.path.pathLength, b.path.pathLength);
   EXPECT_EQ(a.sensorMovesLength, b.sensorMovesLength);
@@ -178,7 +178,7 @@ TEST(Checkpoint, ScansStoppedAtSeveralPointsResumeToTheUninterruptedScan) {
     o.sensor.robust = sensor == "point";
     o.sensor.beams.faults.dropout = sensor == "point" ? 0.02 : 0.0;
     const SimulatedScan whole = simulateScan(mesh, o);
-    ASSERT_GT(whole.scan.probes.size(), 3000u);
+    ASSERT_GT(whole.scan.probeCount(), 3000u);
     for (const auto& [stop, last] :
          std::vector<std::pair<std::size_t, bool>>{{1, true}, {251, false}, {999, true}, {2600, false}}) {
       SCOPED_TRACE(sensor + " stopped at " + std::to_string(stop));

@@ -26,10 +26,10 @@ using testing::PlaneSensor;
 const Hypothesis kOrigin{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), -1};
 
 void expectSameScan(const ScanResult& a, const ScanResult& b) {
-  ASSERT_EQ(a.probes.size(), b.probes.size());
-  for (std::size_t i = 0; i < a.probes.size(); ++i) {
-    EXPECT_EQ(a.probes[i].target, b.probes[i].target) << i;
-    EXPECT_EQ(a.probes[i].outcome, b.probes[i].outcome) << i;
+  ASSERT_EQ(a.probeCount(), b.probeCount());
+  for (std::size_t i = 0; i < a.probeCount(); ++i) {
+    EXPECT_EQ(a.probe(i).target, b.probe(i).target) << i;
+    EXPECT_EQ(a.probe(i).outcome, b.probe(i).outcome) << i;
   }
   EXPECT_EQ(a.points, b.points);
   EXPECT_EQ(a.normals, b.normals);
@@ -41,7 +41,7 @@ TEST(Drive, RecordedReadingsReplayToTheSameScan) {
   CsfaPlanner first(planeOptions(3.0, 30.0));
   const ScanResult original = drive(first, recorder, kOrigin).scan;
   // One reading per probe plus the start placement's.
-  ASSERT_EQ(recorder.log().size(), original.probes.size() + 1);
+  ASSERT_EQ(recorder.log().size(), original.probeCount() + 1);
   ReplaySensor replay(recorder.log());
   CsfaPlanner second(planeOptions(3.0, 30.0));
   expectSameScan(drive(second, replay, kOrigin).scan, original);
@@ -90,7 +90,7 @@ TEST(Drive, CancellationStopsBeforeTheNextProbe) {
   const DriveResult r = drive(planner, plane, kOrigin, o);
   EXPECT_TRUE(r.cancelled);
   EXPECT_EQ(calls, 1u);
-  EXPECT_EQ(r.scan.probes.size(), 50u);
+  EXPECT_EQ(r.scan.probeCount(), 50u);
   CsfaPlanner full(planeOptions(3.0, 30.0));
   EXPECT_FALSE(drive(full, plane, kOrigin).cancelled);
 }

@@ -26,7 +26,7 @@ TEST_P(CompletePiece, Eq3LeafCoversAtLeast995Percent) {
   EXPECT_GE(s.coverage.coverage, 0.995) << GetParam();
   EXPECT_LE(s.coverage.largestGap, 3.0) << GetParam();
   EXPECT_FALSE(s.scan.budgetExhausted);
-  EXPECT_LE(s.scan.probes.size(), s.scan.occupiedLeaves);  // termination bound
+  EXPECT_LE(s.scan.probeCount(), s.scan.occupiedLeaves);  // termination bound
   // Over-sampling is honest: at least the ideal raster's density where the part is covered.
   EXPECT_GT(s.coverage.overSampling, 0.8);
 }
@@ -79,7 +79,7 @@ TEST(SimulatedScan, NoFalseBoundariesInsideAPlate) {
     const TriangleMesh mesh = meshes::makePiece(piece);
     const SimulatedScan s = simulateScan(mesh, o);
     std::vector<Eigen::Vector3d> boundary;
-    for (const auto& p : s.scan.probes)
+    for (const auto& p : s.scan.probeRecords())
       if (p.outcome == ProbeOutcome::Boundary) boundary.push_back(p.target);
     ASSERT_FALSE(boundary.empty());
     const double reach = o.sensor.beams.beamRadius + o.step + 0.1;
@@ -124,7 +124,7 @@ TEST_P(OnlinePiece, NoCurvatureInputCoversAtRasterDensity) {
   EXPECT_GE(s.coverage.coverage, 0.999) << GetParam();
   EXPECT_LE(s.coverage.largestGap, 1.5 * o.step) << GetParam();
   EXPECT_LE(s.coverage.overSampling, 1.2) << GetParam();
-  EXPECT_LE(s.scan.probes.size(), s.scan.occupiedLeaves + s.scan.boundaryProbes);
+  EXPECT_LE(s.scan.probeCount(), s.scan.occupiedLeaves + s.scan.boundaryProbes);
 }
 
 INSTANTIATE_TEST_SUITE_P(CurvedPieces, OnlinePiece,

@@ -31,7 +31,7 @@ TEST(Sweep, ParallelRunsEqualSerialRuns) {
     EXPECT_GT(serial[i].scan.points.size(), 100u);
     EXPECT_TRUE(serial[i].scan.points == parallel[i].scan.points);
     EXPECT_TRUE(serial[i].scan.normals == parallel[i].scan.normals);
-    EXPECT_EQ(serial[i].scan.probes.size(), parallel[i].scan.probes.size());
+    EXPECT_EQ(serial[i].scan.probeCount(), parallel[i].scan.probeCount());
     EXPECT_EQ(serial[i].scan.aliased, parallel[i].scan.aliased);
     EXPECT_EQ(serial[i].coverage.coverage, parallel[i].coverage.coverage);
     EXPECT_EQ(serial[i].coverage.largestGap, parallel[i].coverage.largestGap);

@@ -73,7 +73,7 @@ void writePointCloudPlyBinary(const std::filesystem::path& path, const std::vect
 }
 
 void writePathPlyBinary(const std::filesystem::path& path, const ScanResult& scan) {
-  const std::size_t n = scan.probes.size();
+  const std::size_t n = scan.probeCount();
   BinarySink out(path);
   out.text(
       "ply\nformat binary_little_endian 1.0\ncomment csfa probe sequence: sensor targets joined in probe "
@@ -82,7 +82,7 @@ void writePathPlyBinary(const std::filesystem::path& path, const ScanResult& sca
       "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar "
       "green\nproperty uchar blue\nelement edge " +
       std::to_string(n > 0 ? n - 1 : 0) + "\nproperty int vertex1\nproperty int vertex2\nend_header\n");
-  for (const ProbeRecord& p : scan.probes) {
+  for (const ProbeRecord& p : scan.probeRecords()) {
     out.vec3f(p.target);
     const bool surface = p.outcome == ProbeOutcome::Surface;  // yellow path, red boundary (as ASCII)
     out.value(std::uint8_t{255});

@@ -244,8 +244,8 @@ OrientedPointCloud readOrientedPointCloud(const std::filesystem::path& path) {
 void writePathCsv(const std::filesystem::path& path, const ScanResult& scan) {
   TextSink out(path);
   out << "index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z\n";
-  for (std::size_t i = 0; i < scan.probes.size(); ++i) {
-    const ProbeRecord& p = scan.probes[i];
+  for (std::size_t i = 0; i < scan.probeCount(); ++i) {
+    const ProbeRecord& p = scan.probe(i);
     out.integer(i) << ',';
     out.vec3(p.target, ',') << ',';
     if (p.outcome == ProbeOutcome::Surface) {
@@ -259,7 +259,7 @@ void writePathCsv(const std::filesystem::path& path, const ScanResult& scan) {
 }
 
 void writePathPly(const std::filesystem::path& path, const ScanResult& scan) {
-  const std::size_t n = scan.probes.size();
+  const std::size_t n = scan.probeCount();
   TextSink out(path);
   out << "ply\nformat ascii 1.0\ncomment csfa probe sequence: sensor targets joined in probe order, mm\n"
          "element vertex ";
@@ -268,7 +268,7 @@ void writePathPly(const std::filesystem::path& path, const ScanResult& scan) {
          "green\nproperty uchar blue\nelement edge ";
   out.integer(n > 0 ? n - 1 : 0);
   out << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
-  for (const ProbeRecord& p : scan.probes) {
+  for (const ProbeRecord& p : scan.probeRecords()) {
     out.vec3(p.target, ' ');
     out << (p.outcome == ProbeOutcome::Surface ? " 255 220 0\n" : " 255 0 0\n");  // yellow path, red boundary
   }

@@ -6,9 +6,9 @@ namespace csfa {
 
 std::vector<MemoryCall> memoryTrace(const ScanResult& scan, double step, const Aabb& workspace) {
   std::vector<MemoryCall> calls;
-  calls.reserve(scan.probes.size() + 5 * scan.points.size());
+  calls.reserve(scan.probeCount() + 5 * scan.points.size());
   std::size_t point = 0;
-  for (const ProbeRecord& probe : scan.probes) {
+  for (const ProbeRecord& probe : scan.probeRecords()) {
     calls.push_back({MemoryCall::Kind::Occupy, probe.target});
     if (probe.outcome != ProbeOutcome::Surface) continue;
     const Eigen::Vector3d& p = scan.points[point];

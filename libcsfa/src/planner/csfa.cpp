@@ -187,7 +187,7 @@ void CsfaPlanner::State::retryAfterNoData(const Hypothesis& h, const std::option
 void CsfaPlanner::State::noteRetry(const internal::RetryTag& tag) {
   const bool shorter = tag.rung <= static_cast<int>(options.retry.halvings);
   result.retries.push_back(
-      {result.probes.size() - 1, shorter ? RetryKind::Shorter : RetryKind::Tilted, tag.rung});
+      {result.probeCount() - 1, shorter ? RetryKind::Shorter : RetryKind::Tilted, tag.rung});
 }
 
 // Shortest order: finds the free open hypothesis nearest to the last probe (dropping the taken ones met
@@ -278,7 +278,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   std::size_t reserve =
       leaves < double(kReservedProbes) ? static_cast<std::size_t>(leaves) + 1 : kReservedProbes;
   if (s.budget != 0) reserve = std::min(reserve, s.budget + 1);
-  internal::reserveAddressSpace(s.result.probes, reserve);
+  s.result.probeList.reserveAddressSpace(reserve);
   internal::reserveAddressSpace(s.result.points, reserve);
   internal::reserveAddressSpace(s.result.normals, reserve);
 }
@@ -302,14 +302,14 @@ CsfaPlanner& CsfaPlanner::operator=(CsfaPlanner&&) noexcept = default;
 std::optional<Hypothesis> CsfaPlanner::next() {
   State& s = *state_;
   if (s.retries && !s.retries->empty()) {
-    if (s.budget != 0 && s.result.probes.size() >= s.budget) {
+    if (s.budget != 0 && s.result.probeCount() >= s.budget) {
       s.result.budgetExhausted = true;
       return std::nullopt;
     }
     return s.retries->pop();  // a retry is fresh by construction: no leaf test
   }
   while (!s.open.empty()) {
-    if (s.budget != 0 && s.result.probes.size() >= s.budget) {
+    if (s.budget != 0 && s.result.probeCount() >= s.budget) {
       s.result.budgetExhausted = true;
       return std::nullopt;
     }
@@ -354,7 +354,7 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
   const bool surface = reading && s.options.workspace.contains(reading->point);
   ProbeRecord record{h.point, pose, surface ? ProbeOutcome::Surface : ProbeOutcome::Boundary,
                      surface ? reading->point : Eigen::Vector3d::Zero()};
-  s.result.probes.push_back(record);
+  s.result.addProbe(record, h.parent);
   if (tag) s.noteRetry(*tag);
   if (!surface) {
     ++s.result.boundaryProbes;
@@ -382,12 +382,13 @@ std::size_t CsfaPlanner::openTargets() const {
   return state_->open.size() + (state_->retries ? state_->retries->size() : 0);
 }
 const ScanResult& CsfaPlanner::result() const { return state_->result; }
+void CsfaPlanner::streamProbes(const ProbeStreamOptions& o) { state_->result.probeList.stream(o); }
 
 ScanResult CsfaPlanner::takeResult() {
   State& s = *state_;
   s.result.occupiedLeaves = s.memory->occupiedLeaves() + (s.retries ? s.retries->poseBalls() : 0);
   s.result.memoryBytes = s.memory->bytes();
-  if (!s.open.empty() && s.budget != 0 && s.result.probes.size() >= s.budget) s.result.budgetExhausted = true;
+  if (!s.open.empty() && s.budget != 0 && s.result.probeCount() >= s.budget) s.result.budgetExhausted = true;
   return std::move(s.result);
 }
 

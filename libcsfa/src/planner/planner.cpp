@@ -1,10 +1,205 @@
 #include "csfa/planner/planner.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include "csfa/error.h"
+#include "memory/internal/address_space.h"
+
 namespace csfa {
 
 SensorPose poseFor(const Hypothesis& h, double standoff) {
   const Eigen::Vector3d n = h.normal.normalized();
   return {h.point + standoff * n, -n};
+}
+
+namespace internal {
+
+// An unnamed file: created with a unique name and unlinked at once, so only the descriptor refers to it.
+struct ProbeSpill {
+  int fd = -1;
+  std::string where;  // the folder, for messages
+  ~ProbeSpill() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+}  // namespace internal
+
+namespace {
+
+std::shared_ptr<internal::ProbeSpill> openSpill(const std::string& folder) {
+  static std::atomic<std::uint64_t> counter{0};
+  std::error_code ec;
+  const std::filesystem::path dir =
+      folder.empty() ? std::filesystem::temp_directory_path(ec) : std::filesystem::path(folder);
+  if (ec) throw ParameterError("stream_folder", "no temporary folder: " + ec.message());
+  auto spill = std::make_shared<internal::ProbeSpill>();
+  spill->where = dir.string();
+  const std::filesystem::path file =
+      dir / (".csfa-probes." + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp");
+  spill->fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (spill->fd < 0)
+    throw ParameterError("stream_folder",
+                         dir.string() + ": cannot create the probe file (" + std::strerror(errno) + ")");
+  ::unlink(file.c_str());
+  return spill;
+}
+
+bool sameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+}
+
+// The stand-off of a pose derived from target t along unit n: the distance read back, rounded to 1e-9
+// mm when that reproduces the pose (a stand-off such as 30 mm then comes back exactly), else as read.
+double standoffOf(const Eigen::Vector3d& t, const Eigen::Vector3d& n, const SensorPose& pose) {
+  const double s = (pose.origin - t).dot(n);
+  const double rounded = std::round(s * 1e9) / 1e9;
+  return sameBits(t + rounded * n, pose.origin) ? rounded : s;
+}
+
+}  // namespace
+
+ProbeList::ProbeList() : standoff_(std::numeric_limits<double>::quiet_NaN()) {}
+ProbeList::~ProbeList() = default;
+ProbeList::ProbeList(const ProbeList&) = default;
+ProbeList& ProbeList::operator=(const ProbeList&) = default;
+ProbeList::ProbeList(ProbeList&&) noexcept = default;
+ProbeList& ProbeList::operator=(ProbeList&&) noexcept = default;
+
+void ProbeList::stream(const ProbeStreamOptions& o) {
+  if (!empty()) throw std::logic_error("ProbeList::stream after records were added");
+  limit_ = o.memoryLimit;
+  spill_.reset();
+  if (limit_ != 0) spill_ = openSpill(o.folder);
+}
+
+void ProbeList::reserveAddressSpace(std::size_t count) {
+  internal::reserveAddressSpace(tail_, limit_ != 0 ? std::min(count, limit_) : count);
+}
+
+void ProbeList::push(const ProbeRecord& r, std::int64_t parent, std::size_t point,
+                     const std::vector<Eigen::Vector3d>& normals) {
+  CompactProbe c;
+  std::memcpy(c.target, r.target.data(), sizeof c.target);
+  if (r.outcome == ProbeOutcome::Surface) {
+    if (point > std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error("ProbeList: more than 2^32 points");
+    c.flags |= CompactProbe::kSurface;
+    c.point = static_cast<std::uint32_t>(point);
+  }
+  bool derived = false;
+  if (parent >= 0 && static_cast<std::size_t>(parent) < normals.size() &&
+      static_cast<std::uint64_t>(parent) <= std::numeric_limits<std::uint32_t>::max()) {
+    const Eigen::Vector3d n = normals[static_cast<std::size_t>(parent)].normalized();
+    if (std::isnan(standoff_)) {
+      const double s = standoffOf(r.target, n, r.pose);
+      if (std::isfinite(s) && s > 0.0 &&
+          sameBits(poseFor({r.target, normals[static_cast<std::size_t>(parent)], parent}, s).origin,
+                   r.pose.origin))
+        standoff_ = s;
+    }
+    if (!std::isnan(standoff_)) {
+      const SensorPose p = poseFor({r.target, normals[static_cast<std::size_t>(parent)], parent}, standoff_);
+      derived = sameBits(p.origin, r.pose.origin) && sameBits(p.axis, r.pose.axis);
+    }
+  }
+  if (derived) {
+    c.pose = static_cast<std::uint32_t>(parent);
+  } else {
+    if (poses_.size() > std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error("ProbeList: more than 2^32 explicit poses");
+    c.flags |= CompactProbe::kExplicitPose;
+    c.pose = static_cast<std::uint32_t>(poses_.size());
+    poses_.push_back(r.pose);
+  }
+  tail_.push_back(c);
+  maxTail_ = std::max(maxTail_, tail_.size());
+  if (limit_ != 0 && tail_.size() >= limit_) spill();
+}
+
+void ProbeList::spill() {
+  if (spill_.use_count() > 1)
+    throw std::logic_error("ProbeList: a streamed list shared by copies cannot grow");
+  const char* p = reinterpret_cast<const char*>(tail_.data());
+  std::size_t left = tail_.size() * sizeof(CompactProbe);
+  off_t at = static_cast<off_t>(spilled_ * sizeof(CompactProbe));
+  while (left > 0) {
+    const ssize_t n = ::pwrite(spill_->fd, p, left, at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw InputError(spill_->where + ": writing the probe records failed (" + std::strerror(errno) + ")");
+    p += n;
+    left -= static_cast<std::size_t>(n);
+    at += n;
+  }
+  spilled_ += tail_.size();
+  tail_.clear();
+}
+
+void ProbeList::read(std::size_t first, std::size_t count, CompactProbe* out) const {
+  if (first + count > size()) throw std::out_of_range("ProbeList::read beyond the end");
+  if (first < spilled_) {
+    const std::size_t fromFile = std::min(count, spilled_ - first);
+    char* p = reinterpret_cast<char*>(out);
+    std::size_t left = fromFile * sizeof(CompactProbe);
+    off_t at = static_cast<off_t>(first * sizeof(CompactProbe));
+    while (left > 0) {
+      const ssize_t n = ::pread(spill_->fd, p, left, at);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0)
+        throw InputError(spill_->where + ": reading the probe records back failed (" + std::strerror(errno) +
+                         ")");
+      p += n;
+      left -= static_cast<std::size_t>(n);
+      at += n;
+    }
+    out += fromFile;
+    count -= fromFile;
+    first += fromFile;
+  }
+  if (count > 0) std::memcpy(out, tail_.data() + (first - spilled_), count * sizeof(CompactProbe));
+}
+
+CompactProbe ProbeList::at(std::size_t i) const {
+  if (i >= spilled_ && i < size()) return tail_[i - spilled_];
+  CompactProbe c;
+  read(i, 1, &c);
+  return c;
+}
+
+ProbeRecord ScanResult::expand(const CompactProbe& c) const {
+  ProbeRecord r;
+  r.target = Eigen::Vector3d(c.target[0], c.target[1], c.target[2]);
+  if (c.flags & CompactProbe::kExplicitPose)
+    r.pose = probeList.explicitPose(c.pose);
+  else
+    r.pose = poseFor({r.target, normals.at(c.pose), std::int64_t(c.pose)}, probeList.standoff());
+  if (c.flags & CompactProbe::kSurface) {
+    r.outcome = ProbeOutcome::Surface;
+    r.measured = points.at(c.point);
+  }
+  return r;
+}
+
+ProbeRecord ScanResult::probe(std::size_t i) const { return expand(probeList.at(i)); }
+
+ProbeRecord ScanResult::ProbeRange::get(std::size_t i) const {
+  if (i < first_ || i >= first_ + block_.size()) {
+    const std::size_t n = std::min(kBlock, scan_->probeCount() - i);
+    block_.resize(n);
+    scan_->probeList.read(i, n, block_.data());
+    first_ = i;
+  }
+  return scan_->expand(block_[i - first_]);
 }
 
 }  // namespace csfa

@@ -221,7 +221,7 @@ void SplinePlanner::begin(const Hypothesis& first) {
 std::optional<Hypothesis> SplinePlanner::next() {
   State& s = *state_;
   if (!s.begun) throw std::logic_error("SplinePlanner: next() before begin()");
-  if (s.o.probeBudget != 0 && s.result.probes.size() >= s.o.probeBudget) {
+  if (s.o.probeBudget != 0 && s.result.probeCount() >= s.o.probeBudget) {
     s.result.budgetExhausted = !s.aside.empty() || s.cursor < s.nu * s.nv;
     return std::nullopt;
   }
@@ -269,8 +269,9 @@ void SplinePlanner::report(const Hypothesis& h, const SensorPose& pose,
   const Eigen::Vector2d uv = p->uv;
   s.pending.erase(p);
   const bool surface = reading && s.o.workspace.contains(reading->point);
-  s.result.probes.push_back({h.point, pose, surface ? ProbeOutcome::Surface : ProbeOutcome::Boundary,
-                             surface ? reading->point : Eigen::Vector3d::Zero()});
+  s.result.addProbe({h.point, pose, surface ? ProbeOutcome::Surface : ProbeOutcome::Boundary,
+                     surface ? reading->point : Eigen::Vector3d::Zero()},
+                    h.parent);
   if (!surface) {
     ++s.result.boundaryProbes;
     return;
@@ -292,10 +293,11 @@ std::size_t SplinePlanner::openTargets() const {
 }
 
 const ScanResult& SplinePlanner::result() const { return state_->result; }
+void SplinePlanner::streamProbes(const ProbeStreamOptions& o) { state_->result.probeList.stream(o); }
 
 ScanResult SplinePlanner::takeResult() {
   State& s = *state_;
-  if (s.o.probeBudget != 0 && s.result.probes.size() >= s.o.probeBudget && openTargets() > 0)
+  if (s.o.probeBudget != 0 && s.result.probeCount() >= s.o.probeBudget && openTargets() > 0)
     s.result.budgetExhausted = true;
   return std::move(s.result);
 }

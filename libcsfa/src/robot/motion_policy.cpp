@@ -179,7 +179,7 @@ std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
   planner.putBack(hypotheses(aside));
   report_.pushBacks += aside.size();
 
-  const auto probe = static_cast<std::int64_t>(planner.result().probes.size());
+  const auto probe = static_cast<std::int64_t>(planner.result().probeCount());
   if (kind == MoveKind::Transit) transit(*pick);
   if (kind == MoveKind::PushBackPick) ++report_.pushBackPicks;
   move(pick->q, kind, probe);

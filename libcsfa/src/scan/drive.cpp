@@ -60,7 +60,7 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
     countVisits(sensor, pick->pose, out);
     if (options.progress && ++count % every == 0)
       options.progress(
-          {planner.result().probes.size(), planner.result().points.size(), planner.openTargets()});
+          {planner.result().probeCount(), planner.result().points.size(), planner.openTargets()});
   }
   if (policy) out.robot = policy->finish();
   out.scan = planner.takeResult();

@@ -59,7 +59,7 @@ std::size_t unreachableSamples(const TriangleMesh& mesh, const SimulatedScanOpti
   const SurfaceSamples truth = sampleSurface(mesh, {s.coverage.samples, o.coverage.seed});
   std::vector<Eigen::Vector3d> reached;
   for (const RobotMove& m : s.robot->moves)
-    if (m.probe >= 0) reached.push_back(s.scan.probes[static_cast<std::size_t>(m.probe)].target);
+    if (m.probe >= 0) reached.push_back(s.scan.probe(static_cast<std::size_t>(m.probe)).target);
   const std::vector<double> found = nearestDistances(s.scan.points, truth.points);
   const std::vector<double> toUnreachable = nearestDistances(s.robot->unreachable, truth.points);
   const std::vector<double> toReached = nearestDistances(reached, truth.points);
@@ -130,6 +130,7 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
     loop.emplace(RobotInLoop{*robot, o.robot.motion, out.workspace});
   }
   const std::unique_ptr<Planner> planner = makePlanner(resolved);
+  planner->streamProbes(o.stream);
   const auto t0 = std::chrono::steady_clock::now();
   DriveResult r = drive(*planner, probe, start, {o.progress, 100000, o.cancel}, loop ? &*loop : nullptr);
   out.scanSeconds = seconds(t0);

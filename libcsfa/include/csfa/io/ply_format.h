@@ -21,11 +21,17 @@ PlyFormat parsePlyFormat(const std::string& text);  // throws ParameterError("fo
 struct ScanFileOptions {
   // ascii stays the default: the repository's plotting scripts and byte-identity checks read text PLY.
   PlyFormat format = PlyFormat::Ascii;  // encoding of points.ply and path.ply; ascii | binary
+  // Probe records a scan keeps in memory at most (40 bytes each, planner.h CompactProbe); a larger scan
+  // streams the rest to an unnamed file in the staged output folder and writes path.csv / path.ply from
+  // it. The files are the same either way. 0 = never stream. Default 2e6 (80 MB).
+  std::size_t streamAbove = 2'000'000;
 };
 
 template <class Fields>
 void describeFields(ScanFileOptions& o, Fields&& f) {
   f("format", o.format, "Encoding of points.ply and path.ply: ascii (default) or binary (little-endian)");
+  f("stream_above", o.streamAbove,
+    "Probe records kept in memory at most; beyond, they stream to a file in the output folder (0: never)");
 }
 
 // points.ply / path.ply in the given encoding (ascii: writePointCloudPly / writePathPly).

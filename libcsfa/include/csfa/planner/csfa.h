@@ -129,6 +129,7 @@ class CsfaPlanner final : public Planner {
   std::size_t openTargets() const override;
   const ScanResult& result() const override;
   ScanResult takeResult() override;
+  void streamProbes(const ProbeStreamOptions& options) override;
 
  private:
   struct State;

@@ -72,6 +72,7 @@ class SplinePlanner final : public Planner {
   std::size_t openTargets() const override;  // raster nodes not yet offered
   const ScanResult& result() const override;
   ScanResult takeResult() override;
+  void streamProbes(const ProbeStreamOptions& options) override;
 
   Eigen::Vector4d domain() const;  // the rectangle in use (after begin), mm
 

@@ -37,6 +37,9 @@ struct SimulatedScanOptions : PlannerSetup {
   const std::atomic<bool>* cancel = nullptr;   // stops the scan when set (SimulatedScan::cancelled)
   ScanCheckpoint* checkpoint = nullptr;        // when set, the scan reads through it: checkpoints every
                                                // N probes, and replays a resumed checkpoint first
+  ProbeStreamOptions stream;                   // where the probe records go (planner.h); default: all in
+                                               // memory. The CLI streams into its staged output folder
+                                               // (ScanFileOptions::streamAbove)
 };
 
 // Fields by key (as describeFields(PlannerSetup&)): the planner's, then the start, the sensor's and
