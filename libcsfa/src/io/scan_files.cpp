@@ -244,9 +244,9 @@ OrientedPointCloud readOrientedPointCloud(const std::filesystem::path& path) {
 void writePathCsv(const std::filesystem::path& path, const ScanResult& scan) {
   TextSink out(path);
   out << "index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z\n";
-  for (std::size_t i = 0; i < scan.probeCount(); ++i) {
-    const ProbeRecord& p = scan.probe(i);
-    out.integer(i) << ',';
+  std::size_t i = 0;
+  for (const ProbeRecord& p : scan.probeRecords()) {  // in order and in blocks, streamed records too
+    out.integer(i++) << ',';
     out.vec3(p.target, ',') << ',';
     if (p.outcome == ProbeOutcome::Surface) {
       out << "surface,";
