@@ -76,7 +76,8 @@ void validate(const CsfaOptions& o) {
 namespace {
 constexpr std::size_t kLiteralDefaultBudget = 20'000'000;
 // Probes the result vectors reserve address space for up front (see memory/internal/address_space.h):
-// 2^24 probes, about 2.5 GB of address space and no physical memory until written.
+// 2^24 probes (a 40-byte record, a point, a normal and a curvature each): about 1.6 GB of address space and
+// no physical memory until written.
 constexpr std::size_t kReservedProbes = std::size_t{1} << 24;
 
 // Leaf grid phase. PCL centres its leaf grid on the box it is given, so with a workspace symmetric
@@ -281,6 +282,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   s.result.probeList.reserveAddressSpace(reserve);
   internal::reserveAddressSpace(s.result.points, reserve);
   internal::reserveAddressSpace(s.result.normals, reserve);
+  internal::reserveAddressSpace(s.result.stepCurvature, reserve);
 }
 
 CsfaPlanner::CsfaPlanner(const CsfaOptions& options, const Hypothesis& start) : CsfaPlanner(options) {
