@@ -473,7 +473,7 @@ int main(int argc, char** argv) {
   report["curvature"] = curvatureSection(quick);
   report["sweep"] = sweepSection(quick);
   report["order"] = orderSection(quick);
-  if (withScale) {  // about half a minute more and 2 GB of files in a temporary folder
+  if (withScale) {  // a minute or more, and 1.3 GB of files in a temporary folder
     const std::filesystem::path tmp =
         std::filesystem::temp_directory_path() / ("csfa-bench-scale-" + std::to_string(::getpid()));
     report["scale"] = scaleSection(tmp.string(), quick ? 800.0 : 3200.0, 1.0);

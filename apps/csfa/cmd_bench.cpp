@@ -43,9 +43,8 @@ const CommandRegistration kBench{
       auto a = std::make_shared<BenchArgs>();
       sub.add_flag("--json", a->json, "Print the measurements as one JSON object");
       sub.add_flag("--quick", a->quick, "Small sizes only (a smoke run of a few seconds)");
-      sub.add_flag(
-          "--scale", a->scale,
-          "Also the scale run: a 10^7-point scan by csfa scan, files included (about half a minute)");
+      sub.add_flag("--scale", a->scale,
+                   "Also the scale run: a 10^7-point scan by csfa scan, files included (a minute or more)");
       return [a] { run(*a); };
     }};
 
