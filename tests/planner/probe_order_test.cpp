@@ -91,7 +91,7 @@ TEST(ProbeOrder, LifoIsTheStackOrderAndTheOthersCutItsPath) {
   EXPECT_NEAR((lifo.probe(1).target - Eigen::Vector3d(0, 3, 0)).norm(), 0.0, 1e-12);
   for (const ScanResult* r : {&line, &shortest}) {
     EXPECT_EQ(r->points.size(), lifo.points.size());
-    EXPECT_EQ(r->probes.size(), lifo.probeCount());
+    EXPECT_EQ(r->probeCount(), lifo.probeCount());
   }
   const double lifoPath = pathMetrics(lifo, 3.0).pathLength;
   // Greedy nearest-first is not always shorter than the scanline's raster (it is not here, by 0.5 %),
