@@ -111,8 +111,8 @@ TEST(ConvexRule, EveryStepOfAScanOfASphereKeepsTheRule) {
     if (m.kind != MoveKind::Step && m.kind != MoveKind::PushBackPick) continue;
     // The previous move reached the previous target (or the start): both poses are the probes'.
     const RobotMove& prev = r.moves[i - 1];
-    const SensorPose to = out.scan.probes[static_cast<std::size_t>(m.probe)].pose;
-    const SensorPose from = prev.probe >= 0 ? out.scan.probes[static_cast<std::size_t>(prev.probe)].pose
+    const SensorPose to = out.scan.probe(static_cast<std::size_t>(m.probe)).pose;
+    const SensorPose from = prev.probe >= 0 ? out.scan.probe(static_cast<std::size_t>(prev.probe)).pose
                                             : poseFor(out.start, standoff);
     EXPECT_LE(std::abs(convexRuleMotion(from, to)), standoff + 1e-9) << i;
     ++steps;
@@ -126,8 +126,8 @@ TEST(ConvexRule, EveryStepOfAScanOfASphereKeepsTheRule) {
     const RobotMove& m = free.robot->moves[i];
     const RobotMove& prev = free.robot->moves[i - 1];
     if (m.probe < 0 || prev.probe < 0) continue;
-    broken += !convexRuleAdmits(free.scan.probes[static_cast<std::size_t>(prev.probe)].pose,
-                                free.scan.probes[static_cast<std::size_t>(m.probe)].pose, standoff);
+    broken += !convexRuleAdmits(free.scan.probe(static_cast<std::size_t>(prev.probe)).pose,
+                                free.scan.probe(static_cast<std::size_t>(m.probe)).pose, standoff);
   }
   EXPECT_GT(broken, 0u);
   EXPECT_EQ(free.robot->convexRejections, 0u);
@@ -219,8 +219,8 @@ TEST(MotionLimitDefault, LetsEveryStepBetweenNeighboursThroughOnAPlate) {
   for (std::size_t i = 2; i < out.robot->moves.size(); ++i) {
     const RobotMove& m = out.robot->moves[i];
     const RobotMove& prev = out.robot->moves[i - 1];
-    const double apart = (out.scan.probes[static_cast<std::size_t>(m.probe)].pose.origin -
-                          out.scan.probes[static_cast<std::size_t>(prev.probe)].pose.origin)
+    const double apart = (out.scan.probe(static_cast<std::size_t>(m.probe)).pose.origin -
+                          out.scan.probe(static_cast<std::size_t>(prev.probe)).pose.origin)
                              .norm();
     if (apart > std::sqrt(2.0) * o.step * 1.001) continue;
     ++neighbours;
