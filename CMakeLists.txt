@@ -41,6 +41,8 @@ find_package(CLI11 REQUIRED)
 find_package(OpenCASCADE REQUIRED COMPONENTS FoundationClasses ModelingData)
 # FCL: the UR10e's collision model (robot/collision_model.h, private).
 find_package(fcl REQUIRED)
+# OMPL: RRT-Connect transits of --avoid-collisions (robot/transit_planner.h, private).
+find_package(ompl REQUIRED)
 
 add_subdirectory(libcsfa)
 add_subdirectory(meshes)

@@ -22,3 +22,9 @@ set_target_properties(csfa_spline_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PR
 target_include_directories(csfa_spline_bench PRIVATE ${PROJECT_SOURCE_DIR}/libcsfa/src)
 target_link_libraries(csfa_spline_bench PRIVATE csfa::csfa benchmark::benchmark)
 csfa_set_warnings(csfa_spline_bench)
+
+# The true-collision check: the culled advancement against the reference path (robot/collision_model.h).
+add_executable(csfa_collision_bench collision.cpp)
+set_target_properties(csfa_collision_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(csfa_collision_bench PRIVATE csfa::csfa csfa::meshes benchmark::benchmark)
+csfa_set_warnings(csfa_collision_bench)

@@ -10,12 +10,12 @@ target_include_directories(csfa
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PCL_INCLUDE_DIRS})
-target_include_directories(csfa SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(csfa SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR} ${OMPL_INCLUDE_DIR})
 target_compile_definitions(csfa PRIVATE CSFA_VERSION="${PROJECT_VERSION}" ${PCL_DEFINITIONS})
 target_link_libraries(csfa
   PUBLIC Eigen3::Eigen
   PRIVATE ${PCL_LIBRARIES} CGAL::CGAL embree assimp::assimp TBB::tbb nlohmann_json::nlohmann_json
-          TKernel TKMath TKG2d TKG3d TKGeomBase fcl)
+          TKernel TKMath TKG2d TKG3d TKGeomBase fcl ${OMPL_LIBRARIES})
 csfa_set_warnings(csfa)
 
 include(CMakePackageConfigHelpers)

@@ -10,7 +10,7 @@ packages=(
   cmake ninja-build g++ pkg-config ccache
   libpcl-dev libcgal-dev libeigen3-dev libembree-dev libassimp-dev libboost-all-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
-  liborocos-kdl-dev parallel libfcl-dev
+  liborocos-kdl-dev parallel libfcl-dev libompl-dev
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   python3-numpy python3-matplotlib
   pybind11-dev python3-pybind11 python3-pytest python3-dev

@@ -47,6 +47,16 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
     out["colliding_moves"] = rr.truth->collidingMoves;
     out["collision_samples"] = rr.truth->samples;
   }
+  if (rr.avoidance) {
+    const AvoidanceReport& a = *rr.avoidance;
+    out["avoidance"] = {{"checked_moves", a.checkedMoves},
+                        {"blocked_moves", a.blockedMoves},
+                        {"planned_transits", a.plannedTransits},
+                        {"planned_moves", a.plannedMoves},
+                        {"via_safe_point", a.viaSafePoint},
+                        {"planning_failures", a.planningFailures},
+                        {"waypoints", a.waypoints}};
+  }
   return out;
 }
 

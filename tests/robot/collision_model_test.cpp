@@ -172,6 +172,80 @@ TEST(ArmCollision, SweepRadiiBoundTheMotionOfEveryBody) {
   }
 }
 
+TEST(ArmCollision, PerBodySweepRadiiBoundEachBodysMotion) {
+  // Finite-difference check of R_ij: each body's end points move by at most sum_j |dq_j| R_ij, and a
+  // joint with R_ij = 0 does not move body i at all (it lies before the joint, or on its axis).
+  const Ur10e arm;
+  const ArmGeometry g;
+  const std::array<JointVector, kArmBodies> r = bodySweepRadii(arm, g);
+  const JointVector whole = sweepRadii(arm, g);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    JointVector q, dq;
+    for (int j = 0; j < 6; ++j) {
+      q[j] = u(rng);
+      dq[j] = 1e-4 * u(rng);
+    }
+    const auto b0 = armBodies(arm, q, g), b1 = armBodies(arm, q + dq, g);
+    for (std::size_t i = 0; i < kArmBodies; ++i) {
+      const double bound = dq.cwiseAbs().dot(r[i]) + 1e-9;
+      EXPECT_LE((b1[i].a - b0[i].a).norm(), bound) << i;
+      EXPECT_LE((b1[i].b - b0[i].b).norm(), bound) << i;
+      EXPECT_TRUE((r[i].array() <= whole.array() + 1e-9).all()) << i;  // never looser than the arm's
+      for (int j = 0; j < 6; ++j) {
+        if (r[i][j] > 0.0) continue;
+        JointVector one = q;
+        one[j] += 0.3;
+        const Capsule c = armBodies(arm, one, g)[i];
+        // The same segment (possibly reversed along its own axis), the same shape.
+        EXPECT_LT(std::min((c.a - b0[i].a).norm() + (c.b - b0[i].b).norm(),
+                           (c.a - b0[i].b).norm() + (c.b - b0[i].a).norm()),
+                  1e-6)
+            << "body " << i << " joint " << j;
+      }
+    }
+  }
+}
+
+TEST(ArmCollision, CulledCheckAgreesWithTheReference) {
+  // The culled per-body advancement and the reference (every body at every sample, exact FCL) must
+  // agree on which moves touch, and on a configuration's clearance within FCL's 10 % bound.
+  const Ur10e arm;
+  const ArmGeometry g;
+  const ArmObstacle obstacle = ArmObstacle::fromMesh(panel(Eigen::Vector3d(-800, 0, kD1), 120.0, 10.0));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int contacts = 0, clear = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    JointVector from, to;
+    for (int j = 0; j < 6; ++j) {
+      from[j] = 0.6 * u(rng);
+      to[j] = 0.6 * u(rng);
+    }
+    from[0] = -0.9 + 0.2 * u(rng);
+    to[0] = 0.9 + 0.2 * u(rng);
+    const MoveClearance fast = obstacle.checkMove(arm, from, to, g);
+    const MoveClearance ref = obstacle.checkMove(arm, from, to, g, {true});
+    EXPECT_EQ(fast.contact, ref.contact) << trial;
+    if (!ref.contact) {
+      ++clear;
+      EXPECT_GT(fast.minClearance, g.contactTolerance) << trial;
+    } else {
+      ++contacts;
+    }
+    // One configuration (a move of zero length is one sample): both report within [true, 1.1 true].
+    for (const JointVector& q : {from, to}) {
+      const double culled = obstacle.checkMove(arm, q, q, g).minClearance;
+      const double exact = obstacle.checkMove(arm, q, q, g, {true}).minClearance;
+      EXPECT_GE(culled, exact - 1e-9) << trial;
+      EXPECT_LE(culled, 1.1 * exact + 1e-9) << trial;
+    }
+  }
+  EXPECT_GT(contacts, 2);
+  EXPECT_GT(clear, 2);
+}
+
 TEST(ArmCollision, BadGeometryNamesTheOption) {
   ArmGeometry g;
   g.headRadius = -1;

@@ -4,14 +4,17 @@
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "csfa/error.h"
+#include "robot/internal/advancement.h"
 
 namespace csfa {
 
@@ -114,6 +117,32 @@ JointVector sweepRadii(const Ur10e& robot, const ArmGeometry& g) {
   return r.array() + rmax;
 }
 
+std::array<JointVector, kArmBodies> bodySweepRadii(const Ur10e& robot, const ArmGeometry& g) {
+  const std::array<Eigen::Vector3d, 10> p = keyPoints(robot, JointVector::Zero(), g);
+  // Joint j's axis point: the key point it passes through (index) and the rigid offset before it.
+  const std::array<std::size_t, 6> index = {0, 1, 3, 5, 6, 7};
+  const std::array<double, 6> offset = {
+      0.0, 0.0, std::abs(g.shoulderOffset), std::abs(g.shoulderOffset - g.elbowOffset), 0.0, 0.0};
+  // The first body joint j moves (the ones before it lie on its axis or before it). q6 turns the head
+  // about its own axis unless the tool is offset sideways from the flange axis.
+  const bool axialTool = robot.options().tool.translation().head<2>().norm() < 1e-9;
+  const std::array<std::size_t, 6> first = {1, 2, 4, 6, 7, axialTool ? kArmBodies : kArmBodies - 1};
+  const std::array<double, kArmBodies> radius = {g.shoulderRadius, g.shoulderRadius, g.shoulderRadius,
+                                                 g.elbowRadius,    g.elbowRadius,    g.wristRadius,
+                                                 g.wristRadius,    g.wristRadius,    g.headRadius};
+  std::array<JointVector, kArmBodies> r;
+  for (std::size_t i = 0; i < kArmBodies; ++i) {
+    r[i].setZero();
+    for (std::size_t j = 0; j < 6; ++j) {
+      if (i < first[j]) continue;
+      double len = offset[j];
+      for (std::size_t k = index[j]; k <= i; ++k) len += (p[k + 1] - p[k]).norm();
+      r[i][static_cast<int>(j)] = len + radius[i];
+    }
+  }
+  return r;
+}
+
 double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double l2 = ab.squaredNorm();
@@ -121,9 +150,261 @@ double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, 
   return (p - (a + t * ab)).norm();
 }
 
+namespace internal {
+
+double boxDistance(const Eigen::Vector3d& amin, const Eigen::Vector3d& amax, const Eigen::Vector3d& bmin,
+                   const Eigen::Vector3d& bmax) {
+  const Eigen::Vector3d gap = (bmin - amax).cwiseMax(amin - bmax).cwiseMax(0.0);
+  return gap.norm();
+}
+
+void bodyBox(const Capsule& c, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  Eigen::Vector3d grow = Eigen::Vector3d::Constant(c.radius);
+  const Eigen::Vector3d d = c.b - c.a;
+  // A flat end is a disc: along axis k it reaches r sqrt(1 - u_k^2) from the axis (u the unit axis).
+  if (c.flat && d.norm() > 1e-12)
+    grow = c.radius * (Eigen::Vector3d::Ones() - (d / d.norm()).cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+  lo = c.a.cwiseMin(c.b) - grow;
+  hi = c.a.cwiseMax(c.b) + grow;
+}
+
+double pointBodyDistance(const Eigen::Vector3d& p, const Capsule& c) {
+  if (!c.flat) return std::max(0.0, pointSegmentDistance(p, c.a, c.b) - c.radius);
+  const Eigen::Vector3d ab = c.b - c.a;
+  const double length = ab.norm();
+  if (length < 1e-12) return std::max(0.0, (p - c.a).norm() - c.radius);
+  const Eigen::Vector3d u = ab / length, ap = p - c.a;
+  const double t = ap.dot(u);
+  const double radial = std::max(0.0, (ap - t * u).norm() - c.radius);
+  const double axial = t < 0.0 ? -t : std::max(0.0, t - length);
+  return std::hypot(axial, radial);
+}
+
+double boxBound(const Capsule& c, const Eigen::Vector3d& blo, const Eigen::Vector3d& bhi,
+                const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const double box = boxDistance(blo, bhi, lo, hi);
+  const double ball = pointBodyDistance(0.5 * (lo + hi), c) - 0.5 * (hi - lo).norm();
+  return std::max({box, ball, 0.0});
+}
+
+namespace {
+
+double bodyClearance(const Capsule& c, const ArmGeometry& g, const BodyDistance& obstacle) {
+  const double d = obstacle.distance(c);
+  return g.floor && !c.onFloor ? std::min(d, floorDistance(c, *g.floor)) : d;
+}
+
+// A lower bound of bodyClearance() (for the advancement, the reported d shrunk by the error bound).
+double bodyLowerBound(const Capsule& c, const ArmGeometry& g, const BodyDistance& obstacle) {
+  const double d = obstacle.lowerBound(c);
+  return g.floor && !c.onFloor ? std::min(d, floorDistance(c, *g.floor)) : d;
+}
+
+MoveClearance referenceAdvance(const Ur10e& robot, const JointVector& from, const JointVector& to,
+                               const ArmGeometry& g, const BodyDistance& obstacle) {
+  const JointVector dq = to - from;
+  const double sweep = dq.cwiseAbs().dot(sweepRadii(robot, g));  // S, mm per unit t
+  const double shrink = 1.0 + obstacle.relErr();
+  MoveClearance out{std::numeric_limits<double>::infinity(), false, 0};
+  double t = 0.0;
+  for (;;) {
+    const double c = referenceClearance(armBodies(robot, from + t * dq, g), g, obstacle);
+    ++out.samples;
+    out.minClearance = std::min(out.minClearance, c);
+    if (c < g.contactTolerance) out.contact = true;
+    if (out.contact || t >= 1.0 || sweep <= 0.0) break;  // a contact settles the move
+    t = std::min(1.0, t + std::max(c / shrink, g.contactTolerance) / sweep);
+  }
+  return out;
+}
+
+}  // namespace
+
+double referenceClearance(const std::array<Capsule, kArmBodies>& bodies, const ArmGeometry& g,
+                          const BodyDistance& obstacle) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Capsule& c : bodies) best = std::min(best, bodyClearance(c, g, obstacle));
+  return std::max(best, 0.0);
+}
+
+double culledClearance(const std::array<Capsule, kArmBodies>& bodies, const ArmGeometry& g,
+                       const BodyDistance& obstacle) {
+  std::array<std::pair<double, std::size_t>, kArmBodies> order;
+  for (std::size_t i = 0; i < kArmBodies; ++i) order[i] = {bodyLowerBound(bodies[i], g, obstacle), i};
+  std::sort(order.begin(), order.end());
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [bound, i] : order) {
+    if (bound >= best) break;  // no body from here on can be nearer
+    best = std::min(best, bodyClearance(bodies[i], g, obstacle));
+  }
+  return std::max(best, 0.0);
+}
+
+MoveClearance advanceMove(const Ur10e& robot, const JointVector& from, const JointVector& to,
+                          const ArmGeometry& g, const BodyDistance& obstacle, bool reference) {
+  if (reference) return referenceAdvance(robot, from, to, g, obstacle);
+  const JointVector dq = to - from;
+  const std::array<JointVector, kArmBodies> radii = bodySweepRadii(robot, g);
+  const double shrink = 1.0 + obstacle.relErr();
+  // Per body: its sweep rate S_i, a lower bound on its clearance now, that bound when it was last
+  // refreshed (anchor), and its distance when it was queried at this sample (fresh).
+  std::array<double, kArmBodies> rate{}, bound{}, anchor{}, reported{};
+  for (std::size_t i = 0; i < kArmBodies; ++i) rate[i] = dq.cwiseAbs().dot(radii[i]);
+  MoveClearance out{std::numeric_limits<double>::infinity(), false, 0};
+  double t = 0.0;
+  for (bool firstSample = true;; firstSample = false) {
+    const std::array<Capsule, kArmBodies> bodies = armBodies(robot, from + t * dq, g);
+    ++out.samples;
+    std::array<bool, kArmBodies> fresh{};
+    for (std::size_t i = 0; i < kArmBodies; ++i)
+      if (firstSample || bound[i] < 0.5 * anchor[i] || bound[i] < g.contactTolerance)
+        bound[i] = anchor[i] = std::max(0.0, bodyLowerBound(bodies[i], g, obstacle));
+    // The body with the smallest bound is queried until the smallest bound is one queried here.
+    std::size_t k = 0;
+    for (;;) {
+      k = static_cast<std::size_t>(std::min_element(bound.begin(), bound.end()) - bound.begin());
+      if (fresh[k]) break;
+      reported[k] = std::max(0.0, bodyClearance(bodies[k], g, obstacle));
+      bound[k] = anchor[k] = reported[k] / shrink;
+      fresh[k] = true;
+    }
+    out.minClearance = std::min(out.minClearance, reported[k]);
+    if (reported[k] < g.contactTolerance) out.contact = true;
+    if (out.contact || t >= 1.0) break;  // a contact settles the move
+    double dt = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < kArmBodies; ++i)
+      if (rate[i] > 0.0) dt = std::min(dt, std::max(bound[i], g.contactTolerance) / rate[i]);
+    if (!std::isfinite(dt)) break;  // nothing moves
+    const double next = std::min(1.0, t + dt);
+    for (std::size_t i = 0; i < kArmBodies; ++i) bound[i] -= rate[i] * (next - t);
+    t = next;
+  }
+  return out;
+}
+
+}  // namespace internal
+
+namespace {
+
+// A box tree over the mesh's triangles (built once per obstacle), leaves of <= 4.
+struct TriangleTree {
+  struct Node {
+    Eigen::Vector3d lo, hi;
+    std::size_t begin = 0, end = 0;  // range of `order` (leaves)
+    int left = -1, right = -1;
+  };
+  std::vector<Node> nodes;
+  std::vector<std::size_t> order;
+  std::vector<std::array<Eigen::Vector3d, 3>> tris;
+
+  int build(const std::vector<Eigen::Vector3d>& centroid, std::size_t begin, std::size_t end) {
+    Node n;
+    n.lo = n.hi = tris[order[begin]][0];
+    Eigen::Vector3d clo = centroid[order[begin]], chi = clo;
+    for (std::size_t i = begin; i < end; ++i) {
+      for (const Eigen::Vector3d& v : tris[order[i]]) {
+        n.lo = n.lo.cwiseMin(v);
+        n.hi = n.hi.cwiseMax(v);
+      }
+      clo = clo.cwiseMin(centroid[order[i]]);
+      chi = chi.cwiseMax(centroid[order[i]]);
+    }
+    n.begin = begin;
+    n.end = end;
+    const int id = static_cast<int>(nodes.size());
+    nodes.push_back(n);
+    if (end - begin <= 4) return id;
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const std::size_t mid = begin + (end - begin) / 2;
+    const auto at = [&](std::size_t k) { return order.begin() + static_cast<std::ptrdiff_t>(k); };
+    std::nth_element(at(begin), at(mid), at(end), [&](std::size_t a, std::size_t b) {
+      return centroid[a][axis] != centroid[b][axis] ? centroid[a][axis] < centroid[b][axis] : a < b;
+    });
+    const int l = build(centroid, begin, mid), r = build(centroid, mid, end);
+    nodes[static_cast<std::size_t>(id)].left = l;
+    nodes[static_cast<std::size_t>(id)].right = r;
+    return id;
+  }
+};
+
+// Body to one triangle by FCL's GJK, mm (0 when they touch).
+double triangleDistance(const fcl::CollisionGeometryd& shape, bool flat, const fcl::Transform3d& tf,
+                        const std::array<Eigen::Vector3d, 3>& t) {
+  thread_local const fcl::detail::GJKSolver_indep<double> solver;
+  double d = 0.0;
+  const bool apart =
+      flat ? solver.shapeTriangleDistance(static_cast<const fcl::Cylinderd&>(shape), tf, t[0], t[1], t[2], &d)
+           : solver.shapeTriangleDistance(static_cast<const fcl::Capsuled&>(shape), tf, t[0], t[1], t[2], &d);
+  return apart ? std::max(d, 0.0) : 0.0;
+}
+
+// The true mesh: the culled check walks its own box tree, nearer children first, and stops a branch
+// whose bound is within 10 % of the best distance found (so d <= 1.1 d_true); the reference asks FCL for
+// the exact distance on its OBBRSS tree.
+class MeshDistance : public internal::BodyDistance {
+ public:
+  MeshDistance(const fcl::CollisionObjectd& mesh, const TriangleTree& tree, bool exact)
+      : mesh_(mesh), tree_(tree), exact_(exact) {}
+  double distance(const Capsule& c) const override {
+    if (exact_) {
+      fcl::CollisionObjectd body(shapeOf(c), placementOf(c));
+      fcl::DistanceRequestd request;
+      request.gjk_solver_type = fcl::GST_INDEP;  // FCL's own GJK: several times faster than libccd here
+      fcl::DistanceResultd result;
+      return std::max(0.0, fcl::distance(&body, &mesh_, request, result));
+    }
+    const std::shared_ptr<fcl::CollisionGeometryd> shape = shapeOf(c);
+    const fcl::Transform3d tf = placementOf(c);
+    Eigen::Vector3d blo, bhi;
+    internal::bodyBox(c, blo, bhi);
+    const auto bound = [&](int n) {
+      const TriangleTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
+      return internal::boxBound(c, blo, bhi, node.lo, node.hi);
+    };
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<std::pair<int, double>> stack{{0, bound(0)}};
+    while (!stack.empty() && best > 0.0) {
+      const auto [n, lb] = stack.back();
+      stack.pop_back();
+      if (lb >= best || lb * (1.0 + kRelErr) >= best) continue;
+      const TriangleTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
+      if (node.left < 0) {
+        for (std::size_t i = node.begin; i < node.end && best > 0.0; ++i)
+          best = std::min(best, triangleDistance(*shape, c.flat, tf, tree_.tris[tree_.order[i]]));
+        continue;
+      }
+      const double bl = bound(node.left), br = bound(node.right);
+      if (bl <= br) {  // the nearer child is taken first
+        stack.push_back({node.right, br});
+        stack.push_back({node.left, bl});
+      } else {
+        stack.push_back({node.left, bl});
+        stack.push_back({node.right, br});
+      }
+    }
+    return std::max(best, 0.0);
+  }
+  double lowerBound(const Capsule& c) const override {
+    Eigen::Vector3d lo, hi;
+    internal::bodyBox(c, lo, hi);
+    return internal::boxBound(c, lo, hi, tree_.nodes[0].lo, tree_.nodes[0].hi);
+  }
+  double relErr() const override { return kRelErr; }
+
+ private:
+  const fcl::CollisionObjectd& mesh_;
+  const TriangleTree& tree_;
+  bool exact_;
+};
+
+}  // namespace
+
 struct ArmObstacle::Impl {
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
   std::unique_ptr<fcl::CollisionObjectd> object;
+  TriangleTree tree;
+  MeshDistance distance(bool exact) const { return MeshDistance(*object, tree, exact); }
 };
 
 ArmObstacle::ArmObstacle(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -142,22 +423,20 @@ ArmObstacle ArmObstacle::fromMesh(const TriangleMesh& mesh) {
   impl->model->addSubModel(mesh.vertices, tris);
   impl->model->endModel();
   impl->object = std::make_unique<fcl::CollisionObjectd>(impl->model, fcl::Transform3d::Identity());
+  TriangleTree& tree = impl->tree;
+  std::vector<Eigen::Vector3d> centroid;
+  for (const auto& f : mesh.faces) {
+    tree.tris.push_back({mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]]});
+    centroid.push_back((tree.tris.back()[0] + tree.tris.back()[1] + tree.tris.back()[2]) / 3.0);
+  }
+  tree.order.resize(tree.tris.size());
+  std::iota(tree.order.begin(), tree.order.end(), std::size_t{0});
+  tree.build(centroid, 0, tree.tris.size());
   return ArmObstacle(std::move(impl));
 }
 
 double ArmObstacle::clearance(const std::array<Capsule, kArmBodies>& bodies, const ArmGeometry& g) const {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Capsule& c : bodies) {
-    if (g.floor && !c.onFloor) best = std::min(best, floorDistance(c, *g.floor));
-    fcl::CollisionObjectd body(shapeOf(c), placementOf(c));
-    fcl::DistanceRequestd request;
-    request.gjk_solver_type = fcl::GST_INDEP;  // FCL's own GJK: several times faster than libccd here
-    request.rel_err = kRelErr;                 // prune the BVH: the distance is within kRelErr of true
-    fcl::DistanceResultd result;
-    const double d = fcl::distance(&body, impl_->object.get(), request, result);
-    best = std::min(best, d);
-  }
-  return std::max(best, 0.0);
+  return internal::culledClearance(bodies, g, impl_->distance(false));
 }
 
 double ArmObstacle::clearance(const Ur10e& robot, const JointVector& q, const ArmGeometry& g) const {
@@ -165,30 +444,19 @@ double ArmObstacle::clearance(const Ur10e& robot, const JointVector& q, const Ar
 }
 
 MoveClearance ArmObstacle::checkMove(const Ur10e& robot, const JointVector& from, const JointVector& to,
-                                     const ArmGeometry& g) const {
-  const JointVector dq = to - from;
-  const double sweep = dq.cwiseAbs().dot(sweepRadii(robot, g));  // S, mm per unit t
-  MoveClearance out{std::numeric_limits<double>::infinity(), false, 0};
-  double t = 0.0;
-  for (;;) {
-    const double c = clearance(robot, from + t * dq, g);
-    ++out.samples;
-    out.minClearance = std::min(out.minClearance, c);
-    if (c < g.contactTolerance) out.contact = true;
-    if (out.contact || t >= 1.0 || sweep <= 0.0) break;  // a contact settles the move
-    t = std::min(1.0, t + std::max(c / (1.0 + kRelErr), g.contactTolerance) / sweep);
-  }
-  return out;
+                                     const ArmGeometry& g, const MoveCheckOptions& options) const {
+  return internal::advanceMove(robot, from, to, g, impl_->distance(options.reference), options.reference);
 }
 
 ScanCollisions checkMoves(const ArmObstacle& obstacle, const Ur10e& robot,
-                          const std::vector<RobotMove>& moves, const ArmGeometry& geometry) {
+                          const std::vector<RobotMove>& moves, const ArmGeometry& geometry,
+                          const MoveCheckOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   ScanCollisions out;
   out.minClearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < moves.size(); ++i) {
     const JointVector& from = i == 0 ? moves[0].q : moves[i - 1].q;
-    const MoveClearance m = obstacle.checkMove(robot, from, moves[i].q, geometry);
+    const MoveClearance m = obstacle.checkMove(robot, from, moves[i].q, geometry, options);
     out.samples += m.samples;
     out.minClearance = std::min(out.minClearance, m.minClearance);
     if (m.contact) {

@@ -14,6 +14,7 @@ void validate(const RobotSetup& o) {
                            : o.checkCollisions ? "check_collisions"
                                                : "motion_limit",
                            "needs a robot (robot ur10e)");
+    if (o.avoidCollisions) throw ParameterError("avoid_collisions", "needs a robot (robot ur10e)");
     return;
   }
   if (o.model != "ur10e") throw ParameterError("robot", "unknown robot '" + o.model + "' (expected ur10e)");
@@ -22,6 +23,7 @@ void validate(const RobotSetup& o) {
     throw ParameterError("tool_offset", "must be in [0, 1000] mm, got " + formatNumber(o.toolOffset));
   validate(o.motion);
   validate(o.geometry);
+  validate(o.avoidance);
 }
 
 Ur10eOptions ur10eOptions(const RobotSetup& o) {

@@ -36,8 +36,13 @@ void countVisits(const Sensor& sensor, const SensorPose& pose, DriveResult& out)
 DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, const DriveOptions& options,
                   const RobotInLoop* robot) {
   const std::size_t every = options.progressEvery == 0 ? 1 : options.progressEvery;
+  std::optional<AvoidingRobot> avoiding;
+  if (robot && robot->avoid)
+    avoiding.emplace(robot->robot, *robot->avoid, robot->motion,
+                     [&planner]() -> const std::vector<Eigen::Vector3d>& { return planner.result().points; });
   std::optional<MotionPolicy> policy;
-  if (robot) policy.emplace(robot->robot, robot->motion, robot->workspace, sensor.standoff());
+  if (robot)
+    policy.emplace(avoiding ? *avoiding : robot->robot, robot->motion, robot->workspace, sensor.standoff());
 
   const bool reachable = !policy || policy->start(poseFor(start, sensor.standoff()));
   planner.begin(reachable ? firstTarget(sensor, start) : start);
@@ -63,6 +68,7 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
           {planner.result().probes.size(), planner.result().points.size(), planner.openTargets()});
   }
   if (policy) out.robot = policy->finish();
+  if (avoiding) avoiding->finish(*out.robot);
   out.scan = planner.takeResult();
   return out;
 }

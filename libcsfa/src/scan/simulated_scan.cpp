@@ -127,7 +127,8 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
       arm = std::make_unique<SimulatedUr10e>(ur10eOptions(o.robot), o.robot.motion.home);
       robot = arm.get();
     }
-    loop.emplace(RobotInLoop{*robot, o.robot.motion, out.workspace});
+    loop.emplace(RobotInLoop{*robot, o.robot.motion, out.workspace, std::nullopt});
+    if (o.robot.avoidCollisions) loop->avoid = AvoidanceSetup{o.robot.geometry, o.robot.avoidance};
   }
   const std::unique_ptr<Planner> planner = makePlanner(resolved);
   const auto t0 = std::chrono::steady_clock::now();

@@ -28,6 +28,22 @@
 // contactTolerance is a contact and ends the check of that move (its minimum clearance is then the
 // contact's); otherwise the last sample is the move's end. FCL is asked for the distance within 10 %
 // (it prunes its BVH: reported d in [d_true, 1.1 d_true]); the advancement steps by d / 1.1.
+//
+// What makes the check cheap (MoveCheckOptions, default; `reference` keeps the plain form above as the
+// baseline of bench/collision.cpp and the oracle of the tests):
+//   * Per-body advancement. Body i is moved only by the joints before it, and not by a joint whose axis
+//     it lies on (the base column by q1, the shoulder by q2, the elbow by q3, wrist 1 by q4, wrist 2 by
+//     q5, wrist 3 and the head by q6 for an axial tool): S_i = sum_j |dq_j| R_ij with R_ij the chain
+//     length from joint j's axis to the body's far end plus its radius. Its clearance at t' is at least
+//     c_i(t) - S_i |t' - t|, so the next sample is at t + min_i c_i / S_i.
+//   * The previous clearance as a lower bound. A body is queried again only when that bound has fallen
+//     below half its last queried clearance, or when it holds the sample's minimum (so every reported
+//     minimum is a queried one).
+//   * Culling. A body whose box lies farther from the mesh's box than the current minimum is not
+//     queried: the box distance is its lower bound.
+//   * The 10 % bound really prunes: FCL stops a BVH branch only when both its absolute and its relative
+//     error test pass, and with the default absolute error 0 every branch nearer than the best is
+//     opened (exact distance); the reference path keeps that.
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
@@ -65,8 +81,16 @@ std::array<Capsule, kArmBodies> armBodies(const Ur10e& robot, const JointVector&
                                           const ArmGeometry& geometry);
 // R_j of the header comment, mm.
 JointVector sweepRadii(const Ur10e& robot, const ArmGeometry& geometry);
+// R_ij of the per-body advancement (header comment), mm; row i is body i of armBodies(), 0 where joint j
+// does not move it.
+std::array<JointVector, kArmBodies> bodySweepRadii(const Ur10e& robot, const ArmGeometry& geometry);
 // Distance from point p to segment [a, b], mm.
 double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+struct MoveCheckOptions {
+  bool reference = false;  // the baseline: every body queried at every sample with exact FCL pruning, one
+                           // sweep bound S for the whole arm; default off (the culled check)
+};
 
 struct MoveClearance {
   double minClearance = 0.0;  // smallest sampled clearance of the body, mm (<= 0 reported as 0)
@@ -88,7 +112,7 @@ class ArmObstacle {
   double clearance(const Ur10e& robot, const JointVector& q, const ArmGeometry& geometry) const;
   // The move from -> to sampled by conservative advancement (header comment).
   MoveClearance checkMove(const Ur10e& robot, const JointVector& from, const JointVector& to,
-                          const ArmGeometry& geometry) const;
+                          const ArmGeometry& geometry, const MoveCheckOptions& options = {}) const;
 
  private:
   struct Impl;
@@ -106,7 +130,21 @@ struct ScanCollisions {
   std::size_t samples = 0;                  // configurations checked
   double seconds = 0.0;                     // wall time of the check, s
 };
+// What the avoidance (`--avoid-collisions`, robot/transit_planner.h) did in a scan (metrics.json
+// "robot": "avoidance").
+struct AvoidanceReport {
+  std::size_t checkedMoves = 0;      // moves checked against the discovered points
+  std::size_t blockedMoves = 0;      // of those, straight lines that came within the margin
+  std::size_t plannedTransits = 0;   // transits planned direct (the safe point left out)
+  std::size_t plannedMoves = 0;      // blocked steps replaced by a planned path
+  std::size_t viaSafePoint = 0;      // transits through the safe point: their planning failed
+  std::size_t planningFailures = 0;  // plans that failed (transits and blocked steps)
+  std::size_t waypoints = 0;         // configurations added between a move's ends
+  double planningSeconds = 0.0;      // wall time spent checking and planning, s
+};
+
 ScanCollisions checkMoves(const ArmObstacle& obstacle, const Ur10e& robot,
-                          const std::vector<RobotMove>& moves, const ArmGeometry& geometry);
+                          const std::vector<RobotMove>& moves, const ArmGeometry& geometry,
+                          const MoveCheckOptions& options = {});
 
 }  // namespace csfa

@@ -78,6 +78,7 @@ struct RobotScanReport {
   double motionSeconds = 0.0;                // sum of move durations, s
   double dwellSeconds = 0.0;                 // probes x dwell, s
   std::optional<ScanCollisions> truth;       // the moves checked against the true mesh (simulation only)
+  std::optional<AvoidanceReport> avoidance;  // with --avoid-collisions (robot/transit_planner.h)
   double totalSeconds() const { return motionSeconds + dwellSeconds; }
 };
 

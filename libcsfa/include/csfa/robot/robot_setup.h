@@ -6,6 +6,7 @@
 #include <string>
 
 #include "csfa/robot/motion_policy.h"
+#include "csfa/robot/transit_planner.h"
 #include "csfa/robot/ur10e.h"
 
 namespace csfa {
@@ -21,6 +22,9 @@ struct RobotSetup {
   ArmGeometry geometry;          // the collision model: link and head radii, floor, contact tolerance
   bool checkCollisions = false;  // simulation: check every move against the true mesh (slow, see
                                  // robot/collision_model.h); default off
+  bool avoidCollisions = false;  // plan moves against the discovered points (robot/transit_planner.h);
+                                 // default off
+  AvoidanceOptions avoidance;    // margin, seed and RRT-Connect budget of the avoidance
   bool enabled() const { return !model.empty(); }
 };
 
@@ -44,6 +48,12 @@ void describeFields(RobotSetup& o, Fields&& f) {
     "Check every robot move against the true mesh (metrics: collisions, min_clearance_mm, colliding_moves)");
   f("head_radius", o.geometry.headRadius, "Cradle and sensor head cylinder radius (collision model), mm");
   f("floor", o.geometry.floor, "World z of a table plane the arm must not touch, mm (default: none)");
+  f("avoid_collisions", o.avoidCollisions,
+    "Plan transits and blocked moves against the discovered points (OMPL RRT-Connect), the safe point "
+    "only when planning fails");
+  f("avoid_margin", o.avoidance.margin, "Clearance the arm keeps from every discovered point, mm; [0, 200]");
+  f("plan_seed", o.avoidance.seed, "RRT-Connect sampling seed (same seed, same joint path)");
+  f("plan_iterations", o.avoidance.iterations, "RRT-Connect iterations before a plan fails; [1, 1e6]");
 }
 
 // Throws ParameterError naming the option (robot options without --robot, a missing base, ...).

@@ -15,6 +15,7 @@
 #include "csfa/geometry/aabb.h"
 #include "csfa/planner/planner.h"
 #include "csfa/robot/motion_policy.h"
+#include "csfa/robot/transit_planner.h"
 #include "csfa/sensor/sensor.h"
 
 namespace csfa {
@@ -22,7 +23,8 @@ namespace csfa {
 struct RobotInLoop {
   Robot& robot;
   MotionOptions motion;
-  Aabb workspace;  // the planner's reach: the safe point lies above its centre
+  Aabb workspace;                       // the planner's reach: the safe point lies above its centre
+  std::optional<AvoidanceSetup> avoid;  // plan moves against the discovered points (AvoidingRobot)
 };
 
 struct DriveOptions {

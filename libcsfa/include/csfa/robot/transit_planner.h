@@ -1,0 +1,115 @@
+#pragma once
+// Avoidance from what is known (`--avoid-collisions`): the arm's moves planned against the points the
+// scan has discovered so far, never against the mesh (the simulation's truth, robot/collision_model.h).
+//
+//   * The obstacle is the discovered point cloud, each point grown by AvoidanceOptions::margin: the
+//     sensor's footprint (the beams land up to a beam radius from the reading's point) and the
+//     unmeasured surface between neighbouring points (up to d / sqrt 2 from the nearest one). Between
+//     and behind the points nothing is known; the margin is what keeps the arm out of that.
+//   * Unknown space is treated conservatively by the check itself: a configuration or move counts as
+//     clear only when a lower bound on its clearance says so (the conservative advancement of
+//     collision_model.h with every point a sphere of radius margin), never by interpolation.
+//   * Every move the motion policy decides is checked as a straight line in joint space. A clear one is
+//     executed as it is; a blocked one (and every transit, which would go through the safe point) is
+//     planned with OMPL's RRT-Connect in joint space, within a box around its two ends, and the path
+//     shortened greedily (from each waypoint to the farthest later one in reach by a clear straight
+//     line). A transit goes direct when planning succeeds and through the safe point only when it fails;
+//     a blocked step that cannot be planned is executed straight (reported in planningFailures).
+//   * Determinism: RRT-Connect samples from a generator seeded with AvoidanceOptions::seed plus the index
+//     of the plan in the scan, its trees search nearest neighbours linearly (ties by insertion order), it
+//     stops after a number of iterations (no clock), and the shortening is deterministic. The same seed
+//     gives the same joint path.
+// OMPL stays in src/robot/transit_planner.cpp.
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "csfa/robot/collision_model.h"
+#include "csfa/robot/motion_policy.h"
+#include "csfa/robot/robot.h"
+
+namespace csfa {
+
+struct AvoidanceOptions {
+  double margin = 10.0;            // clearance kept from every discovered point, mm; default 10; [0, 200]
+  std::uint64_t seed = 1;          // RRT-Connect sampling seed (plan k of a scan uses seed + k)
+  std::size_t iterations = 4000;   // RRT-Connect iterations before a plan counts as failed; [1, 1e6]
+  double range = 0.25;             // RRT-Connect's longest step in joint space (Euclidean), rad; (0, 6.3]
+  double window = 1.5;             // sampling box: the two ends' box grown by this per joint, rad, within
+                                   // the joint limits; (0, 6.3]
+};
+void validate(const AvoidanceOptions& options);  // throws ParameterError naming the option
+
+// The discovered points as an obstacle for the arm, every point a sphere of radius `margin`. It only
+// grows (sync), as the planner's discovered points do. Move-only.
+class PointObstacle {
+ public:
+  explicit PointObstacle(double margin);
+  PointObstacle(PointObstacle&&) noexcept;
+  PointObstacle& operator=(PointObstacle&&) noexcept;
+  ~PointObstacle();
+
+  // Takes the points of `points` beyond the size() it holds (the planner's list only grows).
+  void sync(const std::vector<Eigen::Vector3d>& points);
+  std::size_t size() const;
+  // Clearance of the body at q to the grown points (and the floor), mm; 0 inside. Infinite when empty.
+  double clearance(const Ur10e& robot, const JointVector& q, const ArmGeometry& geometry) const;
+  // The straight joint-space move from -> to, by conservative advancement against the grown points.
+  MoveClearance checkMove(const Ur10e& robot, const JointVector& from, const JointVector& to,
+                          const ArmGeometry& geometry) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct TransitPlan {
+  bool planned = false;            // a path clear of the obstacle was found
+  std::vector<JointVector> path;   // from, waypoints..., to (when planned), rad
+  std::size_t rawWaypoints = 0;    // RRT-Connect's path length before shortening (configurations)
+};
+
+// A joint-space path from `from` to `to` clear of `obstacle` (RRT-Connect, then shortened). Not planned
+// when either end is not clear or the iterations run out.
+TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const JointVector& to,
+                        const PointObstacle& obstacle, const ArmGeometry& geometry,
+                        const AvoidanceOptions& options, std::uint64_t seed);
+
+// What a scan's motion policy needs to avoid (scan/drive.h).
+struct AvoidanceSetup {
+  ArmGeometry geometry;
+  AvoidanceOptions options;
+};
+
+// The robot seen by the motion policy when avoiding: it checks every move against the discovered points
+// and executes it straight, as a planned path, or (a transit whose planning fails) through the safe point.
+class AvoidingRobot : public Robot {
+ public:
+  // `discovered` returns the planner's discovered points (read at every move).
+  AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const MotionOptions& motion,
+                std::function<const std::vector<Eigen::Vector3d>&()> discovered);
+  const Ur10e& kinematics() const override { return arm_.kinematics(); }
+  JointVector configuration() const override { return arm_.configuration(); }
+  void execute(const RobotMove& move) override;
+  // The policy's report with the moves as executed (waypoints added, safe points taken out where the
+  // transit was planned), their travel and time, and the avoidance figures.
+  void finish(RobotScanReport& report);
+
+ private:
+  void run(const JointVector& to, MoveKind kind, std::int64_t probe);
+  void plannedOrStraight(const RobotMove& move);
+
+  Robot& arm_;
+  AvoidanceSetup setup_;
+  MotionOptions motion_;
+  std::function<const std::vector<Eigen::Vector3d>&()> discovered_;
+  PointObstacle obstacle_;
+  JointVector initial_;
+  std::optional<RobotMove> pendingSafePoint_;
+  std::vector<RobotMove> executed_;
+  AvoidanceReport report_;
+};
+
+}  // namespace csfa

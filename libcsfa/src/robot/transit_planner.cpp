@@ -1,0 +1,402 @@
+#include "csfa/robot/transit_planner.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "csfa/error.h"
+#include "robot/internal/advancement.h"
+
+namespace csfa {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+constexpr double kRelErr = 0.1;  // the cloud distance is reported within 10 % (as the mesh's)
+constexpr std::size_t kLeafSize = 8;
+
+// A box tree over points (built once per sync that grows the tail past a quarter), leaves of <= 8.
+struct PointTree {
+  struct Node {
+    Eigen::Vector3d lo, hi;
+    std::size_t begin = 0, end = 0;  // range of `order` (leaves)
+    int left = -1, right = -1;
+  };
+  std::vector<Node> nodes;
+  std::vector<std::size_t> order;
+
+  int build(const std::vector<Eigen::Vector3d>& pts, std::size_t begin, std::size_t end) {
+    Node n;
+    n.lo = n.hi = pts[order[begin]];
+    for (std::size_t i = begin; i < end; ++i) {
+      n.lo = n.lo.cwiseMin(pts[order[i]]);
+      n.hi = n.hi.cwiseMax(pts[order[i]]);
+    }
+    n.begin = begin;
+    n.end = end;
+    const int id = static_cast<int>(nodes.size());
+    nodes.push_back(n);
+    if (end - begin <= kLeafSize) return id;
+    int axis = 0;
+    (n.hi - n.lo).maxCoeff(&axis);
+    const std::size_t mid = begin + (end - begin) / 2;
+    std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(begin), order.begin() + static_cast<std::ptrdiff_t>(mid),
+                     order.begin() + static_cast<std::ptrdiff_t>(end), [&](std::size_t a, std::size_t b) {
+                       return pts[a][axis] != pts[b][axis] ? pts[a][axis] < pts[b][axis] : a < b;
+                     });
+    const int l = build(pts, begin, mid), r = build(pts, mid, end);
+    nodes[static_cast<std::size_t>(id)].left = l;
+    nodes[static_cast<std::size_t>(id)].right = r;
+    return id;
+  }
+  void rebuild(const std::vector<Eigen::Vector3d>& pts) {
+    nodes.clear();
+    order.resize(pts.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    if (!pts.empty()) build(pts, 0, pts.size());
+  }
+};
+
+// The grown points as a BodyDistance: distances less the margin (so the 10 % bound holds for the grown
+// distance itself).
+class CloudDistance : public internal::BodyDistance {
+ public:
+  CloudDistance(const std::vector<Eigen::Vector3d>& pts, const PointTree& tree, std::size_t built, double margin,
+                const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
+      : pts_(pts), tree_(tree), built_(built), margin_(margin), lo_(lo), hi_(hi) {}
+
+  double distance(const Capsule& c) const override {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = built_; i < pts_.size(); ++i) best = std::min(best, internal::pointBodyDistance(pts_[i], c) - margin_);
+    if (tree_.nodes.empty()) return std::max(best, 0.0);
+    Eigen::Vector3d blo, bhi;
+    internal::bodyBox(c, blo, bhi);
+    const auto bound = [&](int n) {
+      const PointTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
+      return internal::boxBound(c, blo, bhi, node.lo, node.hi) - margin_;
+    };
+    std::vector<std::pair<int, double>> stack{{0, bound(0)}};
+    while (!stack.empty() && best > 0.0) {
+      const auto [n, lb] = stack.back();
+      stack.pop_back();
+      if (lb > 0.0 && lb * (1.0 + kRelErr) >= best) continue;
+      if (lb >= best) continue;
+      const PointTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
+      if (node.left < 0) {
+        for (std::size_t i = node.begin; i < node.end; ++i)
+          best = std::min(best, internal::pointBodyDistance(pts_[tree_.order[i]], c) - margin_);
+        continue;
+      }
+      const double bl = bound(node.left), br = bound(node.right);
+      if (bl <= br) {  // the nearer child is taken first
+        stack.push_back({node.right, br});
+        stack.push_back({node.left, bl});
+      } else {
+        stack.push_back({node.left, bl});
+        stack.push_back({node.right, br});
+      }
+    }
+    return std::max(best, 0.0);
+  }
+  double lowerBound(const Capsule& c) const override {
+    if (pts_.empty()) return std::numeric_limits<double>::infinity();
+    Eigen::Vector3d blo, bhi;
+    internal::bodyBox(c, blo, bhi);
+    return std::max(0.0, internal::boxDistance(blo, bhi, lo_, hi_) - margin_);
+  }
+  double relErr() const override { return kRelErr; }
+
+ private:
+  const std::vector<Eigen::Vector3d>& pts_;
+  const PointTree& tree_;
+  std::size_t built_;
+  double margin_;
+  Eigen::Vector3d lo_, hi_;
+};
+
+JointVector jointsOf(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  JointVector q;
+  for (int j = 0; j < 6; ++j) q[j] = v->values[j];
+  return q;
+}
+
+// Uniform samples in the space's bounds from a generator of our own (OMPL's RNG draws its seeds from one
+// process-wide generator: two plans in one process would not repeat).
+class SeededSampler : public ob::StateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint64_t seed) : ob::StateSampler(space), gen_(seed) {}
+  void sampleUniform(ob::State* state) override {
+    const ob::RealVectorBounds& b = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    auto* v = state->as<ob::RealVectorStateSpace::StateType>();
+    for (std::size_t j = 0; j < 6; ++j) v->values[j] = b.low[j] + (b.high[j] - b.low[j]) * unit();
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    const ob::RealVectorBounds& b = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    auto* v = state->as<ob::RealVectorStateSpace::StateType>();
+    const auto* n = near->as<ob::RealVectorStateSpace::StateType>();
+    for (std::size_t j = 0; j < 6; ++j)
+      v->values[j] = std::clamp(n->values[j] + distance * (2.0 * unit() - 1.0), b.low[j], b.high[j]);
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) override {
+    sampleUniformNear(state, mean, stdDev);
+  }
+
+ private:
+  double unit() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
+  std::mt19937_64 gen_;
+};
+
+class CloudMotionValidator : public ob::MotionValidator {
+ public:
+  CloudMotionValidator(const ob::SpaceInformationPtr& si, std::function<bool(const JointVector&, const JointVector&)> clear)
+      : ob::MotionValidator(si), clear_(std::move(clear)) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = clear_(jointsOf(s1), jointsOf(s2));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& lastValid) const override {
+    if (checkMotion(s1, s2)) return true;
+    if (lastValid.first) si_->copyState(lastValid.first, s1);
+    lastValid.second = 0.0;
+    return false;
+  }
+
+ private:
+  std::function<bool(const JointVector&, const JointVector&)> clear_;
+};
+
+// Greedy shortening: from each kept configuration to the farthest later one in reach by a clear line.
+std::vector<JointVector> shorten(const std::vector<JointVector>& path,
+                                 const std::function<bool(const JointVector&, const JointVector&)>& clear) {
+  std::vector<JointVector> out{path.front()};
+  std::size_t i = 0;
+  while (i + 1 < path.size()) {
+    std::size_t j = path.size() - 1;
+    while (j > i + 1 && !clear(path[i], path[j])) --j;
+    out.push_back(path[j]);
+    i = j;
+  }
+  return out;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void validate(const AvoidanceOptions& o) {
+  if (!(o.margin >= 0.0 && o.margin <= 200.0))
+    throw ParameterError("avoid_margin", "must be in [0, 200] mm, got " + formatNumber(o.margin));
+  if (o.iterations < 1 || o.iterations > 1'000'000) throw ParameterError("plan_iterations", "must be in [1, 1e6]");
+  if (!(o.range > 0.0 && o.range <= 6.3)) throw ParameterError("plan_range", "must be in (0, 6.3] rad");
+  if (!(o.window > 0.0 && o.window <= 6.3)) throw ParameterError("plan_window", "must be in (0, 6.3] rad");
+}
+
+struct PointObstacle::Impl {
+  double margin = 0.0;
+  std::vector<Eigen::Vector3d> points;
+  PointTree tree;
+  std::size_t built = 0;  // points[0, built) are in the tree, the rest are searched one by one
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+  CloudDistance distance() const { return CloudDistance(points, tree, built, margin, lo, hi); }
+};
+
+PointObstacle::PointObstacle(double margin) : impl_(std::make_unique<Impl>()) {
+  if (!(margin >= 0.0 && std::isfinite(margin))) throw ParameterError("avoid_margin", "must be >= 0 mm");
+  impl_->margin = margin;
+}
+PointObstacle::PointObstacle(PointObstacle&&) noexcept = default;
+PointObstacle& PointObstacle::operator=(PointObstacle&&) noexcept = default;
+PointObstacle::~PointObstacle() = default;
+
+void PointObstacle::sync(const std::vector<Eigen::Vector3d>& points) {
+  Impl& m = *impl_;
+  if (points.size() <= m.points.size()) return;
+  for (std::size_t i = m.points.size(); i < points.size(); ++i) {
+    if (m.points.empty() && i == 0) m.lo = m.hi = points[0];
+    m.lo = m.lo.cwiseMin(points[i]);
+    m.hi = m.hi.cwiseMax(points[i]);
+  }
+  m.points.insert(m.points.end(), points.begin() + static_cast<std::ptrdiff_t>(m.points.size()), points.end());
+  if (m.points.size() - m.built > std::max<std::size_t>(256, m.built / 4)) {
+    m.tree.rebuild(m.points);
+    m.built = m.points.size();
+  }
+}
+
+std::size_t PointObstacle::size() const { return impl_->points.size(); }
+
+double PointObstacle::clearance(const Ur10e& robot, const JointVector& q, const ArmGeometry& g) const {
+  return internal::culledClearance(armBodies(robot, q, g), g, impl_->distance());
+}
+
+MoveClearance PointObstacle::checkMove(const Ur10e& robot, const JointVector& from, const JointVector& to,
+                                       const ArmGeometry& g) const {
+  return internal::advanceMove(robot, from, to, g, impl_->distance(), false);
+}
+
+TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const JointVector& to,
+                        const PointObstacle& obstacle, const ArmGeometry& g, const AvoidanceOptions& o,
+                        std::uint64_t seed) {
+  TransitPlan out;
+  const auto clearLine = [&](const JointVector& a, const JointVector& b) {
+    return !obstacle.checkMove(robot, a, b, g).contact;
+  };
+  if (obstacle.clearance(robot, from, g) < g.contactTolerance || obstacle.clearance(robot, to, g) < g.contactTolerance)
+    return out;
+  if (clearLine(from, to)) {
+    out.planned = true;
+    out.path = {from, to};
+    out.rawWaypoints = 2;
+    return out;
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(6);
+  ob::RealVectorBounds bounds(6);
+  const JointVector& lower = robot.options().lower;
+  const JointVector& upper = robot.options().upper;
+  for (int j = 0; j < 6; ++j) {
+    const auto k = static_cast<unsigned>(j);
+    bounds.setLow(k, std::max(lower[j], std::min(from[j], to[j]) - o.window));
+    bounds.setHigh(k, std::min(upper[j], std::max(from[j], to[j]) + o.window));
+  }
+  space->setBounds(bounds);
+  space->setStateSamplerAllocator(
+      [seed](const ob::StateSpace* s) -> ob::StateSamplerPtr { return std::make_shared<SeededSampler>(s, seed); });
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(
+      [&](const ob::State* s) { return obstacle.clearance(robot, jointsOf(s), g) >= g.contactTolerance; });
+  si->setMotionValidator(std::make_shared<CloudMotionValidator>(si, clearLine));
+  si->setup();
+  ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
+  for (unsigned j = 0; j < 6; ++j) {
+    start[j] = from[static_cast<int>(j)];
+    goal[j] = to[static_cast<int>(j)];
+  }
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal);
+  og::RRTConnect rrt(si);
+  rrt.setProblemDefinition(pdef);
+  rrt.setRange(o.range);
+  rrt.setNearestNeighbors<ompl::NearestNeighborsLinear>();  // exact, ties by insertion order
+  rrt.setup();
+  ob::IterationTerminationCondition iterations(static_cast<unsigned>(o.iterations));
+  if (rrt.solve(iterations) != ob::PlannerStatus::EXACT_SOLUTION) return out;
+  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::vector<JointVector> raw;
+  for (const ob::State* s : path->getStates()) raw.push_back(jointsOf(s));
+  if (raw.size() < 2) return out;
+  raw.front() = from;  // exactly the ends given
+  raw.back() = to;
+  out.rawWaypoints = raw.size();
+  out.path = shorten(raw, clearLine);
+  out.planned = true;
+  return out;
+}
+
+AvoidingRobot::AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const MotionOptions& motion,
+                             std::function<const std::vector<Eigen::Vector3d>&()> discovered)
+    : arm_(arm), setup_(setup), motion_(motion), discovered_(std::move(discovered)), obstacle_(setup.options.margin),
+      initial_(arm.configuration()) {
+  validate(setup.options);
+  validate(setup.geometry);
+}
+
+void AvoidingRobot::run(const JointVector& to, MoveKind kind, std::int64_t probe) {
+  const JointVector q = arm_.configuration();
+  const RobotMove mv{to, kind, motionCost(q, to, motion_.weights), moveSeconds(q, to, motion_.speed, motion_.acceleration),
+                     probe};
+  arm_.execute(mv);
+  executed_.push_back(mv);
+}
+
+void AvoidingRobot::plannedOrStraight(const RobotMove& move) {
+  const JointVector q = arm_.configuration();
+  ++report_.checkedMoves;
+  if (!obstacle_.checkMove(arm_.kinematics(), q, move.q, setup_.geometry).contact) {
+    run(move.q, move.kind, move.probe);
+    return;
+  }
+  ++report_.blockedMoves;
+  const std::uint64_t seed = setup_.options.seed + report_.plannedMoves + report_.plannedTransits + report_.planningFailures;
+  const TransitPlan plan = planTransit(arm_.kinematics(), q, move.q, obstacle_, setup_.geometry, setup_.options, seed);
+  if (!plan.planned) {
+    ++report_.planningFailures;
+    run(move.q, move.kind, move.probe);
+    return;
+  }
+  ++report_.plannedMoves;
+  for (std::size_t i = 1; i + 1 < plan.path.size(); ++i, ++report_.waypoints) run(plan.path[i], MoveKind::Transit, -1);
+  run(move.q, move.kind, move.probe);
+}
+
+void AvoidingRobot::execute(const RobotMove& move) {
+  const auto t0 = std::chrono::steady_clock::now();
+  obstacle_.sync(discovered_());
+  if (move.kind == MoveKind::Start) {
+    arm_.execute(move);  // no motion counted, as the policy does
+    executed_.push_back(move);
+  } else if (move.kind == MoveKind::SafePoint) {
+    pendingSafePoint_ = move;  // held back: the transit that follows decides whether it is needed
+  } else if (move.kind == MoveKind::Transit && pendingSafePoint_) {
+    const RobotMove safe = *pendingSafePoint_;
+    pendingSafePoint_.reset();
+    ++report_.checkedMoves;
+    const JointVector q = arm_.configuration();
+    const std::uint64_t seed = setup_.options.seed + report_.plannedMoves + report_.plannedTransits + report_.planningFailures;
+    const TransitPlan plan = planTransit(arm_.kinematics(), q, move.q, obstacle_, setup_.geometry, setup_.options, seed);
+    if (plan.planned) {
+      ++report_.plannedTransits;
+      if (plan.path.size() > 2) ++report_.blockedMoves;
+      for (std::size_t i = 1; i + 1 < plan.path.size(); ++i, ++report_.waypoints)
+        run(plan.path[i], MoveKind::Transit, -1);
+      run(move.q, move.kind, move.probe);
+    } else {
+      ++report_.planningFailures;
+      ++report_.viaSafePoint;
+      run(safe.q, MoveKind::SafePoint, -1);
+      run(move.q, move.kind, move.probe);
+    }
+  } else {
+    plannedOrStraight(move);
+  }
+  report_.planningSeconds += secondsSince(t0);
+}
+
+void AvoidingRobot::finish(RobotScanReport& report) {
+  report.moves = executed_;
+  report.travel.setZero();
+  report.weightedTravel = 0.0;
+  report.motionSeconds = 0.0;
+  JointVector at = initial_;
+  for (const RobotMove& mv : executed_) {
+    if (mv.kind != MoveKind::Start) {
+      report.travel += (mv.q - at).cwiseAbs();
+      report.weightedTravel += mv.cost;
+      report.motionSeconds += mv.seconds;
+    }
+    at = mv.q;
+  }
+  report.avoidance = report_;
+}
+
+}  // namespace csfa
