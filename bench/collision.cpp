@@ -59,15 +59,17 @@ void checkBench(benchmark::State& state, const std::string& piece, bool referenc
   }
   state.counters["moves"] = static_cast<double>(subset.size());
   state.counters["samples"] = static_cast<double>(samples);
-  state.counters["us_per_sample"] = benchmark::Counter(
-      static_cast<double>(samples) * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["us_per_sample"] =
+      benchmark::Counter(static_cast<double>(samples) * 1e-6,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 constexpr std::size_t kFirstMoves = 12;
 BENCHMARK_CAPTURE(checkBench, plate_first12_reference, "flat_plate", true, kFirstMoves)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(checkBench, plate_first12_culled, "flat_plate", false, kFirstMoves)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(checkBench, plate_first12_culled, "flat_plate", false, kFirstMoves)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(checkBench, plate_whole_scan_culled, "flat_plate", false, 0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(checkBench, bowl_first12_reference, "bowl", true, kFirstMoves)
     ->Unit(benchmark::kMillisecond)

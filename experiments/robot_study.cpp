@@ -74,15 +74,16 @@ void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir)
   std::ofstream csv(dir / "table.csv"), md(dir / "table.md");
   csv << "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
          "planned_transits,planned_moves,via_safe_point,scan_wall_s,check_wall_s\n";
-  md << "| piece | base mm | policy | collisions | moves | min clear. mm | coverage | scan time s | transits | "
+  md << "| piece | base mm | policy | collisions | moves | min clear. mm | coverage | scan time s | transits "
+        "| "
         "unwinds | planned tr. / steps / via safe | scan wall s | check wall s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     const std::string head = r.piece + "," + baseName(r.base) + "," + kPolicies[r.policy];
     if (!r.error.empty() || !r.scan.robot || !r.scan.robot->truth) {
       csv << head << ",error: " << r.error << '\n';
-      md << "| " << r.piece << " | " << baseName(r.base) << " | " << kPolicies[r.policy] << " | error: " << r.error
-         << " |||||||||\n";
+      md << "| " << r.piece << " | " << baseName(r.base) << " | " << kPolicies[r.policy]
+         << " | error: " << r.error << " |||||||||\n";
       continue;
     }
     const csfa::RobotScanReport& rr = *r.scan.robot;
@@ -91,17 +92,18 @@ void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir)
     char line[512];
     std::snprintf(line, sizeof line, "%s,%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f", head.c_str(),
                   t.collisions, rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(),
-                  rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint, r.scan.scanSeconds,
-                  t.seconds);
+                  rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint,
+                  r.scan.scanSeconds, t.seconds);
     csv << line << '\n';
     const std::string avoid = rr.avoidance ? std::to_string(a.plannedTransits) + " / " +
                                                  std::to_string(a.plannedMoves) + " / " +
                                                  std::to_string(a.viaSafePoint)
                                            : "-";
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %zu | %zu | %.1f | %.2f%% | %.0f | %zu | %zu | %s | %.1f | %.1f |",
-                  r.piece.c_str(), baseName(r.base).c_str(), kPolicies[r.policy], t.collisions, rr.moves.size(),
-                  t.minClearance, 100.0 * r.scan.coverage.coverage, rr.totalSeconds(), rr.transits, rr.unwinds,
-                  avoid.c_str(), r.scan.scanSeconds, t.seconds);
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %s | %zu | %zu | %.1f | %.2f%% | %.0f | %zu | %zu | %s | %.1f | %.1f |",
+                  r.piece.c_str(), baseName(r.base).c_str(), kPolicies[r.policy], t.collisions,
+                  rr.moves.size(), t.minClearance, 100.0 * r.scan.coverage.coverage, rr.totalSeconds(),
+                  rr.transits, rr.unwinds, avoid.c_str(), r.scan.scanSeconds, t.seconds);
     md << line << '\n';
   }
 }
@@ -129,13 +131,15 @@ int main(int argc, char** argv) {
       for (int policy = 0; policy < 3; ++policy) rows.push_back({p.name, b, policy, {}, {}});
   }
   std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   const auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(std::size_t{0}, rows.size(), [&](std::size_t i) {
     Row& r = rows[i];
     try {
       const csfa::TriangleMesh mesh = csfa::meshes::makePiece(r.piece);
-      r.scan = csfa::simulateScan(mesh, optionsFor(csfa::meshes::pieceInfo(r.piece), r.base, r.policy, step, motionLimit));
+      r.scan = csfa::simulateScan(
+          mesh, optionsFor(csfa::meshes::pieceInfo(r.piece), r.base, r.policy, step, motionLimit));
     } catch (const std::exception& e) {
       r.error = e.what();
     }

@@ -86,12 +86,38 @@ TEST_F(RobotCli, BaseOutOfReachReportsUnreachableArea) {
   EXPECT_NEAR(m.at("robot").at("unreachable_area_mm2").get<double>(), m.at("area_mm2").get<double>(), 1e-6);
 }
 
+TEST_F(RobotCli, AvoidingScanIsCheckedAgainstTheMeshAndRepeatsByteForByte) {
+  // The paper's motion-limit policy with every transit planned against the discovered points; the true
+  // check against the mesh finds no contact, and the same seed writes the same joint path.
+  const std::string args = kPlate +
+                           "--robot ur10e --base 0,-700,-300 --motion-limit 0.05 --avoid-collisions "
+                           "--check-collisions --plan-seed 3 --out ";
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  ASSERT_EQ(csfa(args + a.string(), dir_).code, 0);
+  ASSERT_EQ(csfa(args + b.string(), dir_).code, 0);
+  EXPECT_EQ(slurp(a / "joints.csv"), slurp(b / "joints.csv"));
+  const nlohmann::json m = nlohmann::json::parse(slurp(a / "metrics.json"));
+  const nlohmann::json& robot = m.at("robot");
+  EXPECT_EQ(robot.at("collisions").get<std::size_t>(), 0u);
+  EXPECT_GT(robot.at("min_clearance_mm").get<double>(), 0.0);
+  const nlohmann::json& avoid = robot.at("avoidance");
+  EXPECT_GT(robot.at("transits").get<std::size_t>(), 0u);
+  // Every transit was either planned direct or kept the safe point.
+  EXPECT_EQ(avoid.at("planned_transits").get<std::size_t>() + avoid.at("via_safe_point").get<std::size_t>(),
+            robot.at("transits").get<std::size_t>());
+  EXPECT_EQ(lineCount(a / "joints.csv"), 2 + robot.at("reachable").get<std::size_t>() +
+                                             avoid.at("via_safe_point").get<std::size_t>() +
+                                             avoid.at("waypoints").get<std::size_t>());
+}
+
 TEST_F(RobotCli, BadRobotOptionsAreOneLineErrors) {
   for (const std::string args :
        {"--robot ur5 --base 0,0,0", "--robot ur10e", "--robot ur10e --base 1,2",
         "--robot ur10e --base 0,-700,-300 --motion-limit -1", "--base 0,0,0", "--check-collisions",
         "--floor -50", "--robot ur10e --base 0,-700,-300 --head-radius 0",
-        "--robot ur10e --base 0,-700,-300 --floor nan"}) {
+        "--robot ur10e --base 0,-700,-300 --floor nan", "--avoid-collisions",
+        "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-margin -1",
+        "--robot ur10e --base 0,-700,-300 --avoid-collisions --plan-iterations 0"}) {
     const CliResult r = csfa(kPlate + args + " --out " + (dir_ / "bad").string(), dir_);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

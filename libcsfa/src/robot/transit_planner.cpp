@@ -56,7 +56,8 @@ struct PointTree {
     int axis = 0;
     (n.hi - n.lo).maxCoeff(&axis);
     const std::size_t mid = begin + (end - begin) / 2;
-    std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(begin), order.begin() + static_cast<std::ptrdiff_t>(mid),
+    std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(begin),
+                     order.begin() + static_cast<std::ptrdiff_t>(mid),
                      order.begin() + static_cast<std::ptrdiff_t>(end), [&](std::size_t a, std::size_t b) {
                        return pts[a][axis] != pts[b][axis] ? pts[a][axis] < pts[b][axis] : a < b;
                      });
@@ -77,13 +78,14 @@ struct PointTree {
 // distance itself).
 class CloudDistance : public internal::BodyDistance {
  public:
-  CloudDistance(const std::vector<Eigen::Vector3d>& pts, const PointTree& tree, std::size_t built, double margin,
-                const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
+  CloudDistance(const std::vector<Eigen::Vector3d>& pts, const PointTree& tree, std::size_t built,
+                double margin, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
       : pts_(pts), tree_(tree), built_(built), margin_(margin), lo_(lo), hi_(hi) {}
 
   double distance(const Capsule& c) const override {
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = built_; i < pts_.size(); ++i) best = std::min(best, internal::pointBodyDistance(pts_[i], c) - margin_);
+    for (std::size_t i = built_; i < pts_.size(); ++i)
+      best = std::min(best, internal::pointBodyDistance(pts_[i], c) - margin_);
     if (tree_.nodes.empty()) return std::max(best, 0.0);
     Eigen::Vector3d blo, bhi;
     internal::bodyBox(c, blo, bhi);
@@ -165,14 +167,16 @@ class SeededSampler : public ob::StateSampler {
 
 class CloudMotionValidator : public ob::MotionValidator {
  public:
-  CloudMotionValidator(const ob::SpaceInformationPtr& si, std::function<bool(const JointVector&, const JointVector&)> clear)
+  CloudMotionValidator(const ob::SpaceInformationPtr& si,
+                       std::function<bool(const JointVector&, const JointVector&)> clear)
       : ob::MotionValidator(si), clear_(std::move(clear)) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     const bool ok = clear_(jointsOf(s1), jointsOf(s2));
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
-  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& lastValid) const override {
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& lastValid) const override {
     if (checkMotion(s1, s2)) return true;
     if (lastValid.first) si_->copyState(lastValid.first, s1);
     lastValid.second = 0.0;
@@ -206,7 +210,8 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 void validate(const AvoidanceOptions& o) {
   if (!(o.margin >= 0.0 && o.margin <= 200.0))
     throw ParameterError("avoid_margin", "must be in [0, 200] mm, got " + formatNumber(o.margin));
-  if (o.iterations < 1 || o.iterations > 1'000'000) throw ParameterError("plan_iterations", "must be in [1, 1e6]");
+  if (o.iterations < 1 || o.iterations > 1'000'000)
+    throw ParameterError("plan_iterations", "must be in [1, 1e6]");
   if (!(o.range > 0.0 && o.range <= 6.3)) throw ParameterError("plan_range", "must be in (0, 6.3] rad");
   if (!(o.window > 0.0 && o.window <= 6.3)) throw ParameterError("plan_window", "must be in (0, 6.3] rad");
 }
@@ -236,7 +241,8 @@ void PointObstacle::sync(const std::vector<Eigen::Vector3d>& points) {
     m.lo = m.lo.cwiseMin(points[i]);
     m.hi = m.hi.cwiseMax(points[i]);
   }
-  m.points.insert(m.points.end(), points.begin() + static_cast<std::ptrdiff_t>(m.points.size()), points.end());
+  m.points.insert(m.points.end(), points.begin() + static_cast<std::ptrdiff_t>(m.points.size()),
+                  points.end());
   if (m.points.size() - m.built > std::max<std::size_t>(256, m.built / 4)) {
     m.tree.rebuild(m.points);
     m.built = m.points.size();
@@ -261,7 +267,8 @@ TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const Joint
   const auto clearLine = [&](const JointVector& a, const JointVector& b) {
     return !obstacle.checkMove(robot, a, b, g).contact;
   };
-  if (obstacle.clearance(robot, from, g) < g.contactTolerance || obstacle.clearance(robot, to, g) < g.contactTolerance)
+  if (obstacle.clearance(robot, from, g) < g.contactTolerance ||
+      obstacle.clearance(robot, to, g) < g.contactTolerance)
     return out;
   if (clearLine(from, to)) {
     out.planned = true;
@@ -280,8 +287,9 @@ TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const Joint
     bounds.setHigh(k, std::min(upper[j], std::max(from[j], to[j]) + o.window));
   }
   space->setBounds(bounds);
-  space->setStateSamplerAllocator(
-      [seed](const ob::StateSpace* s) -> ob::StateSamplerPtr { return std::make_shared<SeededSampler>(s, seed); });
+  space->setStateSamplerAllocator([seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(s, seed);
+  });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(
       [&](const ob::State* s) { return obstacle.clearance(robot, jointsOf(s), g) >= g.contactTolerance; });
@@ -315,7 +323,11 @@ TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const Joint
 
 AvoidingRobot::AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const MotionOptions& motion,
                              std::function<const std::vector<Eigen::Vector3d>&()> discovered)
-    : arm_(arm), setup_(setup), motion_(motion), discovered_(std::move(discovered)), obstacle_(setup.options.margin),
+    : arm_(arm),
+      setup_(setup),
+      motion_(motion),
+      discovered_(std::move(discovered)),
+      obstacle_(setup.options.margin),
       initial_(arm.configuration()) {
   validate(setup.options);
   validate(setup.geometry);
@@ -323,8 +335,8 @@ AvoidingRobot::AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const Moti
 
 void AvoidingRobot::run(const JointVector& to, MoveKind kind, std::int64_t probe) {
   const JointVector q = arm_.configuration();
-  const RobotMove mv{to, kind, motionCost(q, to, motion_.weights), moveSeconds(q, to, motion_.speed, motion_.acceleration),
-                     probe};
+  const RobotMove mv{to, kind, motionCost(q, to, motion_.weights),
+                     moveSeconds(q, to, motion_.speed, motion_.acceleration), probe};
   arm_.execute(mv);
   executed_.push_back(mv);
 }
@@ -337,15 +349,18 @@ void AvoidingRobot::plannedOrStraight(const RobotMove& move) {
     return;
   }
   ++report_.blockedMoves;
-  const std::uint64_t seed = setup_.options.seed + report_.plannedMoves + report_.plannedTransits + report_.planningFailures;
-  const TransitPlan plan = planTransit(arm_.kinematics(), q, move.q, obstacle_, setup_.geometry, setup_.options, seed);
+  const std::uint64_t seed =
+      setup_.options.seed + report_.plannedMoves + report_.plannedTransits + report_.planningFailures;
+  const TransitPlan plan =
+      planTransit(arm_.kinematics(), q, move.q, obstacle_, setup_.geometry, setup_.options, seed);
   if (!plan.planned) {
     ++report_.planningFailures;
     run(move.q, move.kind, move.probe);
     return;
   }
   ++report_.plannedMoves;
-  for (std::size_t i = 1; i + 1 < plan.path.size(); ++i, ++report_.waypoints) run(plan.path[i], MoveKind::Transit, -1);
+  for (std::size_t i = 1; i + 1 < plan.path.size(); ++i, ++report_.waypoints)
+    run(plan.path[i], MoveKind::Transit, -1);
   run(move.q, move.kind, move.probe);
 }
 
@@ -362,8 +377,10 @@ void AvoidingRobot::execute(const RobotMove& move) {
     pendingSafePoint_.reset();
     ++report_.checkedMoves;
     const JointVector q = arm_.configuration();
-    const std::uint64_t seed = setup_.options.seed + report_.plannedMoves + report_.plannedTransits + report_.planningFailures;
-    const TransitPlan plan = planTransit(arm_.kinematics(), q, move.q, obstacle_, setup_.geometry, setup_.options, seed);
+    const std::uint64_t seed =
+        setup_.options.seed + report_.plannedMoves + report_.plannedTransits + report_.planningFailures;
+    const TransitPlan plan =
+        planTransit(arm_.kinematics(), q, move.q, obstacle_, setup_.geometry, setup_.options, seed);
     if (plan.planned) {
       ++report_.plannedTransits;
       if (plan.path.size() > 2) ++report_.blockedMoves;

@@ -33,12 +33,12 @@
 namespace csfa {
 
 struct AvoidanceOptions {
-  double margin = 10.0;            // clearance kept from every discovered point, mm; default 10; [0, 200]
-  std::uint64_t seed = 1;          // RRT-Connect sampling seed (plan k of a scan uses seed + k)
-  std::size_t iterations = 4000;   // RRT-Connect iterations before a plan counts as failed; [1, 1e6]
-  double range = 0.25;             // RRT-Connect's longest step in joint space (Euclidean), rad; (0, 6.3]
-  double window = 1.5;             // sampling box: the two ends' box grown by this per joint, rad, within
-                                   // the joint limits; (0, 6.3]
+  double margin = 10.0;           // clearance kept from every discovered point, mm; default 10; [0, 200]
+  std::uint64_t seed = 1;         // RRT-Connect sampling seed (plan k of a scan uses seed + k)
+  std::size_t iterations = 4000;  // RRT-Connect iterations before a plan counts as failed; [1, 1e6]
+  double range = 0.25;            // RRT-Connect's longest step in joint space (Euclidean), rad; (0, 6.3]
+  double window = 1.5;            // sampling box: the two ends' box grown by this per joint, rad, within
+                                  // the joint limits; (0, 6.3]
 };
 void validate(const AvoidanceOptions& options);  // throws ParameterError naming the option
 
@@ -66,9 +66,9 @@ class PointObstacle {
 };
 
 struct TransitPlan {
-  bool planned = false;            // a path clear of the obstacle was found
-  std::vector<JointVector> path;   // from, waypoints..., to (when planned), rad
-  std::size_t rawWaypoints = 0;    // RRT-Connect's path length before shortening (configurations)
+  bool planned = false;           // a path clear of the obstacle was found
+  std::vector<JointVector> path;  // from, waypoints..., to (when planned), rad
+  std::size_t rawWaypoints = 0;   // RRT-Connect's path length before shortening (configurations)
 };
 
 // A joint-space path from `from` to `to` clear of `obstacle` (RRT-Connect, then shortened). Not planned

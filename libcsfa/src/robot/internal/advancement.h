@@ -39,7 +39,7 @@ void bodyBox(const Capsule& c, Eigen::Vector3d& lo, Eigen::Vector3d& hi);
 double pointBodyDistance(const Eigen::Vector3d& p, const Capsule& c);
 // Lower bound on the distance from the body to anything in the box [lo, hi] (the body's box to it, and
 // the distance from its centre less its half diagonal), mm; blo, bhi: the body's box.
-double boxBound(const Capsule& c, const Eigen::Vector3d& blo, const Eigen::Vector3d& bhi, const Eigen::Vector3d& lo,
-                const Eigen::Vector3d& hi);
+double boxBound(const Capsule& c, const Eigen::Vector3d& blo, const Eigen::Vector3d& bhi,
+                const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 
 }  // namespace csfa::internal
