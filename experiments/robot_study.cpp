@@ -73,10 +73,11 @@ std::string baseName(const Eigen::Vector3d& b) {
 void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir) {
   std::ofstream csv(dir / "table.csv"), md(dir / "table.md");
   csv << "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
-         "planned_transits,planned_moves,via_safe_point,scan_wall_s,check_wall_s\n";
+         "planned_transits,planned_moves,via_safe_point,branch_changes,blocked_targets,scan_wall_s,check_"
+         "wall_s\n";
   md << "| piece | base mm | policy | collisions | moves | min clear. mm | coverage | scan time s | transits "
         "| "
-        "unwinds | planned tr. / steps / via safe | scan wall s | check wall s |\n"
+        "unwinds | planned tr. / steps / via safe / branch / blocked | scan wall s | check wall s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     const std::string head = r.piece + "," + baseName(r.base) + "," + kPolicies[r.policy];
@@ -90,15 +91,16 @@ void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir)
     const csfa::ScanCollisions& t = *rr.truth;
     const csfa::AvoidanceReport a = rr.avoidance.value_or(csfa::AvoidanceReport{});
     char line[512];
-    std::snprintf(line, sizeof line, "%s,%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f", head.c_str(),
-                  t.collisions, rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(),
-                  rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint,
-                  r.scan.scanSeconds, t.seconds);
+    std::snprintf(line, sizeof line, "%s,%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f",
+                  head.c_str(), t.collisions, rr.moves.size(), t.minClearance, r.scan.coverage.coverage,
+                  rr.totalSeconds(), rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves,
+                  a.viaSafePoint, a.branchChanges, a.blockedTargets, r.scan.scanSeconds, t.seconds);
     csv << line << '\n';
-    const std::string avoid = rr.avoidance ? std::to_string(a.plannedTransits) + " / " +
-                                                 std::to_string(a.plannedMoves) + " / " +
-                                                 std::to_string(a.viaSafePoint)
-                                           : "-";
+    const std::string avoid =
+        rr.avoidance ? std::to_string(a.plannedTransits) + " / " + std::to_string(a.plannedMoves) + " / " +
+                           std::to_string(a.viaSafePoint) + " / " + std::to_string(a.branchChanges) + " / " +
+                           std::to_string(a.blockedTargets)
+                     : "-";
     std::snprintf(line, sizeof line,
                   "| %s | %s | %s | %zu | %zu | %.1f | %.2f%% | %.0f | %zu | %zu | %s | %.1f | %.1f |",
                   r.piece.c_str(), baseName(r.base).c_str(), kPolicies[r.policy], t.collisions,

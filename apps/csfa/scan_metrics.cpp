@@ -55,7 +55,9 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
                         {"planned_moves", a.plannedMoves},
                         {"via_safe_point", a.viaSafePoint},
                         {"planning_failures", a.planningFailures},
-                        {"waypoints", a.waypoints}};
+                        {"waypoints", a.waypoints},
+                        {"branch_changes", a.branchChanges},
+                        {"blocked_targets", a.blockedTargets}};
   }
   return out;
 }

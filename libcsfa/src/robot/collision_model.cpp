@@ -328,14 +328,82 @@ struct TriangleTree {
   }
 };
 
-// Body to one triangle by FCL's GJK, mm (0 when they touch).
-double triangleDistance(const fcl::CollisionGeometryd& shape, bool flat, const fcl::Transform3d& tf,
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Distance between segments p1q1 and p2q2 (Ericson 5.1.9).
+double segmentSegmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                              const Eigen::Vector3d& q2) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a <= 1e-18 && e <= 1e-18) return r.norm();
+  if (a <= 1e-18) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 1e-18) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 1e-18 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p1 + s * d1) - (p2 + t * d2)).norm();
+}
+
+// Distance from segment pq to triangle t, mm (0 when the segment crosses it).
+double segmentTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                               const std::array<Eigen::Vector3d, 3>& t) {
+  const Eigen::Vector3d n = (t[1] - t[0]).cross(t[2] - t[0]);
+  const double sp = n.dot(p - t[0]), sq = n.dot(q - t[0]);
+  if (sp * sq < 0.0) {  // the ends lie on opposite sides of the plane: does it cross inside?
+    const Eigen::Vector3d x = p + (sp / (sp - sq)) * (q - p);
+    if ((closestOnTriangle(x, t[0], t[1], t[2]) - x).squaredNorm() < 1e-18) return 0.0;
+  }
+  double d = std::min((closestOnTriangle(p, t[0], t[1], t[2]) - p).norm(),
+                      (closestOnTriangle(q, t[0], t[1], t[2]) - q).norm());
+  for (int i = 0; i < 3; ++i) d = std::min(d, segmentSegmentDistance(p, q, t[i], t[(i + 1) % 3]));
+  return d;
+}
+
+// Body to one triangle, mm (0 when they touch): exact for a capsule (segment to triangle less the
+// radius), FCL's GJK for the flat-ended head.
+double triangleDistance(const fcl::CollisionGeometryd& shape, const Capsule& c, const fcl::Transform3d& tf,
                         const std::array<Eigen::Vector3d, 3>& t) {
+  if (!c.flat) return std::max(0.0, segmentTriangleDistance(c.a, c.b, t) - c.radius);
   thread_local const fcl::detail::GJKSolver_indep<double> solver;
   double d = 0.0;
   const bool apart =
-      flat ? solver.shapeTriangleDistance(static_cast<const fcl::Cylinderd&>(shape), tf, t[0], t[1], t[2], &d)
-           : solver.shapeTriangleDistance(static_cast<const fcl::Capsuled&>(shape), tf, t[0], t[1], t[2], &d);
+      solver.shapeTriangleDistance(static_cast<const fcl::Cylinderd&>(shape), tf, t[0], t[1], t[2], &d);
   return apart ? std::max(d, 0.0) : 0.0;
 }
 
@@ -371,7 +439,7 @@ class MeshDistance : public internal::BodyDistance {
       const TriangleTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
       if (node.left < 0) {
         for (std::size_t i = node.begin; i < node.end && best > 0.0; ++i)
-          best = std::min(best, triangleDistance(*shape, c.flat, tf, tree_.tris[tree_.order[i]]));
+          best = std::min(best, triangleDistance(*shape, c, tf, tree_.tris[tree_.order[i]]));
         continue;
       }
       const double bl = bound(node.left), br = bound(node.right);

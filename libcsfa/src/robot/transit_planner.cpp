@@ -341,8 +341,33 @@ void AvoidingRobot::run(const JointVector& to, MoveKind kind, std::int64_t probe
   executed_.push_back(mv);
 }
 
-void AvoidingRobot::plannedOrStraight(const RobotMove& move) {
+JointVector AvoidingRobot::clearBranch(const JointVector& target) {
+  const Ur10e& k = arm_.kinematics();
+  if (obstacle_.clearance(k, target, setup_.geometry) >= setup_.geometry.contactTolerance) return target;
+  // The pose itself is reached inside the grown points: another IK branch of the same tool pose may not be.
   const JointVector q = arm_.configuration();
+  const Eigen::Isometry3d tcp = k.toolPose(target);
+  std::optional<JointVector> best;
+  double bestCost = std::numeric_limits<double>::infinity();
+  for (const JointVector& c : k.solveAxis(tcp.translation(), tcp.linear().col(2), q)) {
+    const double cost = motionCost(q, c, motion_.weights);
+    if (cost < bestCost && obstacle_.clearance(k, c, setup_.geometry) >= setup_.geometry.contactTolerance) {
+      best = c;
+      bestCost = cost;
+    }
+  }
+  if (!best) {
+    ++report_.blockedTargets;
+    return target;
+  }
+  ++report_.branchChanges;
+  return *best;
+}
+
+void AvoidingRobot::plannedOrStraight(const RobotMove& given) {
+  const JointVector q = arm_.configuration();
+  RobotMove move = given;
+  move.q = clearBranch(given.q);
   ++report_.checkedMoves;
   if (!obstacle_.checkMove(arm_.kinematics(), q, move.q, setup_.geometry).contact) {
     run(move.q, move.kind, move.probe);
@@ -364,15 +389,17 @@ void AvoidingRobot::plannedOrStraight(const RobotMove& move) {
   run(move.q, move.kind, move.probe);
 }
 
-void AvoidingRobot::execute(const RobotMove& move) {
+void AvoidingRobot::execute(const RobotMove& given) {
   const auto t0 = std::chrono::steady_clock::now();
   obstacle_.sync(discovered_());
-  if (move.kind == MoveKind::Start) {
-    arm_.execute(move);  // no motion counted, as the policy does
-    executed_.push_back(move);
-  } else if (move.kind == MoveKind::SafePoint) {
-    pendingSafePoint_ = move;  // held back: the transit that follows decides whether it is needed
-  } else if (move.kind == MoveKind::Transit && pendingSafePoint_) {
+  if (given.kind == MoveKind::Start) {
+    arm_.execute(given);  // no motion counted, as the policy does
+    executed_.push_back(given);
+  } else if (given.kind == MoveKind::SafePoint) {
+    pendingSafePoint_ = given;  // held back: the transit that follows decides whether it is needed
+  } else if (given.kind == MoveKind::Transit && pendingSafePoint_) {
+    RobotMove move = given;
+    move.q = clearBranch(given.q);
     const RobotMove safe = *pendingSafePoint_;
     pendingSafePoint_.reset();
     ++report_.checkedMoves;
@@ -394,7 +421,7 @@ void AvoidingRobot::execute(const RobotMove& move) {
       run(move.q, move.kind, move.probe);
     }
   } else {
-    plannedOrStraight(move);
+    plannedOrStraight(given);
   }
   report_.planningSeconds += secondsSince(t0);
 }

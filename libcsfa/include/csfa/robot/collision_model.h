@@ -140,6 +140,8 @@ struct AvoidanceReport {
   std::size_t viaSafePoint = 0;      // transits through the safe point: their planning failed
   std::size_t planningFailures = 0;  // plans that failed (transits and blocked steps)
   std::size_t waypoints = 0;         // configurations added between a move's ends
+  std::size_t branchChanges = 0;     // targets reached by another IK branch (the decided one not clear)
+  std::size_t blockedTargets = 0;    // targets with no IK branch clear of the discovered points
   double planningSeconds = 0.0;      // wall time spent checking and planning, s
 };
 

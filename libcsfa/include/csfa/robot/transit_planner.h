@@ -9,6 +9,9 @@
 //   * Unknown space is treated conservatively by the check itself: a configuration or move counts as
 //     clear only when a lower bound on its clearance says so (the conservative advancement of
 //     collision_model.h with every point a sphere of radius margin), never by interpolation.
+//   * A target whose configuration lies inside the grown points is reached by the least-motion IK branch
+//     of the same tool pose that is clear of them, when one exists (branchChanges; blockedTargets when
+//     none does: the move is then executed as decided).
 //   * Every move the motion policy decides is checked as a straight line in joint space. A clear one is
 //     executed as it is; a blocked one (and every transit, which would go through the safe point) is
 //     planned with OMPL's RRT-Connect in joint space, within a box around its two ends, and the path
@@ -24,6 +27,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "csfa/robot/collision_model.h"
@@ -100,6 +104,8 @@ class AvoidingRobot : public Robot {
  private:
   void run(const JointVector& to, MoveKind kind, std::int64_t probe);
   void plannedOrStraight(const RobotMove& move);
+  // `target`, or the least-motion IK branch of its tool pose that is clear of the grown points.
+  JointVector clearBranch(const JointVector& target);
 
   Robot& arm_;
   AvoidanceSetup setup_;
