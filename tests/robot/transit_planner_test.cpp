@@ -157,15 +157,20 @@ TEST(AvoidingRobot, TransitGoesDirectWhenPlannedAndThroughTheSafePointOtherwise)
     EXPECT_GT(report.motionSeconds, 0.0);
   }
   {
-    // The target inside the grown points: planning fails, the transit keeps the safe point.
+    // A discovered point at the target's TCP: every IK branch of that pose has the head on it, so
+    // planning fails and the transit keeps the safe point.
     SimulatedUr10e arm(Ur10eOptions{}, sweepEnd(-0.8));
-    AvoidingRobot avoid(arm, {g, {}}, motion, [&]() -> const std::vector<Eigen::Vector3d>& { return pts; });
+    std::vector<Eigen::Vector3d> blocked = pts;
+    blocked.push_back(arm.kinematics().toolPose(sweepEnd(0.0)).translation());
+    AvoidingRobot avoid(arm, {g, {}}, motion,
+                        [&]() -> const std::vector<Eigen::Vector3d>& { return blocked; });
     avoid.execute({sweepEnd(-0.8), MoveKind::Start, 0.0, 0.0, -1});
     avoid.execute({safe, MoveKind::SafePoint, 0.0, 0.0, -1});
     avoid.execute({sweepEnd(0.0), MoveKind::Transit, 0.0, 0.0, 0});
     RobotScanReport report;
     avoid.finish(report);
     EXPECT_EQ(report.avoidance->viaSafePoint, 1u);
+    EXPECT_EQ(report.avoidance->blockedTargets, 1u);
     ASSERT_EQ(report.moves.size(), 3u);
     EXPECT_EQ(report.moves[1].kind, MoveKind::SafePoint);
     EXPECT_EQ(report.moves[1].q, safe);
