@@ -15,6 +15,7 @@ void validate(const RobotSetup& o) {
                            : o.checkCollisions ? "check_collisions"
                                                : "motion_limit",
                            "needs a robot (robot ur10e)");
+    if (o.avoidCollisions) throw ParameterError("avoid_collisions", "needs a robot (robot ur10e)");
     return;
   }
   if (o.model != "ur10e") throw ParameterError("robot", "unknown robot '" + o.model + "' (expected ur10e)");
@@ -25,6 +26,7 @@ void validate(const RobotSetup& o) {
     throw ParameterError("motion_limit", "must be >= 0 rad (0: none), got " + formatNumber(*o.motionLimit));
   validate(o.motion);
   validate(o.geometry);
+  validate(o.avoidance);
 }
 
 Ur10eOptions ur10eOptions(const RobotSetup& o) {

@@ -129,7 +129,8 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
     }
     loop.emplace(RobotInLoop{*robot,
                              motionOptions(o.robot, resolved.options.step, resolved.kappa, sensor.standoff()),
-                             out.workspace});
+                             out.workspace, std::nullopt});
+    if (o.robot.avoidCollisions) loop->avoid = AvoidanceSetup{o.robot.geometry, o.robot.avoidance};
   }
   const std::unique_ptr<Planner> planner = makePlanner(resolved);
   planner->streamProbes(o.stream);
