@@ -64,6 +64,34 @@ void castBench(benchmark::State& state, bool three) {
   state.SetLabel("items = sensor poses");
 }
 BENCHMARK_CAPTURE(castBench, RayCast_Intersect3, true)->Unit(benchmark::kMillisecond);
+
+// The same poses, `group` consecutive ones at a time (3 group rays) through intersectMany: Embree
+// packets of up to 16 rays.
+void packetBench(benchmark::State& state) {
+  const Recorded& r = bowl();
+  static const EmbreeScene scene(r.part.mesh);
+  const TriLaserOptions o;
+  const auto group = static_cast<std::size_t>(state.range(0));
+  std::vector<Ray> rays(3 * group);
+  std::vector<std::optional<RayHit>> hits(3 * group);
+  for (auto _ : state) {
+    std::size_t count = 0;
+    for (std::size_t first = 0; first < r.scan.probes.size(); first += group) {
+      const std::size_t n = std::min(group, r.scan.probes.size() - first);
+      for (std::size_t i = 0; i < n; ++i) {
+        Ray three[3];
+        beams(r.scan.probes[first + i].pose, o, three);
+        std::copy(three, three + 3, rays.begin() + 3 * i);
+      }
+      scene.intersectMany(std::span(rays).first(3 * n), hits);
+      for (std::size_t i = 0; i < 3 * n; ++i) count += hits[i].has_value();
+    }
+    benchmark::DoNotOptimize(count);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probes.size()));
+  state.SetLabel("items = sensor poses");
+}
+BENCHMARK(packetBench)->Name("RayCast_Packet")->Arg(1)->Arg(2)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(castBench, RayCast_Intersect1x3, false)->Unit(benchmark::kMillisecond);
 
 void scanBench(benchmark::State& state) {

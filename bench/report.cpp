@@ -12,6 +12,7 @@
 //   sweep        a meshes x steps x leaf widths sweep, serial vs all cores and vs two threads (results
 //                must be identical).
 // Usage: csfa-bench-report [--quick]   (--quick: smaller sizes, for a smoke run)
+//        csfa-bench-report --scan      (the scan and memory sections alone, memory fills at 1e5 cells)
 //        csfa-bench-report --scale-run FOLDER [SIDE_MM STEP_MM]   (the 10^7-point plate, see scaleRun)
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -39,6 +40,14 @@
 namespace csfa::bench {
 namespace {
 
+// Other work on the machine while measuring: the 1-minute load average.
+double loadAverage() {
+  std::ifstream load("/proc/loadavg");
+  double one = 0.0;
+  load >> one;
+  return one;
+}
+
 std::size_t residentBytes() {
   std::ifstream statm("/proc/self/statm");
   std::size_t pages = 0, resident = 0;
@@ -62,6 +71,7 @@ struct ScanRun {
   ScanResult result;
   CsfaOptions options;
   std::string name;
+  std::string alias;  // Part::alias
 };
 
 nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>& runs) {
@@ -108,8 +118,10 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
         {"scan_vs_raycast", (steps / scanSeconds) / (steps / threeSeconds)},
         {"raycast_intersect_x3_poses_per_s", steps / eachSeconds},
         {"checksum_hits", hitCount},
+        {"steps_over_raycast", threeSeconds / scanSeconds},
     };
-    runs.push_back({std::move(result), options, part.name});
+    if (!part.alias.empty()) out[part.alias] = out[part.name];
+    runs.push_back({std::move(result), options, part.name, part.alias});
   }
   return out;
 }
@@ -162,7 +174,9 @@ nlohmann::json memorySection(const std::vector<ScanRun>& runs, bool quick) {
                               {"hash_ns_per_step", ns[1]},
                               {"speedup_vs_octree", ns[0] / ns[1]},
                               {"octree_bytes_per_cell", bytes[0]},
-                              {"hash_bytes_per_cell", bytes[1]}};
+                              {"hash_bytes_per_cell", bytes[1]},
+                              {"octree_over_fast", ns[0] / ns[1]}};
+    if (!run.alias.empty()) out["trace"][run.alias] = out["trace"][run.name];
   }
   for (std::size_t cells :
        quick ? std::vector<std::size_t>{100'000} : std::vector<std::size_t>{1'000'000, 10'000'000}) {
@@ -432,6 +446,14 @@ int main(int argc, char** argv) {
     std::cout << nlohmann::json{{"order", orderSection(false)}}.dump() << "\n";
     return 0;
   }
+  if (argc > 1 && std::strcmp(argv[1], "--scan") == 0) {
+    std::vector<ScanRun> runs;
+    nlohmann::json r{{"scan", scanSection(parts(), runs)}};
+    r["memory"] = memorySection(runs, true);
+    r["load_average_1min"] = loadAverage();
+    std::cout << r.dump() << "\n";
+    return 0;
+  }
   const double t0 = now();
   nlohmann::json report;
   report["cores"] = std::thread::hardware_concurrency();
@@ -445,12 +467,7 @@ int main(int argc, char** argv) {
   report["curvature"] = curvatureSection(quick);
   report["sweep"] = sweepSection(quick);
   report["order"] = orderSection(quick);
-  {
-    std::ifstream load("/proc/loadavg");
-    double one = 0.0;
-    load >> one;
-    report["load_average_1min"] = one;  // other work on the machine while measuring
-  }
+  report["load_average_1min"] = loadAverage();
   report["total_s"] = now() - t0;
   std::cout << report.dump() << "\n";
   return 0;

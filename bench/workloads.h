@@ -56,21 +56,22 @@ struct Part {
   double step = 3.0;      // mm
   double kappa = 0.0;     // 1/mm, for Eq. (3)
   Eigen::Vector3d start;  // near the start point; the nearest surface point and its normal are used
+  std::string alias;      // a second, stable report key ("plate"); empty when the name is the key
 };
 
 // Large plate (1.2 m square, step 2 mm), the bowl (step 1 mm) and the bowl split to > 10^6 triangles.
 inline std::vector<Part> parts() {
   std::vector<Part> out;
-  out.push_back({"plate_1200mm", meshes::flatPlate(1200, 1200, 20), 2.0, 0.0, {0, 0, 0}});
+  out.push_back({"plate_1200mm", meshes::flatPlate(1200, 1200, 20), 2.0, 0.0, {0, 0, 0}, "plate"});
   const TriangleMesh bowl = meshes::bowl();
   const Aabb box = boundingBox(bowl);
   // The bowl's lowest point, scanned from inside (above).
   Eigen::Vector3d bottom(0.5 * (box.min.x() + box.max.x()), 0.5 * (box.min.y() + box.max.y()), box.min.z());
-  out.push_back({"bowl", bowl, 1.0, 1.0 / 150.0, bottom});
+  out.push_back({"bowl", bowl, 1.0, 1.0 / 150.0, bottom, ""});
   TriangleMesh fine = subdivide(bowl);
   while (fine.faces.size() < 1'000'000) fine = subdivide(fine);
   out.push_back({"bowl_" + std::to_string(fine.faces.size() / 1000) + "k_tri", std::move(fine), 1.0,
-                 1.0 / 150.0, bottom});
+                 1.0 / 150.0, bottom, ""});
   return out;
 }
 

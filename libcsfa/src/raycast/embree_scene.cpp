@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -119,6 +120,64 @@ void EmbreeScene::intersect3(const Ray (&rays)[3], std::optional<RayHit> (&hits)
       hits[i].reset();
     else
       hits[i] = RayHit{static_cast<double>(rh.ray.tfar), impl_->faceNormals[rh.hit.primID], rh.hit.primID};
+  }
+}
+
+namespace {
+
+// Lane `k` of an SOA packet, set as setRay() sets a single ray (the same float conversions).
+template <class Packet>
+void setLane(Packet& p, int k, const Ray& ray) {
+  p.ray.org_x[k] = static_cast<float>(ray.origin.x());
+  p.ray.org_y[k] = static_cast<float>(ray.origin.y());
+  p.ray.org_z[k] = static_cast<float>(ray.origin.z());
+  p.ray.dir_x[k] = static_cast<float>(ray.direction.x());
+  p.ray.dir_y[k] = static_cast<float>(ray.direction.y());
+  p.ray.dir_z[k] = static_cast<float>(ray.direction.z());
+  p.ray.tnear[k] = 0.0f;
+  p.ray.tfar[k] = ray.tMax < 3e38 ? static_cast<float>(ray.tMax) : std::numeric_limits<float>::infinity();
+  p.ray.mask[k] = 0xFFFFFFFFu;
+  p.ray.flags[k] = 0;
+  p.ray.time[k] = 0.0f;
+  p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+  p.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+}
+
+template <int K, class Packet, class Trace>
+void tracePacket(RTCScene scene, const std::vector<Eigen::Vector3d>& normals, std::span<const Ray> rays,
+                 std::span<std::optional<RayHit>> hits, Trace trace) {
+  alignas(64) Packet p;
+  alignas(64) int valid[K];
+  const int n = static_cast<int>(rays.size());
+  for (int k = 0; k < K; ++k) {
+    valid[k] = k < n ? -1 : 0;
+    setLane(p, k, rays[k < n ? k : 0]);
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  trace(valid, scene, &context, &p);
+  for (int k = 0; k < n; ++k) {
+    if (p.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID)
+      hits[k].reset();
+    else
+      hits[k] = RayHit{static_cast<double>(p.ray.tfar[k]), normals[p.hit.primID[k]], p.hit.primID[k]};
+  }
+}
+
+}  // namespace
+
+void EmbreeScene::intersectMany(std::span<const Ray> rays, std::span<std::optional<RayHit>> hits) const {
+  for (std::size_t first = 0; first < rays.size(); first += 16) {
+    const std::size_t n = std::min<std::size_t>(16, rays.size() - first);
+    const auto r = rays.subspan(first, n);
+    const auto h = hits.subspan(first, n);
+    if (n <= 4)
+      tracePacket<4, RTCRayHit4>(impl_->scene, impl_->faceNormals, r, h, rtcIntersect4);
+    else if (n <= 8)
+      tracePacket<8, RTCRayHit8>(impl_->scene, impl_->faceNormals, r, h, rtcIntersect8);
+    else
+      tracePacket<16, RTCRayHit16>(impl_->scene, impl_->faceNormals, r, h, rtcIntersect16);
   }
 }
 

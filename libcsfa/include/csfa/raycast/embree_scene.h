@@ -18,6 +18,9 @@ class EmbreeScene final : public RayCaster {
 
   std::optional<RayHit> intersect(const Ray& ray) const override;
   void intersect3(const Ray (&rays)[3], std::optional<RayHit> (&hits)[3]) const override;
+  // Packets of 16 (rtcIntersect16; the last one 4 or 8 wide when that covers it), lanes past the end
+  // masked off.
+  void intersectMany(std::span<const Ray> rays, std::span<std::optional<RayHit>> hits) const override;
 
  private:
   struct Impl;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "csfa/mesh/triangle_mesh.h"
 
@@ -29,6 +30,12 @@ class RayCaster {
   // Three rays at once (the tri-laser); the default loops over intersect().
   virtual void intersect3(const Ray (&rays)[3], std::optional<RayHit> (&hits)[3]) const {
     for (int i = 0; i < 3; ++i) hits[i] = intersect(rays[i]);
+  }
+  // Many rays at once, hits[i] for rays[i] (hits.size() >= rays.size()): what intersect() reports for
+  // each, bit for bit. The default loops over intersect(); EmbreeScene traces packets of up to 16 rays,
+  // which pays when the rays are coherent (the speculative casts of the tri-laser, sensor/tri_laser.h).
+  virtual void intersectMany(std::span<const Ray> rays, std::span<std::optional<RayHit>> hits) const {
+    for (std::size_t i = 0; i < rays.size(); ++i) hits[i] = intersect(rays[i]);
   }
 };
 
