@@ -41,6 +41,21 @@ void memoryTraceBench(benchmark::State& state, MemoryBackend backend) {
 BENCHMARK_CAPTURE(memoryTraceBench, Memory_Octree, MemoryBackend::Octree)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(memoryTraceBench, Memory_Hash, MemoryBackend::Hash)->Unit(benchmark::kMillisecond);
 
+// The same trace with each probe's four neighbour look-ups as one occupiedMany().
+void memoryBatchedBench(benchmark::State& state, MemoryBackend backend) {
+  const Recorded& r = bowl();
+  for (auto _ : state) {
+    auto memory = makeVisitedMemory({r.options.leafWidth, r.options.workspace, backend});
+    benchmark::DoNotOptimize(replayBatched(*memory, r.calls));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probes.size()));
+  state.SetLabel("items = CSFA steps");
+}
+BENCHMARK_CAPTURE(memoryBatchedBench, Memory_Octree_Batched, MemoryBackend::Octree)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(memoryBatchedBench, Memory_Hash_Batched, MemoryBackend::Hash)
+    ->Unit(benchmark::kMillisecond);
+
 void castBench(benchmark::State& state, bool three) {
   const Recorded& r = bowl();
   static const EmbreeScene scene(r.part.mesh);
@@ -94,18 +109,23 @@ void packetBench(benchmark::State& state) {
 BENCHMARK(packetBench)->Name("RayCast_Packet")->Arg(1)->Arg(2)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(castBench, RayCast_Intersect1x3, false)->Unit(benchmark::kMillisecond);
 
-void scanBench(benchmark::State& state) {
+// Full CSFA steps, with the tri-laser's speculative packet casts of pushed targets (Sensor::prefetch)
+// or with every beam cast at probe time.
+void scanBench(benchmark::State& state, bool speculative) {
   const Recorded& r = bowl();
   static const EmbreeScene scene(r.part.mesh);
   std::size_t steps = 0;
+  TriLaserOptions o;
+  o.speculative = speculative;
   for (auto _ : state) {
-    TriLaser sensor(scene, {});
+    TriLaser sensor(scene, o);
     steps += scanOnce(sensor, startOf(r.part), r.options).probes.size();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(steps));
   state.SetLabel("items = CSFA steps");
 }
-BENCHMARK(scanBench)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(scanBench, Scan_Speculative, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(scanBench, Scan_AtProbeTime, false)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace csfa::bench

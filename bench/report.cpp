@@ -18,6 +18,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <tbb/global_control.h>
+#include <time.h>
 
 #include <cstdio>
 #include <cstring>
@@ -46,6 +47,13 @@ double loadAverage() {
   double one = 0.0;
   load >> one;
   return one;
+}
+
+// CPU time of this thread, s: unlike the wall time, not stretched by other work on the machine.
+double cpuNow() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 std::size_t residentBytes() {
@@ -81,9 +89,23 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
     const TriLaserOptions sensorOptions;
     const CsfaOptions options = plannerOptions(part, MemoryBackend::Hash);
     ScanResult result;
+    SpeculationStats speculation;
+    double scanCpu = 0.0;
     const double scanSeconds = best(2, [&] {
       TriLaser sensor(scene, sensorOptions);
+      const double c0 = cpuNow();
       result = scanOnce(sensor, startOf(part), options);
+      scanCpu = scanCpu == 0.0 ? cpuNow() - c0 : std::min(scanCpu, cpuNow() - c0);
+    });
+    // The same scan with the beams of every newly pushed target cast ahead as one packet
+    // (TriLaserOptions::speculative, Sensor::prefetch): what speculation gains, and what it wastes.
+    TriLaserOptions speculative = sensorOptions;
+    speculative.speculative = true;
+    std::size_t speculativeProbes = 0;
+    const double speculativeSeconds = best(2, [&] {
+      TriLaser sensor(scene, speculative);
+      speculativeProbes = scanOnce(sensor, startOf(part), options).probes.size();
+      speculation = sensor.speculation();
     });
     const std::size_t steps = result.probes.size();
     std::size_t hitCount = 0;
@@ -103,8 +125,29 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
         for (const Ray& r : rays) hitCount += scene.intersect(r).has_value();
       }
     };
-    const double threeSeconds = best(3, castThree);
+    // Groups of four consecutive poses (12 rays) through intersectMany: Embree packets.
+    auto castPackets = [&] {
+      std::vector<Ray> rays(12);
+      std::vector<std::optional<RayHit>> hits(12);
+      for (std::size_t first = 0; first < steps; first += 4) {
+        const std::size_t n = std::min<std::size_t>(4, steps - first);
+        for (std::size_t i = 0; i < n; ++i) {
+          Ray three[3];
+          beams(result.probes[first + i].pose, sensorOptions, three);
+          std::copy(three, three + 3, rays.begin() + 3 * i);
+        }
+        scene.intersectMany(std::span(rays).first(3 * n), hits);
+        for (std::size_t i = 0; i < 3 * n; ++i) hitCount += hits[i].has_value();
+      }
+    };
+    double threeCpu = 0.0;
+    const double threeSeconds = best(3, [&] {
+      const double c0 = cpuNow();
+      castThree();
+      threeCpu = threeCpu == 0.0 ? cpuNow() - c0 : std::min(threeCpu, cpuNow() - c0);
+    });
     const double eachSeconds = best(3, castEach);
+    const double packetSeconds = best(3, castPackets);
     out[part.name] = {
         {"triangles", part.mesh.faces.size()},
         {"step_mm", part.step},
@@ -119,6 +162,18 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
         {"raycast_intersect_x3_poses_per_s", steps / eachSeconds},
         {"checksum_hits", hitCount},
         {"steps_over_raycast", threeSeconds / scanSeconds},
+        {"steps_over_raycast_cpu", threeCpu / scanCpu},
+        {"speculative_scan_s", speculativeSeconds},
+        {"speculation_speedup", scanSeconds / speculativeSeconds},
+        {"speculative_probes_equal", speculativeProbes == steps},
+        {"speculative_casts", speculation.cast},
+        {"speculative_used", speculation.used},
+        {"speculative_wasted", speculation.cast - speculation.used},
+        {"speculative_wasted_fraction",
+         speculation.cast ? double(speculation.cast - speculation.used) / double(speculation.cast) : 0.0},
+        {"speculative_evicted", speculation.evicted},
+        {"raycast_packet4_poses_per_s", steps / packetSeconds},
+        {"packet4_over_intersect1x3", eachSeconds / packetSeconds},
     };
     if (!part.alias.empty()) out[part.alias] = out[part.name];
     runs.push_back({std::move(result), options, part.name, part.alias});
@@ -158,7 +213,7 @@ nlohmann::json memorySection(const std::vector<ScanRun>& runs, bool quick) {
   for (const ScanRun& run : runs) {
     const auto calls = memoryTrace(run.result, run.options.step, run.options.workspace);
     const std::size_t steps = run.result.probes.size();
-    double ns[2] = {0, 0};
+    double ns[2] = {0, 0}, batchedNs[2] = {0, 0};
     std::size_t bytes[2] = {0, 0};
     const MemoryBackend backends[2] = {MemoryBackend::Octree, MemoryBackend::Hash};
     for (int b = 0; b < 2; ++b) {
@@ -167,7 +222,14 @@ nlohmann::json memorySection(const std::vector<ScanRun>& runs, bool quick) {
                 replay(*memory, calls);
                 bytes[b] = memory->bytes() / std::max<std::size_t>(1, memory->occupiedLeaves());
               });
+      // The same trace with each probe's four neighbour look-ups as one occupiedMany().
+      batchedNs[b] =
+          1e9 / double(steps) * best(2, [&] {
+            auto memory = makeVisitedMemory({run.options.leafWidth, run.options.workspace, backends[b]});
+            replayBatched(*memory, calls);
+          });
     }
+    const double octreeNs = std::min(ns[0], batchedNs[0]), fastNs = std::min(ns[1], batchedNs[1]);
     out["trace"][run.name] = {{"steps", steps},
                               {"calls", calls.size()},
                               {"octree_ns_per_step", ns[0]},
@@ -175,7 +237,10 @@ nlohmann::json memorySection(const std::vector<ScanRun>& runs, bool quick) {
                               {"speedup_vs_octree", ns[0] / ns[1]},
                               {"octree_bytes_per_cell", bytes[0]},
                               {"hash_bytes_per_cell", bytes[1]},
-                              {"octree_over_fast", ns[0] / ns[1]}};
+                              {"octree_batched_ns_per_step", batchedNs[0]},
+                              {"hash_batched_ns_per_step", batchedNs[1]},
+                              {"fast", batchedNs[1] < ns[1] ? "hash, batched look-ups" : "hash"},
+                              {"octree_over_fast", octreeNs / fastNs}};
     if (!run.alias.empty()) out["trace"][run.alias] = out["trace"][run.name];
   }
   for (std::size_t cells :

@@ -103,6 +103,16 @@ void compareOnScan(const std::string& piece, double step, double kappa) {
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << piece << " call " << i;
   EXPECT_EQ(octree->occupiedLeaves(), hash->occupiedLeaves());
 
+  // The batched look-ups (occupiedMany, prefetching the hash's slots) answer as single calls do.
+  auto octree2 = makeVisitedMemory({s.leafWidth, s.workspace, MemoryBackend::Octree});
+  auto hash2 = makeVisitedMemory({s.leafWidth, s.workspace, MemoryBackend::Hash});
+  const auto c = replayBatched(*octree2, calls), d = replayBatched(*hash2, calls);
+  ASSERT_EQ(c.size(), a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(c[i], a[i]) << piece << " batched octree call " << i;
+    ASSERT_EQ(d[i], a[i]) << piece << " batched hash call " << i;
+  }
+
   // And the scans themselves (the planner's own memory box and call sequence): identical whichever
   // backend the planner used.
   o.memory = MemoryBackend::Hash;
@@ -128,6 +138,31 @@ TEST(VisitedMemory, OutsideWorkspaceIsOccupiedAndNeverStored) {
     EXPECT_FALSE(m->occupy({5.1, 5.1, 5.1}));  // same leaf
     EXPECT_TRUE(m->occupied({5.2, 5.0, 5.3}));
     EXPECT_EQ(m->occupiedLeaves(), 1u);
+  }
+}
+
+// occupiedMany against occupied() one by one, on points inside and outside the workspace and outside
+// the (grown) octree box, occupied or not, in batches of every length 1..12.
+TEST(VisitedMemory, OccupiedManyAnswersAsSingleLookups) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-12.0, 112.0);
+  std::uniform_int_distribution<int> length(1, 12);
+  for (auto b : {MemoryBackend::Octree, MemoryBackend::Hash}) {
+    auto m = makeVisitedMemory(opts(0.7, {0, 0, 0}, {100, 100, 100}, b));
+    for (int i = 0; i < 20000; ++i) m->occupy({u(rng), u(rng), 50.0 + 0.05 * u(rng)});
+    int taken = 0, free = 0;
+    for (int i = 0; i < 3000; ++i) {
+      std::vector<Eigen::Vector3d> points(length(rng));
+      for (auto& p : points) p = {u(rng), u(rng), 50.0 + 0.05 * u(rng)};
+      bool answers[12];
+      m->occupiedMany(points, answers);
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        ASSERT_EQ(answers[k], m->occupied(points[k])) << i << " point " << k;
+        (answers[k] ? taken : free) += 1;
+      }
+    }
+    EXPECT_GT(taken, 3000);
+    EXPECT_GT(free, 3000);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "csfa/error.h"
+#include "csfa/meshes/test_pieces.h"
 #include "csfa/raycast/embree_scene.h"
 #include "support/fixtures.h"
 
@@ -117,6 +118,77 @@ TEST(TriLaser, RejectsAbsurdOptions) {
   o = {};
   o.beamRadius = std::nan("");
   EXPECT_THROW(TriLaser(caster, o), ParameterError);
+}
+
+// Speculative casts (TriLaser::prefetch): hints in any order, some never measured, some measured twice,
+// leave every reading and the noise stream exactly as without them.
+TEST(TriLaser, PrefetchedPosesReadExactlyAsUnhinted) {
+  const TriangleMesh mesh = meshes::makePiece("bowl");
+  const EmbreeScene scene(mesh);
+  TriLaserOptions on, off;
+  on.speculative = true;
+  TriLaser hinted(scene, on), plain(scene, off);
+  const Aabb box = boundingBox(mesh);
+  const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+  std::vector<SensorPose> poses;
+  for (int i = 0; i < 40; ++i)
+    poses.push_back({Eigen::Vector3d(centre.x() + 1.0 * i - 20.0, centre.y(), box.min.z() + 32.0 + 0.1 * i),
+                     Eigen::Vector3d(0.01 * i, 0.0, -1.0)});
+  hinted.prefetch(std::span(poses).first(25));
+  int readings = 0;
+  for (int i : {3, 0, 24, 30, 3, 7, 39, 12}) {
+    const auto a = hinted.measure(poses[i]), b = plain.measure(poses[i]);
+    ASSERT_EQ(a.has_value(), b.has_value()) << i;
+    if (!a) continue;
+    ++readings;
+    EXPECT_EQ(a->point, b->point) << i;
+    EXPECT_EQ(a->normal, b->normal) << i;
+  }
+  EXPECT_GE(readings, 5);
+  EXPECT_EQ(hinted.speculation().cast, 25u);
+  EXPECT_EQ(hinted.speculation().used, 5u);  // 3, 0, 24, 7, 12; the second 3 is cast again
+  EXPECT_EQ(plain.speculation().cast, 0u);
+  EXPECT_EQ(hinted.saveState(), plain.saveState());
+}
+
+// Whole scans through the drive loop, whose hints are the planner's newly pushed targets: with and
+// without speculation the probes (targets, poses, outcomes, measured points), points and normals are
+// identical, and most probes were served by a speculative cast.
+void expectSameScanWithSpeculation(const std::string& piece, double step) {
+  const TriangleMesh mesh = meshes::makePiece(piece);
+  const EmbreeScene scene(mesh);
+  const meshes::PieceInfo& info = meshes::pieceInfo(piece);
+  CsfaOptions o;
+  o.step = step;
+  o.leafWidth = info.kappaMax > 0 ? leafWidthForCurvature(step, info.kappaMax) : leafWidthFlat(step);
+  o.workspace = boundingBox(mesh).grown(50.0);
+  const Aabb box = boundingBox(mesh);
+  const ClosestPoint start =
+      closestPoint(mesh, box.min + Eigen::Vector3d(0.3, 0.3, 0.5).cwiseProduct(box.extent()));
+  const Hypothesis first{start.point, start.normal, -1};
+  TriLaserOptions on, off;
+  on.speculative = true;
+  TriLaser a(scene, on), b(scene, off);
+  const ScanResult with = testing::scanOnce(a, first, o), without = testing::scanOnce(b, first, o);
+  ASSERT_EQ(with.probes.size(), without.probes.size()) << piece;
+  for (std::size_t i = 0; i < with.probes.size(); ++i) {
+    const ProbeRecord &p = with.probes[i], &q = without.probes[i];
+    ASSERT_EQ(p.target, q.target) << piece << " probe " << i;
+    ASSERT_EQ(p.pose.origin, q.pose.origin) << piece << " probe " << i;
+    ASSERT_EQ(p.outcome, q.outcome) << piece << " probe " << i;
+    ASSERT_EQ(p.measured, q.measured) << piece << " probe " << i;
+  }
+  EXPECT_EQ(with.points, without.points) << piece;
+  EXPECT_EQ(with.normals, without.normals) << piece;
+  EXPECT_GT(with.points.size(), 1000u) << piece;
+  EXPECT_GT(a.speculation().used, with.probes.size() / 2) << piece;
+  EXPECT_EQ(b.speculation().cast, 0u);
+}
+
+TEST(TriLaser, SpeculationLeavesScansIdentical) {
+  expectSameScanWithSpeculation("bowl", 3.0);
+  expectSameScanWithSpeculation("plate_with_voids", 3.0);
+  expectSameScanWithSpeculation("saddle", 3.0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // (a brick cut by a surface holds ~8-16 visited leaves) and at most 32 for isolated leaves.
 #include "memory/internal/hash_memory.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -56,6 +57,11 @@ class BrickSet {
       }
       if (s.brick == kEmpty) return false;
     }
+  }
+  // Starts loading the slot contains(k) will read first, unless the hint already names it.
+  void prefetch(const PclKey& k) const {
+    const std::uint64_t brick = brickOf(k);
+    if (slots_[hints_[hintOf(k)]].brick != brick) __builtin_prefetch(&slots_[slot(brick)]);
   }
   // Returns true if `k` was not there.
   bool insert(const PclKey& k) {
@@ -143,6 +149,33 @@ class HashMemory final : public VisitedMemory {
     if (!inWorkspace(p)) return true;
     const auto q = PclKeyGrid::toFloat(p);
     return grid_.inBox(q) && set_.contains(grid_.key(q));
+  }
+  // Keys first, with a prefetch of each slot, then the look-ups: the misses overlap.
+  void occupiedMany(std::span<const Eigen::Vector3d> points, std::span<bool> answers) const override {
+    constexpr std::size_t kChunk = 8;
+    for (std::size_t first = 0; first < points.size(); first += kChunk) {
+      const std::size_t n = std::min(kChunk, points.size() - first);
+      PclKey keys[kChunk];
+      bool look[kChunk];
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3d& p = points[first + i];
+        look[i] = false;
+        if (!inWorkspace(p)) {
+          answers[first + i] = true;
+          continue;
+        }
+        const auto q = PclKeyGrid::toFloat(p);
+        if (!grid_.inBox(q)) {
+          answers[first + i] = false;
+          continue;
+        }
+        keys[i] = grid_.key(q);
+        look[i] = true;
+        set_.prefetch(keys[i]);
+      }
+      for (std::size_t i = 0; i < n; ++i)
+        if (look[i]) answers[first + i] = set_.contains(keys[i]);
+    }
   }
   bool occupy(const Eigen::Vector3d& p) override {
     if (!inWorkspace(p)) return false;

@@ -32,4 +32,26 @@ std::vector<bool> replay(VisitedMemory& memory, const std::vector<MemoryCall>& c
   return answers;
 }
 
+std::vector<bool> replayBatched(VisitedMemory& memory, const std::vector<MemoryCall>& calls) {
+  std::vector<bool> answers(calls.size());
+  Eigen::Vector3d points[4];
+  bool out[4];
+  for (std::size_t i = 0; i < calls.size();) {
+    if (calls[i].kind == MemoryCall::Kind::Occupy) {
+      answers[i] = memory.occupy(calls[i].point);
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    while (n < 4 && i + n < calls.size() && calls[i + n].kind == MemoryCall::Kind::Occupied) {
+      points[n] = calls[i + n].point;
+      ++n;
+    }
+    memory.occupiedMany(std::span<const Eigen::Vector3d>(points, n), std::span<bool>(out, n));
+    for (std::size_t k = 0; k < n; ++k) answers[i + k] = out[k];
+    i += n;
+  }
+  return answers;
+}
+
 }  // namespace csfa

@@ -158,6 +158,7 @@ struct CsfaPlanner::State {
   Eigen::Vector3d last = Eigen::Vector3d::Zero();  // target of the last probe (shortest)
   bool haveLast = false;
   std::unique_ptr<internal::CreaseRetries> retries;  // when options.retry.enabled
+  std::vector<Hypothesis> pushed;                    // by the last report() (lastPushed)
 
   void drop(const Eigen::Vector3d& p) {
     ++result.aliased;
@@ -257,6 +258,7 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
       open.push_front({q, n, parent});
     else
       open.push_back({q, n, parent});
+    pushed.push_back({q, n, parent});
     ++result.hypotheses;
   }
 }
@@ -341,6 +343,7 @@ void CsfaPlanner::putBack(const std::vector<Hypothesis>& aside) {
 void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
                          const std::optional<Measurement>& reading) {
   State& s = *state_;
+  s.pushed.clear();
   const std::optional<internal::RetryTag> tag = s.retries ? s.retries->take(h) : std::nullopt;
   const bool consuming = s.options.rule == AliasRule::Consuming;
   // A retry's target lies in its parent's leaf or ball, or is tilted away from it: it consumed a ball
@@ -381,6 +384,7 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
 std::size_t CsfaPlanner::openTargets() const {
   return state_->open.size() + (state_->retries ? state_->retries->size() : 0);
 }
+std::span<const Hypothesis> CsfaPlanner::lastPushed() const { return state_->pushed; }
 const ScanResult& CsfaPlanner::result() const { return state_->result; }
 
 ScanResult CsfaPlanner::takeResult() {

@@ -31,6 +31,15 @@ void countVisits(const Sensor& sensor, const SensorPose& pose, DriveResult& out)
   out.sensorMovesLength += (pose.origin - at).norm();
 }
 
+// The poses of the targets the last report pushed, as a hint to the sensor (Sensor::prefetch).
+void prefetchPushed(const Planner& planner, Sensor& sensor, std::vector<SensorPose>& poses) {
+  const std::span<const Hypothesis> pushed = planner.lastPushed();
+  if (pushed.empty()) return;
+  poses.clear();
+  for (const Hypothesis& h : pushed) poses.push_back(poseFor(h, sensor.standoff()));
+  sensor.prefetch(poses);
+}
+
 }  // namespace
 
 DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, const DriveOptions& options,
@@ -44,6 +53,7 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
 
   DriveResult out;
   std::size_t count = 0;
+  std::vector<SensorPose> ahead;
   for (;;) {
     if (cancelled(options)) {
       out.cancelled = planner.openTargets() > 0;
@@ -57,6 +67,7 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
     }
     if (!pick) break;
     planner.report(pick->target, pick->pose, sensor.measure(pick->pose));
+    prefetchPushed(planner, sensor, ahead);
     countVisits(sensor, pick->pose, out);
     if (options.progress && ++count % every == 0)
       options.progress(

@@ -1,7 +1,9 @@
 #include "csfa/sensor/tri_laser.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <string>
 
@@ -85,13 +87,73 @@ double TriLaser::gaussian() {
   return radius * std::cos(angle);
 }
 
-std::optional<Measurement> TriLaser::measure(const SensorPose& pose) {
-  const Eigen::Vector3d axis = pose.axis.normalized();
+void TriLaser::beams(const SensorPose& pose, Ray (&rays)[3], Eigen::Vector3d& axis) const {
+  axis = pose.axis.normalized();
   const auto offsets = beamOffsets(axis, options_.beamRadius);
-  Ray rays[3];
   for (int k = 0; k < 3; ++k) rays[k] = Ray{pose.origin + offsets[k], axis, options_.maxRange + 1.0};
+}
+
+namespace {
+constexpr std::size_t kAheadSlots = std::size_t{1} << 12;  // speculative casts kept, direct-mapped
+static_assert(kAheadSlots == std::size_t{1} << (64 - 52));
+
+bool samePose(const SensorPose& a, const SensorPose& b) {
+  return std::memcmp(a.origin.data(), b.origin.data(), 3 * sizeof(double)) == 0 &&
+         std::memcmp(a.axis.data(), b.axis.data(), 3 * sizeof(double)) == 0;
+}
+}  // namespace
+
+std::size_t TriLaser::slotOf(const SensorPose& pose) {
+  std::uint64_t h = 0;
+  for (int k = 0; k < 3; ++k) {
+    std::uint64_t bits;
+    std::memcpy(&bits, pose.origin.data() + k, sizeof bits);
+    h = (h ^ bits) * 0x9E3779B97F4A7C15ull;
+  }
+  return static_cast<std::size_t>(h >> 52);  // the top 12 bits: they depend on every input bit
+}
+
+void TriLaser::prefetch(std::span<const SensorPose> poses) {
+  if (!options_.speculative || poses.empty()) return;
+  if (ahead_.empty()) ahead_.resize(kAheadSlots);
+  aheadRays_.resize(3 * poses.size());
+  aheadHits_.resize(3 * poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    Ray rays[3];
+    Eigen::Vector3d axis;
+    beams(poses[i], rays, axis);
+    std::copy(rays, rays + 3, aheadRays_.begin() + 3 * i);
+  }
+  caster_.intersectMany(aheadRays_, aheadHits_);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    Ahead& a = ahead_[slotOf(poses[i])];
+    if (a.full) ++stats_.evicted;
+    a.pose = poses[i];
+    a.full = true;
+    a.hit = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::optional<RayHit>& h = aheadHits_[3 * i + k];
+      a.distance[k] = h ? h->distance : 0.0;
+      if (h) a.hit |= std::uint8_t(1u << k);
+    }
+    ++stats_.cast;
+  }
+}
+
+std::optional<Measurement> TriLaser::measure(const SensorPose& pose) {
+  Ray rays[3];
+  Eigen::Vector3d axis;
+  beams(pose, rays, axis);
   std::optional<RayHit> hits[3];
-  caster_.intersect3(rays, hits);
+  Ahead* a = ahead_.empty() ? nullptr : &ahead_[slotOf(pose)];
+  if (a && a->full && samePose(a->pose, pose)) {
+    a->full = false;
+    ++stats_.used;
+    for (int k = 0; k < 3; ++k)
+      if (a->hit >> k & 1u) hits[k] = RayHit{a->distance[k], Eigen::Vector3d::Zero(), 0};
+  } else {
+    caster_.intersect3(rays, hits);
+  }
 
   for (const auto& hit : hits)
     if (!hit) return std::nullopt;

@@ -22,5 +22,8 @@ std::vector<MemoryCall> memoryTrace(const ScanResult& scan, double step, const A
 
 // Runs the calls in order; answer i is occupied() or occupy()'s return value.
 std::vector<bool> replay(VisitedMemory& memory, const std::vector<MemoryCall>& calls);
+// The same, with each run of up to four consecutive occupied() calls (a probe's neighbour look-ups)
+// made as one occupiedMany(); the answers are replay()'s.
+std::vector<bool> replayBatched(VisitedMemory& memory, const std::vector<MemoryCall>& calls);
 
 }  // namespace csfa

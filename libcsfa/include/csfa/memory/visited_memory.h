@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "csfa/geometry/aabb.h"
@@ -39,6 +40,12 @@ class VisitedMemory {
   // Whether the leaf containing `p` is occupied. Points outside the workspace are reported occupied
   // (nothing may be hypothesised there).
   virtual bool occupied(const Eigen::Vector3d& p) const = 0;
+  // occupied() of every point, answers[i] for points[i] (answers.size() >= points.size()): the
+  // planner's four neighbour look-ups at once. Backends may overlap their memory accesses (the hash
+  // prefetches every slot before reading one); the answers are occupied()'s. Default: one call each.
+  virtual void occupiedMany(std::span<const Eigen::Vector3d> points, std::span<bool> answers) const {
+    for (std::size_t i = 0; i < points.size(); ++i) answers[i] = occupied(points[i]);
+  }
   // Marks the leaf containing `p`; returns true if it was free. Outside the workspace: no-op, false.
   virtual bool occupy(const Eigen::Vector3d& p) = 0;
   virtual std::size_t occupiedLeaves() const = 0;

@@ -127,6 +127,7 @@ class CsfaPlanner final : public Planner {
   void report(const Hypothesis& h, const SensorPose& pose,
               const std::optional<Measurement>& reading) override;
   std::size_t openTargets() const override;
+  std::span<const Hypothesis> lastPushed() const override;
   const ScanResult& result() const override;
   ScanResult takeResult() override;
 

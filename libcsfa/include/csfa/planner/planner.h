@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "csfa/sensor/sensor.h"
@@ -82,6 +83,9 @@ class Planner {
   virtual void report(const Hypothesis& h, const SensorPose& pose,
                       const std::optional<Measurement>& reading) = 0;
   virtual std::size_t openTargets() const = 0;  // targets still waiting (for progress reports)
+  // The targets the last report() put on the open list, in push order (a hint for Sensor::prefetch;
+  // default: none). Valid until the next call of any other method.
+  virtual std::span<const Hypothesis> lastPushed() const { return {}; }
   virtual const ScanResult& result() const = 0;
   virtual ScanResult takeResult() = 0;  // ends the scan: the planner is spent afterwards
 };

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,12 @@ class Sensor {
   virtual std::optional<Measurement> measure(const SensorPose& pose) = 0;
   // Nominal distance from the tool centre point to the surface along the axis, mm.
   virtual double standoff() const = 0;
+
+  // A hint: the sensor may soon be asked to measure at these poses (the targets the planner has just
+  // put on its open list; some are dropped unmeasured). A sensor may prepare for them, or ignore the
+  // hint (default); what measure() returns must not depend on it. The simulated tri-laser casts their
+  // beams ahead as ray packets and keeps the hits until the pose is measured (tri_laser.h).
+  virtual void prefetch(std::span<const SensorPose> poses) { (void)poses; }
 
   // The optional rest of the interface has defaults that describe a sensor reading once, from the
   // requested pose, with nothing to report. The scan loop queries it after every measure().

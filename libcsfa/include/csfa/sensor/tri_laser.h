@@ -5,6 +5,7 @@
 // least three distance measurements" give the normal).
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "csfa/raycast/ray_caster.h"
 #include "csfa/sensor/sensor.h"
@@ -18,6 +19,18 @@ struct TriLaserOptions {
   double maxRange = 35.0;    // longest valid reading, mm; default 35; >= standoff
   double noiseSigma = 0.01;  // Gaussian range noise sigma, mm; default 0.01; [0, 1]
   std::uint64_t seed = 1;    // noise seed; same seed and poses give identical readings
+  bool speculative = false;  // cast the beams of prefetch() hints ahead, as ray packets; the readings
+                             // are identical either way (only the geometric hits are computed early).
+                             // Off by default: in CSFA's depth-first fill about half the pushed
+                             // targets are dropped unprobed, and a 12-ray packet costs more than half
+                             // of four poses' single rays (bench/README.md, speculation_speedup)
+};
+
+// What the speculative casts did: poses whose beams prefetch() cast, how many of those measure() then
+// used, and how many were overwritten unused by a later hint (the cache is direct-mapped). cast - used
+// were wasted: targets the planner dropped before probing, or evicted.
+struct SpeculationStats {
+  std::size_t cast = 0, used = 0, evicted = 0;
 };
 
 // Throws ParameterError naming the field when an option is out of range.
@@ -32,6 +45,11 @@ class TriLaser final : public Sensor {
   // `caster` must outlive the sensor.
   TriLaser(const RayCaster& caster, const TriLaserOptions& options);
   std::optional<Measurement> measure(const SensorPose& pose) override;
+  // Casts the beams of `poses` now (in packets through RayCaster::intersectMany) and keeps the hits
+  // until measure() is asked for that exact pose; the noise is still drawn in measure(). No-op when
+  // options().speculative is false.
+  void prefetch(std::span<const SensorPose> poses) override;
+  const SpeculationStats& speculation() const { return stats_; }
   double standoff() const override { return options_.standoff; }
   const TriLaserOptions& options() const { return options_; }
   // The noise stream.
@@ -40,11 +58,25 @@ class TriLaser final : public Sensor {
 
  private:
   double gaussian();
+  // The three beams at `pose` and the unit axis they travel along.
+  void beams(const SensorPose& pose, Ray (&rays)[3], Eigen::Vector3d& axis) const;
+  // Hits cast ahead for one pose; `pose` compared bit for bit.
+  struct Ahead {
+    SensorPose pose;
+    double distance[3] = {0, 0, 0};
+    std::uint8_t hit = 0;  // bit k: beam k hit
+    bool full = false;     // holds an unused cast
+  };
+  static std::size_t slotOf(const SensorPose& pose);
   const RayCaster& caster_;
   TriLaserOptions options_;
   std::mt19937_64 rng_;
   bool haveSpare_ = false;
   double spare_ = 0.0;
+  std::vector<Ahead> ahead_;  // direct-mapped on the pose, empty until the first prefetch()
+  std::vector<Ray> aheadRays_;
+  std::vector<std::optional<RayHit>> aheadHits_;
+  SpeculationStats stats_;
 };
 
 }  // namespace csfa

@@ -54,11 +54,13 @@ class PclKeyGrid {
     const std::uint32_t mask = depth_ >= 32 ? 0xFFFFFFFFu : ((1u << depth_) - 1u);
     return {axisKey(p.v[0], 0) & mask, axisKey(p.v[1], 1) & mask, axisKey(p.v[2], 2) & mask};
   }
+  // Only for points inBox(): then d >= 0, so truncation is floor (and cheaper than std::floor).
   std::uint32_t axisKey(float v, int a) const {
     const double d = v - min_[a];
     const double q = d * inverse_;
-    const double f = q - std::floor(q);
-    if (f > 1e-7 && f < 1.0 - 1e-7) return static_cast<std::uint32_t>(q);
+    const auto whole = static_cast<std::uint32_t>(q);
+    const double f = q - static_cast<double>(whole);
+    if (f > 1e-7 && f < 1.0 - 1e-7) return whole;
     return static_cast<std::uint32_t>(d / resolution_);
   }
 
