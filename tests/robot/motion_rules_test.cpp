@@ -187,9 +187,11 @@ TEST(MotionLimitDefault, ResolvedFromTheStepUnlessGivenOrSwitchedOff) {
   RobotSetup setup;
   setup.model = "ur10e";
   setup.base = Eigen::Isometry3d::Identity();
-  const double d3 = motionOptions(setup, 3.0, std::nullopt, 30.0).motionLimit;
+  const double d3 = motionOptions(setup, 3.0, 0.0, 30.0).motionLimit;
   EXPECT_DOUBLE_EQ(d3, defaultMotionLimit(3.0, 0.0, 30.0, setup.toolOffset));
-  EXPECT_NEAR(motionOptions(setup, 6.0, std::nullopt, 30.0).motionLimit, 2.0 * d3, 1e-15);  // linear in d
+  EXPECT_NEAR(motionOptions(setup, 6.0, 0.0, 30.0).motionLimit, 2.0 * d3, 1e-15);  // linear in d
+  // Without a curvature (--online, --leaf) there is no default.
+  EXPECT_TRUE(std::isinf(motionOptions(setup, 3.0, std::nullopt, 30.0).motionLimit));
   // Curvature adds the turn of the normal: more motion per step on a curved part.
   EXPECT_GT(motionOptions(setup, 3.0, 1.0 / 60.0, 30.0).motionLimit, 3.0 * d3);
   setup.motionLimit = 0.05;

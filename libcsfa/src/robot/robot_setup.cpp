@@ -51,8 +51,10 @@ MotionOptions motionOptions(const RobotSetup& o, double step, std::optional<doub
   MotionOptions m = o.motion;
   if (o.motionLimit)
     m.motionLimit = *o.motionLimit > 0.0 ? *o.motionLimit : std::numeric_limits<double>::infinity();
-  else
-    m.motionLimit = defaultMotionLimit(step, kappa.value_or(0.0), standoff, o.toolOffset);
+  else if (kappa)
+    m.motionLimit = defaultMotionLimit(step, *kappa, standoff, o.toolOffset);
+  else  // no curvature to bound a step's turn by (--online, --leaf): no limit
+    m.motionLimit = std::numeric_limits<double>::infinity();
   return m;
 }
 

@@ -39,7 +39,8 @@ void describeFields(RobotSetup& o, Fields&& f) {
   f("base", o.base, "X,Y,Z[,RX,RY,RZ]: robot base in world, mm, rotation vector in rad");
   f("motion_limit", o.motionLimit,
     "Push back targets whose least joint motion exceeds this, rad; 0 = none (default: 1.5 x one step's "
-    "motion, from the step, --kappa and the arm)");
+    "motion, from the step, the curvature of --kappa or --auto-leaf and the arm; none with --online or "
+    "--leaf)");
   f("motion_candidates", o.motion.candidates,
     "Targets tried from the top of the open list before a transit; >= 1");
   f("joint_weights", o.motion.weights, "W or W1,...,W6: weights of the joint motion cost sum w_j |dq_j|");
@@ -85,7 +86,10 @@ Ur10eOptions ur10eOptions(const RobotSetup& setup);
 // kappa = 1/60 mm, s = 30 mm.)
 double defaultMotionLimit(double step, double kappa, double standoff, double toolOffset);
 // setup.motion with motionLimit resolved: setup.motionLimit if given (0: none), else the default for
-// the scan's step, curvature (unset: 0) and stand-off.
+// the scan's step, curvature and stand-off. Without a curvature (--online, --leaf) there is no default:
+// a step's turn of the normal is then unbounded, and a flat part's limit (kappa = 0) pushes back most
+// steps on curved parts (measured with --online at d = 3 mm: the sphere's UR10e scan time 5.0x, the
+// bowl's 2.8x, with thousands of transits), so the limit stays off unless given.
 MotionOptions motionOptions(const RobotSetup& setup, double step, std::optional<double> kappa,
                             double standoff);
 
