@@ -107,7 +107,9 @@ Row scan(const csfa::TriangleMesh& mesh, const std::string& piece, const std::st
   if (mode == "online-noretry") o.creaseRetry = "off";
   if (mode == "auto-leaf") o.autoLeaf = true;
   if (mode == "eq3") o.kappa = csfa::meshes::pieceInfo(piece).kappaMax;
-  Row row{piece, mode, "", {}};
+  Row row;
+  row.piece = piece;
+  row.mode = mode;
   try {
     const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
     row.coverage = s.coverage;

@@ -14,6 +14,7 @@ set(CSFA_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=unde
 set(CSFA_SRC ${PROJECT_SOURCE_DIR}/libcsfa/src)
 add_library(csfa_fuzz_parsers STATIC
   ${CSFA_SRC}/io/scan_files.cpp
+  ${CSFA_SRC}/planner/planner.cpp
   ${CSFA_SRC}/io/internal/ply_header.cpp
   ${CSFA_SRC}/mesh/load.cpp
   ${CSFA_SRC}/mesh/triangle_mesh.cpp

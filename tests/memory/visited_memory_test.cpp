@@ -171,8 +171,9 @@ TEST(VisitedMemory, HashStaysUnderSixteenBytesPerLeaf) {
   for (int j = 0; j < 700; ++j)
     for (int i = 0; i < 700; ++i) {
       ASSERT_TRUE(m->occupy({i + 0.5, j + 0.5, 5.0}));
-      if ((i + 1) % 97 == 0 && m->occupiedLeaves() > 2000)
+      if ((i + 1) % 97 == 0 && m->occupiedLeaves() > 2000) {
         EXPECT_LE(double(m->bytes()) / double(m->occupiedLeaves()), 16.0 + 1e-9);
+      }
     }
   EXPECT_EQ(m->occupiedLeaves(), 490000u);
 }

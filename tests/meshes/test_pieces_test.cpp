@@ -551,9 +551,15 @@ TEST(CreasedPieces, LBracketFacesFaceTheScannedSide) {
   const TriangleMesh& m = piece("l_bracket");
   for (std::size_t f = 0; f < m.faces.size(); ++f) {
     const Eigen::Vector3d c = centroid(m, f), n = faceNormal(m, f);
-    if (c.x() < 119.9) EXPECT_GT(n.z(), 0.999) << "base";
-    if (c.x() > 120.1) EXPECT_GT(n.z(), 0.999) << "flange";
-    if (std::abs(c.x() - 120) < 1e-6) EXPECT_LT(n.x(), -0.999) << "web faces the base";
+    if (c.x() < 119.9) {
+      EXPECT_GT(n.z(), 0.999) << "base";
+    }
+    if (c.x() > 120.1) {
+      EXPECT_GT(n.z(), 0.999) << "flange";
+    }
+    if (std::abs(c.x() - 120) < 1e-6) {
+      EXPECT_LT(n.x(), -0.999) << "web faces the base";
+    }
   }
 }
 
@@ -564,7 +570,9 @@ TEST(CreasedPieces, ProfileFilletsTrimTheRunsAndKeepTheCorner) {
   const TriangleMesh m = extrudedProfile(o);
   // The arc's vertices lie on the circle about (40, 10) in the x-z plane, radius 10.
   for (const auto& v : m.vertices)
-    if (v.x() > 40 + 1e-9 && v.z() < 10 - 1e-9) EXPECT_NEAR(std::hypot(v.x() - 40, v.z() - 10), 10, 1e-9);
+    if (v.x() > 40 + 1e-9 && v.z() < 10 - 1e-9) {
+      EXPECT_NEAR(std::hypot(v.x() - 40, v.z() - 10), 10, 1e-9);
+    }
   EXPECT_TRUE(creaseAngles(m, 30).empty()) << "a fillet leaves no crease";
   o.segments[0].length = 15;  // shorter than its trim plus the start
   EXPECT_NO_THROW(extrudedProfile(o));
@@ -591,16 +599,17 @@ TEST(CreasedPieces, FilletedBoxAreaAndCreases) {
   EXPECT_EQ(creaseAngles(m, 30), (std::set<double>{-90.0}));
   for (std::size_t f = 0; f < m.faces.size(); ++f) {
     const Eigen::Vector3d c = centroid(m, f), n = faceNormal(m, f);
-    if (c.z() > o.height - 1e-9)
+    if (c.z() > o.height - 1e-9) {
       EXPECT_GT(n.z(), 0.999);
-    else
+    } else
       EXPECT_GT(n.dot(Eigen::Vector3d(c.x(), c.y(), 0).normalized()), 0.0) << "walls face outwards";
   }
   // The fillets: wall vertices near the (-x, -y) corner lie on the circle of radius 15 about its centre.
   const Eigen::Vector2d centre(-o.length / 2 + o.radii[3], -o.width / 2 + o.radii[3]);
   for (const auto& v : m.vertices)
-    if (v.z() < o.height - 1e-9 && v.x() < centre.x() - 1e-9 && v.y() < centre.y() - 1e-9)
+    if (v.z() < o.height - 1e-9 && v.x() < centre.x() - 1e-9 && v.y() < centre.y() - 1e-9) {
       EXPECT_NEAR((Eigen::Vector2d(v.x(), v.y()) - centre).norm(), o.radii[3], 1e-9);
+    }
   FilletedBoxOptions bad;
   bad.radii[1] = 40;
   EXPECT_THROW(filletedBox(bad), ParameterError);

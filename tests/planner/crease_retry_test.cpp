@@ -137,7 +137,9 @@ TEST_P(AnalyticCrease, RetriesCrossTheCreaseAndCoverItsBand) {
     coveredAfter += covered(after.points, q);
   }
   EXPECT_GE(coveredAfter, coveredBefore) << bend;
-  if (std::abs(bend) > 90) EXPECT_GT(coveredAfter, coveredBefore) << bend;
+  if (std::abs(bend) > 90) {
+    EXPECT_GT(coveredAfter, coveredBefore) << bend;
+  }
   std::size_t far = 0, farCovered = 0;
   for (const auto& q : with.samples(15, 1.0)) {
     const double u = (q - Eigen::Vector3d(0, q.y(), 0)).norm();

@@ -117,7 +117,8 @@ TEST_F(RobotCli, BadRobotOptionsAreOneLineErrors) {
         "--floor -50", "--robot ur10e --base 0,-700,-300 --head-radius 0",
         "--robot ur10e --base 0,-700,-300 --floor nan", "--avoid-collisions",
         "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-margin -1",
-        "--robot ur10e --base 0,-700,-300 --avoid-collisions --plan-iterations 0"}) {
+        "--robot ur10e --base 0,-700,-300 --avoid-collisions --plan-iterations 0", "--convex-rule",
+        "--robot ur10e --base 0,-700,-300 --joint-centring -1", "--stream-above -3"}) {
     const CliResult r = csfa(kPlate + args + " --out " + (dir_ / "bad").string(), dir_);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

@@ -40,7 +40,8 @@ std::vector<SensorPose> posesInBowl(int count, std::uint64_t seed) {
 
 bool same(const std::optional<Measurement>& a, const std::optional<Measurement>& b) {
   if (a.has_value() != b.has_value()) return false;
-  return !a || (a->point.array() == b->point.array()).all() && (a->normal.array() == b->normal.array()).all();
+  return !a ||
+         ((a->point.array() == b->point.array()).all() && (a->normal.array() == b->normal.array()).all());
 }
 
 class SensorState : public ::testing::Test {

@@ -167,7 +167,9 @@ TEST(ReadingsCsv, RoundTripIsBitExactAndMalformedLinesAreNamed) {
     EXPECT_EQ(back[i].pose.axis, a.pose.axis) << i;
     ASSERT_EQ(back[i].reading.has_value(), a.reading.has_value()) << i;
     noData = noData || !a.reading;
-    if (a.reading) EXPECT_EQ(back[i].reading->point, a.reading->point) << i;
+    if (a.reading) {
+      EXPECT_EQ(back[i].reading->point, a.reading->point) << i;
+    }
   }
   EXPECT_TRUE(noData);  // the rim of the square gave no-data lines too
   const std::string header =

@@ -15,6 +15,8 @@
 
 namespace csfa::internal {
 
+__extension__ typedef unsigned __int128 Wide;  // the 128-bit product of the range reduction
+
 namespace {
 
 // Leaves are grouped in bricks of 4 x 4 x 4; a slot holds a brick's key and a 64-bit occupancy mask.
@@ -113,7 +115,7 @@ class BrickSet {
   // Multiply-shift range reduction: capacities need not be powers of two, so growth by 1.5x keeps the
   // table between 50% and 80% full.
   std::size_t slot(std::uint64_t brick) const {
-    return static_cast<std::size_t>((static_cast<unsigned __int128>(mix(brick)) * slots_.size()) >> 64);
+    return static_cast<std::size_t>((static_cast<Wide>(mix(brick)) * slots_.size()) >> 64);
   }
   std::size_t next(std::size_t i) const { return i + 1 == slots_.size() ? 0 : i + 1; }
   void rebuild(std::size_t capacity) {

@@ -16,6 +16,7 @@ void validate(const RobotSetup& o) {
                                                : "motion_limit",
                            "needs a robot (robot ur10e)");
     if (o.avoidCollisions) throw ParameterError("avoid_collisions", "needs a robot (robot ur10e)");
+    if (o.motion.convexRule) throw ParameterError("convex_rule", "needs a robot (robot ur10e)");
     return;
   }
   if (o.model != "ur10e") throw ParameterError("robot", "unknown robot '" + o.model + "' (expected ur10e)");
