@@ -170,6 +170,7 @@ int main(int argc, char** argv) {
       if (robot) {
         o.robot.model = "ur10e";
         o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(base[0], base[1], base[2]));
+        o.robot.motionLimit = 0.0;  // none: the planners compared without the push-back policy
         o.evaluate = false;
         const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
         r.robotSeconds = s.robot ? s.robot->totalSeconds() : -1.0;
