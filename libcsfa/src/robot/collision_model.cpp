@@ -430,28 +430,9 @@ class MeshDistance : public internal::BodyDistance {
       const TriangleTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
       return internal::boxBound(c, blo, bhi, node.lo, node.hi);
     };
-    double best = std::numeric_limits<double>::infinity();
-    std::vector<std::pair<int, double>> stack{{0, bound(0)}};
-    while (!stack.empty() && best > 0.0) {
-      const auto [n, lb] = stack.back();
-      stack.pop_back();
-      if (lb >= best || lb * (1.0 + kRelErr) >= best) continue;
-      const TriangleTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
-      if (node.left < 0) {
-        for (std::size_t i = node.begin; i < node.end && best > 0.0; ++i)
-          best = std::min(best, triangleDistance(*shape, c, tf, tree_.tris[tree_.order[i]]));
-        continue;
-      }
-      const double bl = bound(node.left), br = bound(node.right);
-      if (bl <= br) {  // the nearer child is taken first
-        stack.push_back({node.right, br});
-        stack.push_back({node.left, bl});
-      } else {
-        stack.push_back({node.left, bl});
-        stack.push_back({node.right, br});
-      }
-    }
-    return std::max(best, 0.0);
+    return internal::nearestFirst(
+        tree_.nodes, std::numeric_limits<double>::infinity(), kRelErr, bound,
+        [&](std::size_t i) { return triangleDistance(*shape, c, tf, tree_.tris[tree_.order[i]]); });
   }
   double lowerBound(const Capsule& c) const override {
     Eigen::Vector3d lo, hi;

@@ -93,28 +93,9 @@ class CloudDistance : public internal::BodyDistance {
       const PointTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
       return internal::boxBound(c, blo, bhi, node.lo, node.hi) - margin_;
     };
-    std::vector<std::pair<int, double>> stack{{0, bound(0)}};
-    while (!stack.empty() && best > 0.0) {
-      const auto [n, lb] = stack.back();
-      stack.pop_back();
-      if (lb > 0.0 && lb * (1.0 + kRelErr) >= best) continue;
-      if (lb >= best) continue;
-      const PointTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
-      if (node.left < 0) {
-        for (std::size_t i = node.begin; i < node.end; ++i)
-          best = std::min(best, internal::pointBodyDistance(pts_[tree_.order[i]], c) - margin_);
-        continue;
-      }
-      const double bl = bound(node.left), br = bound(node.right);
-      if (bl <= br) {  // the nearer child is taken first
-        stack.push_back({node.right, br});
-        stack.push_back({node.left, bl});
-      } else {
-        stack.push_back({node.left, bl});
-        stack.push_back({node.right, br});
-      }
-    }
-    return std::max(best, 0.0);
+    return internal::nearestFirst(tree_.nodes, best, kRelErr, bound, [&](std::size_t i) {
+      return internal::pointBodyDistance(pts_[tree_.order[i]], c) - margin_;
+    });
   }
   double lowerBound(const Capsule& c) const override {
     if (pts_.empty()) return std::numeric_limits<double>::infinity();
