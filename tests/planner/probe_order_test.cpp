@@ -175,6 +175,67 @@ TEST(ProbeOrder, PreferKeepsRowsParallelToTheAxisOfACylinder) {
   EXPECT_GT(along + across, 0.99);
 }
 
+// Share of the probes' moves of about one step (d = 3 mm) that run along unit `axis` (cos > 0.98).
+double shareAlong(const ScanResult& r, const Eigen::Vector3d& axis) {
+  std::size_t steps = 0, along = 0;
+  for (std::size_t i = 1; i < r.probeCount(); ++i) {
+    const Eigen::Vector3d move = r.probe(i).target - r.probe(i - 1).target;
+    if (move.norm() > 1.2 * 3.0) continue;
+    ++steps;
+    if (std::abs(move.normalized().dot(axis)) > 0.98) ++along;
+  }
+  return double(along) / double(steps);
+}
+
+TEST(ProbeOrder, ShortestRowsRunAcrossTheGivenDirection) {
+  // On the plane (normal z) the tangent frame is x = X, y = Y: rows along Y by default, as lifo's stack
+  // runs, and along whichever axis is more nearly perpendicular to rowsAcross.
+  PlaneSensor sensor(30.0);
+  for (const auto& [across, rows] :
+       {std::pair<std::optional<Eigen::Vector3d>, Eigen::Vector3d>{std::nullopt, Eigen::Vector3d::UnitY()},
+        {Eigen::Vector3d(1, 0.2, 0), Eigen::Vector3d::UnitY()},
+        {Eigen::Vector3d(0.2, -1, 0.5), Eigen::Vector3d::UnitX()}}) {
+    CsfaOptions o = planeOptions(3.0, 30.0);
+    o.order = ProbeOrder::Shortest;
+    o.rowsAcross = across;
+    const ScanResult r = testing::scanOnce(sensor, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, o);
+    // 10 probes per row of the 30 mm square: one move in ten changes rows.
+    EXPECT_GT(shareAlong(r, rows), 0.75) << rows.transpose();
+    EXPECT_LT(shareAlong(r, rows.cross(Eigen::Vector3d::UnitZ())), 0.25) << rows.transpose();
+  }
+  CsfaOptions o = planeOptions(3.0, 30.0);
+  o.order = ProbeOrder::Shortest;
+  o.rowsAcross = Eigen::Vector3d(0, std::nan(""), 0);
+  try {
+    validate(o);
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.option(), "rows_across");
+  }
+}
+
+TEST(ProbeOrder, WithARobotTheShortestRowsRunAroundItsBase) {
+  // The base joint sweeps rows normal to the horizontal direction from the base to the part: a base on
+  // -X gives rows along Y, a base on -Y rows along X, and --prefer still decides when given.
+  SimulatedScanOptions o;
+  o.step = 3.0;
+  o.online = true;
+  o.order = ProbeOrder::Shortest;
+  o.robot.model = "ur10e";
+  const TriangleMesh plate = meshes::makePiece("flat_plate");
+  for (const auto& [base, rows] : {std::pair{Eigen::Vector3d(-650, 0, -300), Eigen::Vector3d::UnitY()},
+                                   std::pair{Eigen::Vector3d(0, -700, -300), Eigen::Vector3d::UnitX()}}) {
+    o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(base));
+    const SimulatedScan s = simulateScan(plate, o);
+    EXPECT_GT(shareAlong(s.scan, rows), 0.8) << base.transpose();
+    EXPECT_LT(shareAlong(s.scan, rows.cross(Eigen::Vector3d::UnitZ())), 0.2) << base.transpose();
+  }
+  o.prefer = Eigen::Vector3d::UnitX();  // base still on -Y: rows along the preferred X
+  EXPECT_GT(shareAlong(simulateScan(plate, o).scan, Eigen::Vector3d::UnitX()), 0.8);
+  o.prefer = Eigen::Vector3d::UnitY();
+  EXPECT_GT(shareAlong(simulateScan(plate, o).scan, Eigen::Vector3d::UnitY()), 0.8);
+}
+
 // The shortest order's step as it was first written, over a std::deque: the oracle for the open list.
 std::vector<Hypothesis> referenceNearestToTop(std::deque<Hypothesis>& open, const Eigen::Vector3d& last,
                                               const std::function<bool(const Eigen::Vector3d&)>& occupied) {

@@ -70,6 +70,8 @@ void validate(const CsfaOptions& o) {
     throw ParameterError("prefer", "applies to --order scanline or shortest, not lifo");
   if (o.prefer && (!o.prefer->allFinite() || !(o.prefer->norm() > 0.0)))
     throw ParameterError("prefer", "must be a finite non-zero direction");
+  if (o.rowsAcross && (!o.rowsAcross->allFinite() || !(o.rowsAcross->norm() > 0.0)))
+    throw ParameterError("rows_across", "must be a finite non-zero direction");
   validate(o.retry);
 }
 
@@ -130,6 +132,17 @@ RowFrame rowFrame(const Eigen::Vector3d& n, const TangentFrame& f, const RowFram
   if (r.c.dot(ref.c) < 0.0) r.c = -r.c;
   r.extension = ref.extension;
   return r;
+}
+
+// The shortest order's first row (CsfaOptions::rowsAcross): along the frame axis more nearly
+// perpendicular to `across` when given, else along f.y, the axis lifo's stack runs along (its +y is
+// pushed last). f.y keeps the coordinate of the frame's basis vector constant to first order, so rows are
+// near plane sections and the next row lies a step beside them rather than drifting towards them.
+RowFrame firstRow(const Eigen::Vector3d& n, const TangentFrame& f,
+                  const std::optional<Eigen::Vector3d>& across) {
+  const bool alongX = across && std::abs(f.x.dot(*across)) < std::abs(f.y.dot(*across));
+  const Eigen::Vector3d t = alongX ? f.x : f.y;
+  return {t, n.cross(t)};
 }
 
 // What a point hypothesised from a parent with row frame `p` by the step `move` inherits, and whether
@@ -249,6 +262,7 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
   if (options.order != ProbeOrder::Lifo) {
     bool rowChange = false;
     RowFrame ref{f.x, n.cross(f.x)};
+    if (options.order == ProbeOrder::Shortest) ref = firstRow(n, f, options.rowsAcross);
     if (h.parent >= 0) ref = inherit(rows[h.parent], h.point - result.points[h.parent], rowChange);
     const RowFrame r = rowFrame(n, f, ref, options.prefer);
     rows.push_back(r);

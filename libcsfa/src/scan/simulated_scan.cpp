@@ -107,6 +107,24 @@ Hypothesis resolveStart(const TriangleMesh& mesh, const SimulatedScanOptions& o)
   return {cp.point, n, -1};
 }
 
+namespace {
+// The shortest order's rows across the robot's reach (CsfaOptions::rowsAcross): the horizontal direction
+// (normal to the base's z axis) from the base to the start, so the base joint sweeps the rows, which costs
+// the arm the least motion per step. Not with --prefer, which sets the rows itself.
+ResolvedPlanner withRobotRows(const ResolvedPlanner& resolved, const RobotSetup& robot,
+                              const Hypothesis& start) {
+  ResolvedPlanner r = resolved;
+  if (!robot.enabled() || r.options.order != ProbeOrder::Shortest || r.options.prefer || r.options.rowsAcross)
+    return r;
+  const Eigen::Isometry3d base = ur10eOptions(robot).base;
+  const Eigen::Vector3d up = base.linear().col(2);
+  Eigen::Vector3d radial = start.point - base.translation();
+  radial -= radial.dot(up) * up;
+  if (radial.norm() > 1e-9 * (1.0 + start.point.norm())) r.options.rowsAcross = radial.normalized();
+  return r;
+}
+}  // namespace
+
 SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedScanOptions& o,
                        const ResolvedPlanner& resolved, Robot* robot) {
   SimulatedScan out;
@@ -132,7 +150,7 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
                              out.workspace, std::nullopt});
     if (o.robot.avoidCollisions) loop->avoid = AvoidanceSetup{o.robot.geometry, o.robot.avoidance};
   }
-  const std::unique_ptr<Planner> planner = makePlanner(resolved);
+  const std::unique_ptr<Planner> planner = makePlanner(withRobotRows(resolved, o.robot, start));
   planner->streamProbes(o.stream);
   const auto t0 = std::chrono::steady_clock::now();
   DriveResult r = drive(*planner, probe, start, {o.progress, 100000, o.cancel}, loop ? &*loop : nullptr);

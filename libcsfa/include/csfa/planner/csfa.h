@@ -75,7 +75,8 @@ enum class ProbeOrder {
              // free open hypotheses no more than d/4 farther than the nearest, the one with the fewest
              // free neighbours (then the nearest, then the topmost) instead: the frontier is followed;
              // when the top is one step on, a free hypothesis as near (+ d/4) with fewer free
-             // neighbours than the top goes first (a row's end, a point beyond the rim)
+             // neighbours than the top goes first (a row's end, a point beyond the rim); the first row
+             // runs as CsfaOptions::rowsAcross says
 };
 ProbeOrder parseProbeOrder(
     const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError
@@ -109,9 +110,15 @@ struct CsfaOptions {
   std::size_t probeBudget = 0;          // stop after this many probes; 0 = none (Literal: 0 means 2e7)
   bool recordDropped = false;           // keep aliased hypotheses in ScanResult::dropped (diagnostics, tests)
   ProbeOrder order = ProbeOrder::Lifo;  // see ProbeOrder; default lifo
-  std::optional<Eigen::Vector3d> prefer;  // row direction, projected into each tangent plane; non-zero,
-                                          // finite; scanline and shortest only; default none
-  CreaseRetryOptions retry;               // crease retries; default off
+  std::optional<Eigen::Vector3d> prefer;      // row direction, projected into each tangent plane; non-zero,
+                                              // finite; scanline and shortest only; default none
+  std::optional<Eigen::Vector3d> rowsAcross;  // shortest without prefer: its first row runs along the
+                                              // tangent frame axis more nearly perpendicular to this
+                                              // direction; default none: along the frame's y axis, as
+                                              // lifo's stack runs. A scan with a robot sets it to the
+                                              // horizontal direction from the base to the start, so that
+                                              // the base joint sweeps the rows; non-zero, finite
+  CreaseRetryOptions retry;                   // crease retries; default off
 };
 void validate(const CsfaOptions& options);  // throws ParameterError naming the option
 
