@@ -14,6 +14,7 @@
 #include "csfa/io/scan_files.h"
 #include "csfa/mesh/load.h"
 #include "csfa/meshes/test_pieces.h"
+#include "csfa/metrics/coverage.h"
 #include "mesh_source.h"
 #include "view_metrics.h"
 #include "view_page.h"

@@ -5,23 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <nanoflann.hpp>
 #include <optional>
 
 namespace csfa::cli {
 namespace {
-
-struct PointsAdaptor {
-  const std::vector<Eigen::Vector3d>& points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][static_cast<int>(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
-                                                   PointsAdaptor, 3, std::size_t>;
 
 using Cell = std::array<long, 3>;
 
@@ -64,21 +51,6 @@ FaceGrid bucketFaces(const TriangleMesh& mesh) {
 }
 
 }  // namespace
-
-std::vector<double> nearestNeighbourDistances(const std::vector<Eigen::Vector3d>& points) {
-  std::vector<double> out(points.size(), std::numeric_limits<double>::infinity());
-  if (points.size() < 2) return out;
-  const PointsAdaptor adaptor{points};
-  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(12));
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    std::array<std::size_t, 2> index{};
-    std::array<double, 2> squared{};
-    tree.knnSearch(points[i].data(), 2, index.data(), squared.data());
-    // The nearest is the point itself unless a duplicate ties with it; either way the second is the answer.
-    out[i] = std::sqrt(squared[1]);
-  }
-  return out;
-}
 
 MeshProximity proximityToMesh(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points) {
   const FaceGrid grid = bucketFaces(mesh);

@@ -7,9 +7,6 @@
 
 namespace csfa::cli {
 
-// Distance from each point to the nearest *other* point of the cloud, mm (+inf for a single point).
-std::vector<double> nearestNeighbourDistances(const std::vector<Eigen::Vector3d>& points);
-
 struct MeshProximity {
   std::vector<double> distance;         // per point: exact distance to the surface, mm (the point error)
   std::vector<Eigen::Vector3d> normal;  // per point: unit normal (sensor side) of the nearest face

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <random>
 
 #include "csfa/meshes/test_pieces.h"
@@ -30,6 +31,27 @@ TEST(NearestDistances, EqualsBruteForceExactlyAndIsThreadCountIndependent) {
     for (const auto& p : points) best = std::min(best, (p - queries[i]).squaredNorm());
     ASSERT_EQ(parallel[i], std::sqrt(best)) << i;
   }
+}
+
+// Each point's nearest other point: brute force in double, 0 for a duplicate, +inf alone.
+TEST(NearestNeighbourDistances, EqualsBruteForceOverTheOtherPoints) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-100.0, 100.0);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 2000; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+  points.push_back(points[7]);
+  const auto d = nearestNeighbourDistances(points);
+  ASSERT_EQ(d.size(), points.size());
+  EXPECT_EQ(d[7], 0.0);
+  EXPECT_EQ(d.back(), 0.0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    double best = 1e300;
+    for (std::size_t j = 0; j < points.size(); ++j)
+      if (j != i) best = std::min(best, (points[j] - points[i]).squaredNorm());
+    ASSERT_EQ(d[i], std::sqrt(best)) << i;
+  }
+  EXPECT_TRUE(std::isinf(nearestNeighbourDistances({Eigen::Vector3d::Zero()})[0]));
+  EXPECT_TRUE(nearestNeighbourDistances({}).empty());
 }
 
 TEST(DistancesToBoundary, ThreadCountIndependent) {

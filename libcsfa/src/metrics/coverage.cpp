@@ -134,6 +134,25 @@ double sqrDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 }  // namespace
 
+std::vector<double> nearestNeighbourDistances(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<double> out(points.size(), std::numeric_limits<double>::infinity());
+  if (points.size() < 2) return out;
+  const PointsAdaptor adaptor{points};
+  const Tree t(adaptor);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        std::size_t index[2] = {0, 0};
+                        double squared[2] = {0.0, 0.0};
+                        t.index.knnSearch(points[i].data(), 2, index, squared);
+                        // The nearest is the point itself unless a duplicate ties with it; either way
+                        // the second is the answer.
+                        out[i] = std::sqrt(squared[1]);
+                      }
+                    });
+  return out;
+}
+
 std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
                                      const std::vector<Eigen::Vector3d>& queries) {
   std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());

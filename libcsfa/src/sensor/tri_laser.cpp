@@ -9,6 +9,7 @@
 
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"
+#include "sensor/internal/beam_rig.h"
 #include "sensor/internal/sensor_state.h"
 
 namespace csfa {
@@ -71,21 +72,7 @@ void TriLaser::restoreState(const std::string& state) {
 }
 
 // Box-Muller on the raw 64-bit stream, so readings are identical across standard libraries.
-double TriLaser::gaussian() {
-  if (haveSpare_) {
-    haveSpare_ = false;
-    return spare_;
-  }
-  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
-  double u1 = 0.0;
-  while (u1 <= 0.0) u1 = static_cast<double>(rng_() >> 11) * kScale;
-  const double u2 = static_cast<double>(rng_() >> 11) * kScale;
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 2.0 * std::numbers::pi * u2;
-  spare_ = radius * std::sin(angle);
-  haveSpare_ = true;
-  return radius * std::cos(angle);
-}
+double TriLaser::gaussian() { return internal::boxMuller(rng_, haveSpare_, spare_); }
 
 void TriLaser::beams(const SensorPose& pose, Ray (&rays)[3], Eigen::Vector3d& axis) const {
   axis = pose.axis.normalized();

@@ -60,6 +60,10 @@ CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eige
 std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
                                      const std::vector<Eigen::Vector3d>& queries);
 
+// Distance from each point to the nearest other of `points` (0 for a duplicate), mm; +inf when there is
+// no other point.
+std::vector<double> nearestNeighbourDistances(const std::vector<Eigen::Vector3d>& points);
+
 // Distance from each query to the nearest boundary edge of `mesh`, computed exactly against the edge
 // segments near each query; +inf where no boundary edge lies within `maxDistance` (always, for a
 // closed mesh).
