@@ -236,6 +236,22 @@ TEST(ProbeOrder, WithARobotTheShortestRowsRunAroundItsBase) {
   EXPECT_GT(shareAlong(simulateScan(plate, o).scan, Eigen::Vector3d::UnitY()), 0.8);
 }
 
+TEST(ProbeOrder, ShortestProbesTheRimsOfVoidsAsItPasses) {
+  // A neighbour within a step of a probe that read nothing counts as not free, so the hypotheses on a
+  // void's rim are taken while the rows pass them, not fetched at the end by long moves: the moves
+  // longer than 2d that end at a no-data probe are under 1 % of the path (2.1 % when the void counted
+  // as free ground).
+  const SimulatedScan s = scanPiece("plate_with_voids", ProbeOrder::Shortest, true);
+  double path = 0.0, toNoData = 0.0;
+  for (std::size_t i = 1; i < s.scan.probeCount(); ++i) {
+    const double move = (s.scan.probe(i).target - s.scan.probe(i - 1).target).norm();
+    path += move;
+    if (move > 2.0 * 3.0 && s.scan.probe(i).outcome != ProbeOutcome::Surface) toNoData += move;
+  }
+  EXPECT_LT(toNoData, 0.01 * path);
+  EXPECT_GT(s.scan.boundaryProbes, 100u);  // the voids' rims were probed
+}
+
 // The shortest order's step as it was first written, over a std::deque: the oracle for the open list.
 std::vector<Hypothesis> referenceNearestToTop(std::deque<Hypothesis>& open, const Eigen::Vector3d& last,
                                               const std::function<bool(const Eigen::Vector3d&)>& occupied) {

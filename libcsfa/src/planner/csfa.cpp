@@ -6,6 +6,7 @@
 #include <deque>
 #include <limits>
 #include <string>
+#include <unordered_map>
 
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"
@@ -161,6 +162,37 @@ constexpr double kDegree = 0.017453292519943295;  // rad
 constexpr double kOneStepPerStep = 1.01;
 constexpr double kNearSlackPerStep = 0.25;
 constexpr double kKeepTop = 5.0;  // above any count of the four neighbours
+
+// Targets of the probes that returned no data, in a hash grid of cells one step wide: the shortest
+// order counts a neighbour within a step of one as not free (planner/csfa.h). A wrapped cell index only
+// adds candidates: the distance test is exact.
+class NoDataTargets {
+ public:
+  explicit NoDataTargets(double cell = 1.0) : cell_(cell) {}
+  void add(const Eigen::Vector3d& p) { cells_.emplace(key((p / cell_).array().floor()), p); }
+  // Whether a target lies within r <= the cell width of q: the cells the ball meets, at most two per axis.
+  bool within(const Eigen::Vector3d& q, double r) const {
+    if (cells_.empty()) return false;
+    const Eigen::Vector3d lo = ((q.array() - r) / cell_).floor(), hi = ((q.array() + r) / cell_).floor();
+    for (double x = lo.x(); x <= hi.x(); ++x)
+      for (double y = lo.y(); y <= hi.y(); ++y)
+        for (double z = lo.z(); z <= hi.z(); ++z)
+          for (auto [it, end] = cells_.equal_range(key(Eigen::Vector3d(x, y, z))); it != end; ++it)
+            if ((it->second - q).norm() <= r) return true;
+    return false;
+  }
+
+ private:
+  // Cell indices wrap at 2^21 per axis.
+  static std::uint64_t key(const Eigen::Vector3d& cell) {
+    const auto axis = [](double v) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(v)) & 0x1fffffu;
+    };
+    return axis(cell.x()) | axis(cell.y()) << 21 | axis(cell.z()) << 42;
+  }
+  double cell_;
+  std::unordered_multimap<std::uint64_t, Eigen::Vector3d> cells_;
+};
 }  // namespace
 
 struct CsfaPlanner::State {
@@ -174,6 +206,7 @@ struct CsfaPlanner::State {
   bool haveLast = false;
   std::unique_ptr<internal::CreaseRetries> retries;  // when options.retry.enabled
   std::vector<Hypothesis> pushed;                    // by the last report() (lastPushed)
+  NoDataTargets noData;                              // shortest only
 
   void drop(const Eigen::Vector3d& p) {
     ++result.aliased;
@@ -226,7 +259,8 @@ void CsfaPlanner::State::nearestToTop(bool nearTop) {
     int free = 0;
     for (const Eigen::Vector3d& dir : {f.x, Eigen::Vector3d(-f.x), f.y, Eigen::Vector3d(-f.y)}) {
       const Eigen::Vector3d q = h.point + d * dir;
-      if (options.workspace.contains(q) && !memory->occupied(q)) ++free;
+      if (options.workspace.contains(q) && !memory->occupied(q) && !noData.within(q, kOneStepPerStep * d))
+        ++free;
     }
     return double(free);
   };
@@ -299,6 +333,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   validate(options);
   State& s = *state_;
   s.options = options;
+  s.noData = NoDataTargets(kOneStepPerStep * options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
   const double cell = balls ? options.exclusionRadius : options.leafWidth;
   MemoryOptions memory{options.leafWidth, memoryBox(options.workspace, cell), options.memory};
@@ -393,6 +428,7 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
   if (tag) s.noteRetry(*tag);
   if (!surface) {
     ++s.result.boundaryProbes;
+    if (s.options.order == ProbeOrder::Shortest) s.noData.add(h.point);
     s.retryAfterNoData(h, tag);
     return;
   }

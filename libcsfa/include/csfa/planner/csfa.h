@@ -75,8 +75,10 @@ enum class ProbeOrder {
              // free open hypotheses no more than d/4 farther than the nearest, the one with the fewest
              // free neighbours (then the nearest, then the topmost) instead: the frontier is followed;
              // when the top is one step on, a free hypothesis as near (+ d/4) with fewer free
-             // neighbours than the top goes first (a row's end, a point beyond the rim); the first row
-             // runs as CsfaOptions::rowsAcross says
+             // neighbours than the top goes first (a row's end, a point beyond the rim). A neighbour
+             // within a step of a probe that read nothing counts as not free (it most likely lies off
+             // the surface), so a void's rim is taken as the rows pass it. The first row runs as
+             // CsfaOptions::rowsAcross says
 };
 ProbeOrder parseProbeOrder(
     const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError
