@@ -6,16 +6,18 @@
 //   auto-leaf         `--auto-leaf`: Eq. (3) leaf from the mesh's robust curvature (no retries)
 //   eq3               `--kappa <the piece's kappaMax>`: Eq. (3) leaf from the analytic curvature of
 //                     the faces and fillets (a sharp crease has none; no retries)
-// and tabulates coverage, raster coverage, over-sampling, largest gap, points, probes, retries (all
-// retries, those that read a point, and readings whose normal turned past 30 degrees) and the path
-// (sensor-origin moves between probes over probes x d).
+// and tabulates coverage, raster coverage, over-sampling, largest gap, points, probes, retries (the
+// ladders' retries and those that read a point), the fine steps along crease lines (`along`, and
+// those that read a point), readings whose normal turned past 30 degrees, and the path (sensor-origin
+// moves between probes over probes x d).
 // Where the online mode misses: the uncovered ground-truth samples (outside the rim band) of each
 // creased piece binned by their distance to the nearest crease line (mesh edges whose faces' normals
 // differ by more than 30 degrees) and, for comparison, how many samples lie in each bin.
 // Inputs: none (generated pieces). Outputs in --out (default notebooks-exports/creases): creases.csv
 // (one row per piece and mode), creases.md (the same as a table, then the band table) and band.csv
 // (piece, bin, samples, uncovered). A mode a piece rejects (Eq. (3) with a curvature too large for the
-// step) is a row with its one-line error. --pieces restricts the pieces (default all).
+// step) is a row with its one-line error. --pieces restricts the pieces, --modes the modes (default
+// all).
 // Command (from the repository root, a few minutes on 2 cores):
 //   nice build/experiments/creases --out notebooks-exports/creases
 #include <CLI/CLI.hpp>
@@ -43,7 +45,7 @@ namespace {
 struct Row {
   std::string piece, mode, error;
   csfa::CoverageReport coverage;
-  std::size_t probes = 0, retries = 0, retriesWithData = 0, sharpTurns = 0;
+  std::size_t probes = 0, retries = 0, retriesWithData = 0, along = 0, alongWithData = 0, sharpTurns = 0;
   double pathPerProbe = 0.0;  // path length / (probes x d)
   double pathLength = 0.0;    // mm
   std::vector<Eigen::Vector3d> points;
@@ -114,9 +116,12 @@ Row scan(const csfa::TriangleMesh& mesh, const std::string& piece, const std::st
     const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
     row.coverage = s.coverage;
     row.probes = s.scan.probeCount();
-    row.retries = s.scan.retries.size();
-    for (const auto& r : s.scan.retries)
-      row.retriesWithData += s.scan.probe(r.probe).outcome == csfa::ProbeOutcome::Surface ? 1 : 0;
+    for (const auto& r : s.scan.retries) {
+      const bool data = s.scan.probe(r.probe).outcome == csfa::ProbeOutcome::Surface;
+      const bool along = r.kind == csfa::RetryKind::Along;
+      (along ? row.along : row.retries) += 1;
+      (along ? row.alongWithData : row.retriesWithData) += data ? 1 : 0;
+    }
     row.sharpTurns = s.scan.sharpTurns;
     row.pathLength = s.path.pathLength;
     row.pathPerProbe = s.path.probes > 0 ? s.path.pathLength / (double(s.path.probes) * o.step) : 0.0;
@@ -134,11 +139,13 @@ int main(int argc, char** argv) {
       "Coverage of creased and smooth pieces: online with and without crease retries, auto-leaf, Eq. 3"};
   std::string out = "notebooks-exports/creases";
   std::vector<std::string> only;
+  const std::vector<std::string> all = {"online", "online-noretry", "auto-leaf", "eq3"};
+  std::vector<std::string> modes = all;
   app.add_option("--out", out, "Output folder");
   app.add_option("--pieces", only, "Pieces to scan (default all)");
+  app.add_option("--modes", modes, "Modes to run (default all)")->check(CLI::IsMember(all));
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
-  const std::vector<std::string> modes = {"online", "online-noretry", "auto-leaf", "eq3"};
   std::vector<Row> rows;
   std::vector<std::pair<std::string, std::array<std::array<std::size_t, 2>, kBins>>> bands;
   for (const auto& info : csfa::meshes::pieces()) {
@@ -154,33 +161,35 @@ int main(int argc, char** argv) {
   }
   std::ofstream csv(out + "/creases.csv");
   csv << "piece,mode,coverage,coverage_raster,over_sampling,largest_gap_mm,points,probes,retries,"
-         "retries_with_data,sharp_turns,path_per_probe_d,path_mm,error\n";
+         "retries_with_data,along,along_with_data,sharp_turns,path_per_probe_d,path_mm,error\n";
   std::ofstream md(out + "/creases.md");
   md << "# Creases: coverage by piece and mode (d = 3 mm, tri-laser)\n\n"
      << "Made by `experiments/creases.cpp` (its header has the modes and the command). Coverage: ground-"
         "truth samples within d of a point (rim band excluded); raster: within d/sqrt(2); over-sampling: "
         "points d^2 / area; path: sensor-origin moves between probes, over probes x d.\n\n"
      << "| piece | mode | coverage % | raster % | over-sampling | largest gap mm | points | probes | "
-        "retries | with data | sharp turns | path / probes·d | path m |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "retries | with data | along | with data | sharp turns | path / probes·d | path m |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const Row& r : rows) {
     if (!r.error.empty()) {
-      csv << r.piece << "," << r.mode << ",,,,,,,,,,\"" << r.error << "\"\n";
-      md << "| " << r.piece << " | " << r.mode << " | " << r.error << " ||||||||||\n";
+      csv << r.piece << "," << r.mode << ",,,,,,,,,,,,\"" << r.error << "\"\n";
+      md << "| " << r.piece << " | " << r.mode << " | " << r.error << " ||||||||||||\n";
       continue;
     }
     const csfa::CoverageReport& c = r.coverage;
-    std::snprintf(line, sizeof line, "%s,%s,%.6f,%.6f,%.4f,%.3f,%zu,%zu,%zu,%zu,%zu,%.4f,%.1f,\n",
+    std::snprintf(line, sizeof line, "%s,%s,%.6f,%.6f,%.4f,%.3f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.4f,%.1f,\n",
                   r.piece.c_str(), r.mode.c_str(), c.coverage, c.rasterCoverage, c.overSampling, c.largestGap,
-                  c.points, r.probes, r.retries, r.retriesWithData, r.sharpTurns, r.pathPerProbe,
-                  r.pathLength);
+                  c.points, r.probes, r.retries, r.retriesWithData, r.along, r.alongWithData, r.sharpTurns,
+                  r.pathPerProbe, r.pathLength);
     csv << line;
-    std::snprintf(line, sizeof line,
-                  "| %s | %s | %.2f | %.2f | %.3f | %.2f | %zu | %zu | %zu | %zu | %zu | %.2f | %.2f |\n",
-                  r.piece.c_str(), r.mode.c_str(), 100 * c.coverage, 100 * c.rasterCoverage, c.overSampling,
-                  c.largestGap, c.points, r.probes, r.retries, r.retriesWithData, r.sharpTurns,
-                  r.pathPerProbe, r.pathLength / 1000.0);
+    std::snprintf(
+        line, sizeof line,
+        "| %s | %s | %.2f | %.2f | %.3f | %.2f | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %.2f | %.2f "
+        "|\n",
+        r.piece.c_str(), r.mode.c_str(), 100 * c.coverage, 100 * c.rasterCoverage, c.overSampling,
+        c.largestGap, c.points, r.probes, r.retries, r.retriesWithData, r.along, r.alongWithData,
+        r.sharpTurns, r.pathPerProbe, r.pathLength / 1000.0);
     md << line;
   }
   std::ofstream bandCsv(out + "/band.csv");

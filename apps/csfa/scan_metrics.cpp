@@ -70,19 +70,22 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
 // The crease retries (planner/csfa.h): counts by kind, and one row per retry probe with its target, for
 // a figure of where they happened.
 nlohmann::json retryMetrics(const ScanResult& scan) {
-  std::size_t shorter = 0, tilted = 0, withData = 0;
+  std::size_t shorter = 0, tilted = 0, along = 0, withData = 0;
   nlohmann::json rows = nlohmann::json::array();
   for (const RetryRecord& r : scan.retries) {
     const ProbeRecord probe = scan.probe(r.probe);
     const bool surface = probe.outcome == ProbeOutcome::Surface;
-    (r.kind == RetryKind::Shorter ? shorter : tilted) += 1;
+    (r.kind == RetryKind::Shorter ? shorter : r.kind == RetryKind::Along ? along : tilted) += 1;
     withData += surface ? 1 : 0;
-    rows.push_back({r.probe, r.kind == RetryKind::Shorter ? "shorter" : "tilted", r.rung, surface,
-                    probe.target.x(), probe.target.y(), probe.target.z()});
+    const char* kind = r.kind == RetryKind::Shorter ? "shorter"
+                       : r.kind == RetryKind::Along ? "along"
+                                                    : "tilted";
+    rows.push_back({r.probe, kind, r.rung, surface, probe.target.x(), probe.target.y(), probe.target.z()});
   }
   return {{"count", scan.retries.size()},
           {"shorter", shorter},
           {"tilted", tilted},
+          {"along", along},
           {"with_data", withData},
           {"primary_probes", scan.primaryProbes},
           {"sharp_turns", scan.sharpTurns},

@@ -174,7 +174,7 @@ struct CsfaPlanner::State {
 
 // A probe that returned no data: the next free rung of its ladder (planner/csfa.h, "Crease retries").
 void CsfaPlanner::State::retryAfterNoData(const Hypothesis& h, const std::optional<internal::RetryTag>& tag) {
-  if (!retries || h.parent < 0) return;
+  if (!retries || h.parent < 0 || (tag && tag->along)) return;  // a fine step starts no ladder
   const Eigen::Vector3d& p = result.points[h.parent];
   const Eigen::Vector3d& n = result.normals[h.parent];
   Eigen::Vector3d t = tag ? tag->dir : Eigen::Vector3d(h.point - p);
@@ -189,8 +189,8 @@ void CsfaPlanner::State::retryAfterNoData(const Hypothesis& h, const std::option
 // Records the probe just taken as rung `tag.rung` of a ladder.
 void CsfaPlanner::State::noteRetry(const internal::RetryTag& tag) {
   const bool shorter = tag.rung <= static_cast<int>(options.retry.halvings);
-  result.retries.push_back(
-      {result.probeCount() - 1, shorter ? RetryKind::Shorter : RetryKind::Tilted, tag.rung});
+  const RetryKind kind = tag.along ? RetryKind::Along : shorter ? RetryKind::Shorter : RetryKind::Tilted;
+  result.retries.push_back({result.probeCount() - 1, kind, tag.rung});
 }
 
 // Shortest order: finds the free open hypothesis nearest to the last probe (dropping the taken ones met
@@ -400,12 +400,13 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
   // A shorter rung read its point: the crease still lies ahead along the ladder's direction, and the
   // new point's own step that way may never be probed (it falls in the failed step's leaf or ball). The
   // same ladder goes on from the new point with its next rung: the next halving, then the tilts.
-  if (tag && tag->rung <= static_cast<int>(s.options.retry.halvings)) {
+  if (tag && !tag->along && tag->rung <= static_cast<int>(s.options.retry.halvings)) {
     Eigen::Vector3d t = tag->dir - tag->dir.dot(n) * n;
     if (t.norm() > 0.0)
       s.retries->queue(static_cast<std::int64_t>(s.result.points.size()) - 1, p, n, t.normalized(),
                        tag->rung + 1);
   }
+  if (s.retries) s.retries->read(h, tag, s.result.points, s.result.normals);
 }
 
 std::size_t CsfaPlanner::openTargets() const {

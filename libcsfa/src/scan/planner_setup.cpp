@@ -145,6 +145,7 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.retry.halvings = o.creaseHalvings;
   c.retry.tiltDeg = o.creaseTilt;
   c.retry.aperture = o.creaseAperture;
+  c.retry.refine = o.creaseRefine;
   try {
     validate(c);
   } catch (const ParameterError& e) {

@@ -40,9 +40,20 @@
 // and every probe consumes a free cell (a leaf or ball of the memory, or a retry's pose ball):
 //   probes <= ScanResult::occupiedLeaves, which counts both.
 // (ScanResult::retries and ::primaryProbes report them; tests/planner/crease_retry_test.cpp checks
-// the bound on several pieces, orders and memories.) Every order and memory takes retries the same
-// way: a pending retry is served before the open list, and never tested against the leaf memory,
-// whose leaf its parent already holds.
+// the bound on several pieces, orders and memories.)
+// Fine steps along the crease line (refine N > 0). A footprint of radius a cannot read within about
+// a/2 of a crease from either face, and a reading straddling it (rungs H+1, H+2) lands about 3 mm off
+// the line: at the step d such readings cover the line only where the beam circle happens to be
+// turned favourably. So a near-crease rung that reads a point whose normal turned from its parent's
+// (by 5 degrees or more) starts a walk along the crease line c = n_parent x n, both ways: its pose
+// moved by s = d/2^N along c, and on from each fine step that reads a point whose normal stays within
+// 20 degrees of the previous one, until a step returns no data or finds its pose taken. Each fine
+// step consumes a free ball of radius s/2 in pose space (the pose as the point q + d n, as for the
+// retries), so the walks add a finite number of probes, and each is counted in occupiedLeaves:
+// probes <= ScanResult::occupiedLeaves still holds. They are RetryKind::Along records in
+// ScanResult::retries (rung: the fine step's position along its walk), outside the ladder bound. Every order
+// and memory takes retries the same way: a pending retry is served before the open list, and never tested
+// against the leaf memory, whose leaf its parent already holds.
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -91,6 +102,8 @@ struct CreaseRetryOptions {
                              // where the tilted retries aim; default 5; (0, 100]
   double sharpDeg = 30.0;    // a reading whose normal turns more than this from its parent's counts as a
                              // sharp turn (ScanResult::sharpTurns), degrees; default 30; (0, 180]
+  std::size_t refine = 1;    // N: fine steps along a crease line at d/2^N from a reading near it (a
+                             // near-crease rung's); 0 = none; default 1; [0, 3]
 };
 void validate(const CreaseRetryOptions& options);  // throws ParameterError naming the option
 // K: the most retries one failed primary probe can start (H + 2 with tilts, H without); 0 when off.

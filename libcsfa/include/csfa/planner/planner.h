@@ -122,11 +122,12 @@ class ProbeList {
 enum class RetryKind : std::uint8_t {
   Shorter,  // the same direction at a shorter step, d/2, d/4, ...
   Tilted,   // the sensor tilted about the crease axis towards the probable second face
+  Along,    // a fine step along a crease line from a reading near it (CreaseRetryOptions::refine)
 };
 struct RetryRecord {
   std::size_t probe = 0;  // index into the scan's probes (ScanResult::probe: its target and pose say where)
   RetryKind kind = RetryKind::Shorter;
-  int rung = 1;  // position on the failed step's ladder, 1 = first retry
+  int rung = 1;  // position on the failed step's ladder, 1 = first retry (Along: on its walk)
 };
 
 struct ScanResult {

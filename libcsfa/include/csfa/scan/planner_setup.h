@@ -62,6 +62,8 @@ struct PlannerSetup {
                                                           // [0, 80]
   double creaseAperture = CreaseRetryOptions{}.aperture;  // the sensor's footprint radius, mm; default 5
                                                           // (the tri-laser's beam circle); (0, 100]
+  std::size_t creaseRefine = CreaseRetryOptions{}.refine;  // N: fine steps d/2^N along a crease line;
+                                                           // 0 = none; default 1; [0, 3]
   // The spline baseline only (SplineOptions in planner/spline_planner.h has the meaning and ranges).
   std::optional<Eigen::Vector4d> domain;       // U0,V0,U1,V1 in the start's tangent plane, mm; default the
                                                // workspace's footprint
@@ -101,6 +103,8 @@ void describeFields(PlannerSetup& o, Fields&& f) {
     "80]");
   f("crease_aperture", o.creaseAperture,
     "Sensor footprint radius the tilted crease retries aim by, mm (the tri-laser's beam radius); (0, 100]");
+  f("crease_refine", o.creaseRefine,
+    "Crease retries: fine steps of d/2^N along a crease line from a reading near it (0: none); [0, 3]");
   f("planner", o.planner, "csfa (the paper's flood fill) or spline (global B-spline raster baseline)");
   f("domain", o.domain,
     "Spline: U0,V0,U1,V1 scan rectangle in the start's tangent plane, mm (default: the workspace's "

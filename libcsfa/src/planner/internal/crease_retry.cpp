@@ -1,5 +1,8 @@
 #include "planner/internal/crease_retry.h"
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -17,6 +20,8 @@ void validate(const CreaseRetryOptions& o) {
     throw ParameterError("crease_aperture", "must be in (0, 100] mm, got " + formatNumber(o.aperture));
   if (!(o.sharpDeg > 0.0 && o.sharpDeg <= 180.0))
     throw ParameterError("crease_sharp", "must be in (0, 180] degrees, got " + formatNumber(o.sharpDeg));
+  if (o.refine > 3)
+    throw ParameterError("crease_refine", "must be in [0, 3], got " + std::to_string(o.refine));
   if (o.enabled && o.halvings == 0 && o.tiltDeg == 0.0)
     throw ParameterError("crease_halvings", "crease retries need halvings > 0 or a tilt > 0");
 }
@@ -81,15 +86,141 @@ std::unique_ptr<VisitedMemory> balls(double radius, const Aabb& box) {
   m.workspace = box;
   return makeVisitedMemory(m);
 }
+
+// The fine step along a crease line, s = d / 2^N.
+double alongStep(const CreaseRetryOptions& o, double step) {
+  return std::ldexp(step, -static_cast<int>(o.refine));
+}
+// A walk starts from a reading whose normal turned at least this from its parent's, and goes on while
+// each reading's normal stays within kAlongTurnDeg of the one before.
+constexpr double kMinTurnDeg = 20.0;
+constexpr double kMaxTurnDeg = 150.0;
+constexpr double kAlongTurnDeg = 20.0;
+constexpr double kStraddleDeg = 3.0;
+constexpr double kWalkPointsPerStep = 0.6;
+constexpr double kLineReach = 1.0;
+constexpr int kAncestors = 4;   // how far back a walk's start looks for the other face
+constexpr int kFaceVotes = 10;  // readings sharing a normal bin that make it a face's normal
+constexpr double kBinsPerUnit =
+    50.0;  // normal bins: components rounded to 1/50 (about 1 degree)  // a walk ends at a reading more than
+           // this many d from its line  // a walk ends at a reading within 0.6 s of another walk's  // a fine
+           // step's reading within this of a face's normal is on that face
+double cosDeg(double deg) { return std::cos(deg * std::numbers::pi / 180.0); }
 }  // namespace
 
 CreaseRetries::CreaseRetries(const CreaseRetryOptions& options, double step, const Aabb& workspace)
     : options_(options),
       step_(step),
       points_(balls(fineRadius(options, step), workspace.grown(step))),
-      poses_(balls(fineRadius(options, step), workspace.grown(2 * step))) {}
+      poses_(balls(fineRadius(options, step), workspace.grown(2 * step))) {
+  if (options.refine > 0) {
+    along_ = balls(0.5 * alongStep(options, step), workspace.grown(2 * step));
+    alongPoints_ = balls(kWalkPointsPerStep * alongStep(options, step), workspace.grown(2 * step));
+  }
+}
 
 CreaseRetries::~CreaseRetries() = default;
+
+std::array<int, 3> CreaseRetries::normalBin(const Eigen::Vector3d& n) {
+  return {int(std::lround(kBinsPerUnit * n.x())), int(std::lround(kBinsPerUnit * n.y())),
+          int(std::lround(kBinsPerUnit * n.z()))};
+}
+
+std::size_t CreaseRetries::poseBalls() const {
+  return poses_->occupiedLeaves() + (along_ ? along_->occupiedLeaves() : 0);
+}
+
+bool CreaseRetries::queueAlong(const Hypothesis& h, const RetryTag& tag) {
+  if (!along_->occupy(h.point + step_ * h.normal)) return false;
+  pending_.push_front(h);
+  tags_[key(h.point)] = tag;
+  return true;
+}
+
+std::optional<Hypothesis> creaseLinePose(const CreaseRetryOptions& o, double d, const Eigen::Vector3d& p,
+                                         const Eigen::Vector3d& np, const Eigen::Vector3d& q,
+                                         const Eigen::Vector3d& nq, Eigen::Vector3d& along,
+                                         Eigen::Vector3d& onLine) {
+  const double turn = std::acos(std::clamp(np.dot(nq), -1.0, 1.0));
+  if (turn < kMinTurnDeg * std::numbers::pi / 180.0 || turn > kMaxTurnDeg * std::numbers::pi / 180.0)
+    return std::nullopt;
+  along = np.cross(nq).normalized();
+  // The point of the line n_p . x = n_p . p, n_q . x = n_q . q nearest the chord's midpoint.
+  Eigen::Matrix3d m;
+  m.row(0) = np.transpose();
+  m.row(1) = nq.transpose();
+  m.row(2) = along.transpose();
+  const Eigen::Vector3d x =
+      m.fullPivLu().solve(Eigen::Vector3d(np.dot(p), nq.dot(q), along.dot(0.5 * (p + q))));
+  onLine = x;
+  const double near = 2.0 * (o.aperture + d);
+  if (!x.allFinite() || (x - p).norm() > near || (x - q).norm() > near) return std::nullopt;
+  // The bisector, and the sensor's target moved by half the beam spread's depth, into the part at a
+  // convex crease (q bends away from n_p), out of it at a concave one, so the beams' ranges centre
+  // on the stand-off.
+  const Eigen::Vector3d bisector = (np + nq).normalized();
+  const double depth = 0.5 * o.aperture * std::tan(0.5 * turn);
+  const double side = (q - p).dot(np) < 0.0 ? -1.0 : 1.0;
+  return Hypothesis{x + side * depth * bisector, bisector, -1};
+}
+
+void CreaseRetries::read(const Hypothesis& h, const std::optional<RetryTag>& tag,
+                         std::span<const Eigen::Vector3d> points, std::span<const Eigen::Vector3d> normals) {
+  const auto index = static_cast<std::int64_t>(points.size()) - 1;
+  parentOf_.push_back(h.parent);
+  fine_.push_back(tag && tag->along);
+  if (!along_ || h.parent < 0) return;
+  const Eigen::Vector3d& nr = normals[index];
+  if (tag && tag->along) {
+    // A reading whose footprint lies on one face has that face's normal: off the line, the walk ends.
+    // One straddling the crease has a normal between them, the same all along a straight crease.
+    const double cosOff = cosDeg(kStraddleDeg);
+    if (nr.dot(tag->faces[0]) > cosOff || nr.dot(tag->faces[1]) > cosOff) return;
+    if (tag->rung > 1 && nr.dot(normals[h.parent]) < cosDeg(kAlongTurnDeg)) return;
+    // A reading more than d from the line cannot cover it: the line was guessed wrong or has ended.
+    const Eigen::Vector3d off = points[index] - tag->line;
+    if ((off - off.dot(tag->dir) * tag->dir).norm() > kLineReach * step_) return;
+    // A reading near one of another walk's: that walk has been along this line already.
+    if (!alongPoints_->occupy(points[index])) return;
+    const double s = alongStep(options_, step_);
+    RetryTag t = *tag;
+    t.parent = index;
+    t.rung = tag->rung + 1;
+    // From the line's first pose both ways, one after the other (the second queued goes first).
+    if (tag->rung == 1) {
+      t.dir = -tag->dir;
+      queueAlong(Hypothesis{h.point + s * t.dir, h.normal, index}, t);
+      t.dir = tag->dir;
+    }
+    queueAlong(Hypothesis{h.point + s * t.dir, h.normal, index}, t);
+    return;
+  }
+  // Face normals: a plane's readings share one normal, read again and again; readings that straddle
+  // a crease or lie on a curved surface scatter. A walk starts where the fill has crossed a crease from
+  // one face to another: this reading's normal and an ancestor's a few steps back are face normals
+  // that differ by kMinTurnDeg or more; the crease line is where their planes meet.
+  if (tag && tag->along) return;
+  if (++votes_[normalBin(nr)] < kFaceVotes) return;
+  std::int64_t a = h.parent;
+  for (int k = 0; k < kAncestors && a >= 0; ++k, a = parentOf_[a]) {
+    if (fine_[a] || normals[a].dot(nr) > cosDeg(kMinTurnDeg)) continue;
+    const auto it = votes_.find(normalBin(normals[a]));
+    if (it == votes_.end() || it->second < kFaceVotes) continue;
+    RetryTag t;
+    t.along = true;
+    t.parent = index;
+    Eigen::Vector3d line;
+    std::optional<Hypothesis> start =
+        creaseLinePose(options_, step_, points[a], normals[a], points[index], nr, t.dir, line);
+    if (!start) return;
+    start->parent = index;
+    t.faces[0] = normals[a];
+    t.faces[1] = nr;
+    t.line = line;
+    queueAlong(*start, t);
+    return;
+  }
+}
 
 bool CreaseRetries::queue(std::int64_t parent, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
                           const Eigen::Vector3d& t, int rung) {

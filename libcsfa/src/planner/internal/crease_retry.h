@@ -8,6 +8,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include "csfa/planner/csfa.h"
 
@@ -17,11 +19,23 @@ namespace csfa::internal {
 struct RetryTag {
   std::int64_t parent = -1;                        // index of the parent point in ScanResult::points
   Eigen::Vector3d dir = Eigen::Vector3d::UnitX();  // unit tangent direction of the failed step
-  int rung = 1;                                    // 1..K
+  int rung = 1;                                    // 1..K; for a fine step, its position on the walk
+  bool along = false;                              // a fine step along a crease line
+  Eigen::Vector3d faces[2];                        // a fine step's: the normals of the two faces
+  Eigen::Vector3d line = Eigen::Vector3d::Zero();  // a fine step's: a point of the crease line (dir)
 };
 
 // Rung `rung` (1..K) of the ladder from point p with unit normal n along unit tangent t for step d:
 // the retry's target and normal, and its kind. Nothing for a rung past the last.
+// The pose on the crease line where the tangent planes of (p, np) and (q, nq) meet, when the normal
+// turned by 20-150 degrees and the line lies within a + d of both points: aimed along the bisector of
+// the two normals at the line, moved by (a/2) tan(turn/2) into the part at a convex crease and out of
+// it at a concave one. `along` receives the line's unit direction np x nq.
+std::optional<Hypothesis> creaseLinePose(const CreaseRetryOptions& o, double d, const Eigen::Vector3d& p,
+                                         const Eigen::Vector3d& np, const Eigen::Vector3d& q,
+                                         const Eigen::Vector3d& nq, Eigen::Vector3d& along,
+                                         Eigen::Vector3d& onLine);
+
 struct Rung {
   Eigen::Vector3d point, normal;
   RetryKind kind = RetryKind::Shorter;
@@ -46,10 +60,18 @@ class CreaseRetries {
   void putBack(const Hypothesis& h);                  // a retry taken but not probed goes back in front
   std::optional<RetryTag> take(const Hypothesis& h);  // the tag of a retry being reported, if it is one
   bool isRetry(const Hypothesis& h) const;
-  void measured(const Eigen::Vector3d& p);                            // a point any probe measured
-  std::size_t poseBalls() const { return poses_->occupiedLeaves(); }  // retries queued so far
+  void measured(const Eigen::Vector3d& p);  // a point any probe measured
+  // The probe of `h` (a retry or fine step when `tag` is set) read the last of `points` (with the last
+  // of `normals`); called for every reading. Starts a walk along a crease line the fill has just
+  // crossed, or takes the walk `h` is on one step further (planner/csfa.h, "Fine steps along the
+  // crease line").
+  void read(const Hypothesis& h, const std::optional<RetryTag>& tag, std::span<const Eigen::Vector3d> points,
+            std::span<const Eigen::Vector3d> normals);
+  std::size_t poseBalls() const;  // retries and fine steps queued so far
 
  private:
+  // Queues the fine step `h` (in front: a walk runs to its end); false when its pose's ball is taken.
+  bool queueAlong(const Hypothesis& h, const RetryTag& tag);
   using Key = std::array<double, 3>;
   static Key key(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
   CreaseRetryOptions options_;
@@ -57,6 +79,12 @@ class CreaseRetries {
   std::deque<Hypothesis> pending_;
   std::map<Key, RetryTag> tags_;  // by target, for the retries queued or taken and not yet reported
   std::unique_ptr<VisitedMemory> points_, poses_;
+  std::vector<std::int64_t> parentOf_;  // per point read: the point its hypothesis came from, or -1
+  std::vector<bool> fine_;              // per point read: by a fine step
+  static std::array<int, 3> normalBin(const Eigen::Vector3d& n);
+  std::map<std::array<int, 3>, int> votes_;     // readings (not fine steps) per normal bin
+  std::unique_ptr<VisitedMemory> along_;        // the fine steps' pose balls (radius s/2); null when N = 0
+  std::unique_ptr<VisitedMemory> alongPoints_;  // the points fine steps read (radius 0.6 s)
 };
 
 }  // namespace csfa::internal
