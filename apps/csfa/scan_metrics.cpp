@@ -82,15 +82,18 @@ nlohmann::json retryMetrics(const ScanResult& scan) {
                                                     : "tilted";
     rows.push_back({r.probe, kind, r.rung, surface, probe.target.x(), probe.target.y(), probe.target.z()});
   }
-  return {{"count", scan.retries.size()},
-          {"shorter", shorter},
-          {"tilted", tilted},
-          {"along", along},
-          {"with_data", withData},
-          {"primary_probes", scan.primaryProbes},
-          {"sharp_turns", scan.sharpTurns},
-          {"columns", {"probe", "kind", "rung", "with_data", "x_mm", "y_mm", "z_mm"}},
-          {"rows", rows}};
+  nlohmann::json out = {{"count", scan.retries.size()},
+                        {"shorter", shorter},
+                        {"tilted", tilted},
+                        {"with_data", withData},
+                        {"primary_probes", scan.primaryProbes},
+                        {"sharp_turns", scan.sharpTurns},
+                        {"columns", {"probe", "kind", "rung", "with_data", "x_mm", "y_mm", "z_mm"}},
+                        {"rows", rows}};
+  // Fine steps along crease lines (CreaseRetryOptions::refine): only when there were any, so that the
+  // files of scans without them stay as they were.
+  if (along > 0) out["along"] = along;
+  return out;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -98,16 +99,32 @@ CsfaOptions creaseOptions(bool retries) {
   return o;
 }
 
-// The retry bound of planner/csfa.h, and every ladder's rungs increasing from 1 to at most K.
-void expectBounded(const ScanResult& r, const CreaseRetryOptions& o, const std::string& what) {
+// The retry bound of planner/csfa.h: the ladders' retries at most K per primary probe with rungs 1..K,
+// and every probe (primary, retry or fine step along a crease line) on a free cell; the fine steps'
+// poses (q + d n) pairwise at least their ball radius s/2 apart.
+void expectBounded(const ScanResult& r, const CreaseRetryOptions& o, const std::string& what,
+                   double step = 3.0) {
   const std::size_t k = maxRetriesPerProbe(o);
-  EXPECT_LE(r.retries.size(), k * r.primaryProbes) << what;
+  std::size_t ladder = 0;
+  std::vector<Eigen::Vector3d> fine;
+  for (const RetryRecord& retry : r.retries) {
+    EXPECT_GE(retry.rung, 1) << what;
+    if (retry.kind == RetryKind::Along) {
+      const ProbeRecord probe = r.probe(retry.probe);
+      fine.push_back(probe.target + step * (probe.pose.origin - probe.target).normalized());
+      continue;
+    }
+    ++ladder;
+    EXPECT_LE(retry.rung, static_cast<int>(k)) << what;
+  }
+  EXPECT_LE(ladder, k * r.primaryProbes) << what;
   EXPECT_EQ(r.probeCount(), r.primaryProbes + r.retries.size()) << what;
   EXPECT_LE(r.probeCount(), r.occupiedLeaves) << what << ": a probe without a free cell";
-  for (std::size_t i = 0; i < r.retries.size(); ++i) {
-    EXPECT_GE(r.retries[i].rung, 1) << what;
-    EXPECT_LE(r.retries[i].rung, static_cast<int>(k)) << what;
-  }
+  const double ball = 0.5 * std::ldexp(step, -static_cast<int>(o.refine));
+  std::size_t close = 0;
+  for (std::size_t i = 0; i < fine.size(); ++i)
+    for (std::size_t j = i + 1; j < fine.size(); ++j) close += (fine[i] - fine[j]).norm() < ball - 1e-9;
+  EXPECT_EQ(close, 0u) << what << ": two fine steps in one pose ball";
 }
 
 class AnalyticCrease : public ::testing::TestWithParam<double> {};
@@ -152,6 +169,50 @@ TEST_P(AnalyticCrease, RetriesCrossTheCreaseAndCoverItsBand) {
   expectBounded(after, creaseOptions(true).retry, "bend " + std::to_string(bend));
 }
 
+class AnalyticCreaseLine : public ::testing::TestWithParam<double> {};
+
+// The fine steps along the crease line (refine N = 1): the samples within 1 mm of the crease line,
+// which no reading of the fill and the ladders reaches on a right-angle crease, within d of a point,
+// and walks along the line that read most of their steps.
+TEST_P(AnalyticCreaseLine, FineStepsCoverTheCreaseBand) {
+  const double bend = GetParam();
+  CreaseSensor without(bend, 40, 60), with(bend, 40, 60);
+  const Hypothesis start{Eigen::Vector3d(-30, 0, 0), Eigen::Vector3d::UnitZ()};
+  CsfaOptions ladderOnly = creaseOptions(true);
+  ladderOnly.retry.refine = 0;
+  const ScanResult before = testing::scanOnce(without, start, ladderOnly);
+  const ScanResult after = testing::scanOnce(with, start, creaseOptions(true));
+  const auto covered = [](const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& q) {
+    for (const auto& p : pts)
+      if ((p - q).norm() <= 3.0) return true;
+    return false;
+  };
+  std::size_t band = 0, coveredBefore = 0, coveredAfter = 0;
+  for (const auto& q : with.samples(1.0, 0.25)) {
+    ++band;
+    coveredBefore += covered(before.points, q);
+    coveredAfter += covered(after.points, q);
+  }
+  std::size_t fine = 0, fineWithData = 0;
+  for (const RetryRecord& r : after.retries)
+    if (r.kind == RetryKind::Along) {
+      ++fine;
+      fineWithData += after.probe(r.probe).outcome == ProbeOutcome::Surface;
+    }
+  EXPECT_EQ(std::count_if(before.retries.begin(), before.retries.end(),
+                          [](const RetryRecord& r) { return r.kind == RetryKind::Along; }),
+            0);
+  EXPECT_GT(fine, 0u);
+  EXPECT_GE(fineWithData, 0.8 * fine) << bend;
+  EXPECT_GE(coveredAfter, 0.99 * band) << bend << ": " << coveredBefore << " without fine steps";
+  EXPECT_GE(coveredAfter, coveredBefore) << bend;
+  // At a right angle the fill and the ladders alone leave part of the band uncovered.
+  if (std::abs(bend) == 90.0) {
+    EXPECT_LT(coveredBefore, 0.99 * band) << bend;
+  }
+  expectBounded(after, creaseOptions(true).retry, "bend " + std::to_string(bend));
+}
+
 std::string bendName(const ::testing::TestParamInfo<double>& p) {
   return std::string(p.param > 0 ? "Convex" : "Concave") +
          std::to_string(static_cast<int>(std::abs(p.param)));
@@ -161,6 +222,7 @@ std::string bendName(const ::testing::TestParamInfo<double>& p) {
 // that point (planner/csfa.h) or the fill never crosses.
 INSTANTIATE_TEST_SUITE_P(Bends, AnalyticCrease, ::testing::Values(30.0, 150.0, -30.0), bendName);
 INSTANTIATE_TEST_SUITE_P(RightAngles, AnalyticCrease, ::testing::Values(90.0, -90.0), bendName);
+INSTANTIATE_TEST_SUITE_P(Bends, AnalyticCreaseLine, ::testing::Values(90.0, -90.0, 60.0, -60.0), bendName);
 
 TEST(CreaseRetry, LadderRungsAreTheDocumentedOnes) {
   CreaseRetryOptions o;
@@ -211,6 +273,37 @@ TEST(CreaseRetry, RejectsAbsurdOptions) {
   o.retry.halvings = 0;
   o.retry.tiltDeg = 0;
   EXPECT_THROW(validate(o), ParameterError);
+  o = creaseOptions(true);
+  o.retry.refine = 4;
+  EXPECT_THROW(validate(o), ParameterError);
+}
+
+// The fine steps' first pose on a right-angle crease between z = 0 (normal +z, x <= 0) and x = 0
+// (normal +x, z <= 0): on the bisector of the two normals, the line along y, the target moved by
+// (a/2) tan(45 deg) = a/2 from the line into the part (convex) or out of it (concave); nothing for a
+// turn under 20 degrees or a line far from the points.
+TEST(CreaseRetry, CreaseLinePoseAimsAtTheLineAlongTheBisector) {
+  const CreaseRetryOptions o;
+  const Eigen::Vector3d nA = Eigen::Vector3d::UnitZ(), nB = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d bisector = (nA + nB).normalized(), onLine(0, 7, 0);
+  Eigen::Vector3d along, line;
+  // Convex: the second point lies below the first one's plane.
+  auto pose = internal::creaseLinePose(o, 3.0, {-2, 7, 0}, nA, {0, 7.5, -3}, nB, along, line);
+  ASSERT_TRUE(pose);
+  EXPECT_NEAR(std::abs(along.y()), 1.0, 1e-12);
+  EXPECT_NEAR((line - Eigen::Vector3d(0, line.y(), 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((pose->normal - bisector).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((pose->point - (line - 0.5 * o.aperture * bisector)).norm(), 0.0, 1e-9);
+  // Concave: the wall x = 0 rises from the floor, normal -x.
+  pose = internal::creaseLinePose(o, 3.0, {-2, 7, 0}, nA, {0, 7, 3}, -nB, along, line);
+  ASSERT_TRUE(pose);
+  const Eigen::Vector3d inward = (nA - nB).normalized();
+  EXPECT_NEAR((pose->point - (line + 0.5 * o.aperture * inward)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((line - onLine).norm(), 0.0, 1e-9);
+  // A gentle turn is no crease; a line far from both points is no crease between them.
+  const Eigen::Vector3d tilted = Eigen::AngleAxisd(10 * kPi / 180, Eigen::Vector3d::UnitY()) * nA;
+  EXPECT_FALSE(internal::creaseLinePose(o, 3.0, {-2, 7, 0}, nA, {0, 7, -0.3}, tilted, along, line));
+  EXPECT_FALSE(internal::creaseLinePose(o, 3.0, {-40, 7, 0}, nA, {0, 7, -40}, nB, along, line));
 }
 
 SimulatedScan scanPiece(const std::string& piece, bool online, ProbeOrder order = ProbeOrder::Lifo,
@@ -269,13 +362,13 @@ TEST_P(NewPieceOnline, CoversAtLowOverSampling) {
   EXPECT_LE(s.coverage.overSampling, 1.5) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(CreasedPieces, NewPieceOnline, ::testing::Values("l_bracket"));
-// Missed so far (measured: filleted_box 98.08 %, stiffened_panel 96.94 %, creases 97.77 %, over-sampling
-// <= 1.18): what stays uncovered lies within about 2 mm of the crease lines (the band table of
-// experiments/creases), where no reading of the 5 mm beam circle falls. Run with
-// --gtest_also_run_disabled_tests to see them fail.
-INSTANTIATE_TEST_SUITE_P(DISABLED_CreasedPiecesMissed, NewPieceOnline,
-                         ::testing::Values("filleted_box", "stiffened_panel", "creases"));
+INSTANTIATE_TEST_SUITE_P(CreasedPieces, NewPieceOnline,
+                         ::testing::Values("l_bracket", "filleted_box", "stiffened_panel"));
+// Missed so far (measured 98.22 %, over-sampling 1.03): what stays uncovered lies on the two sharpest
+// convex ridges (120 and 150 degrees), where no tri-laser reading lands within d of the ridge line:
+// the straddling poses leave the range window and the square-on ones stop 4.3-5 mm short of it (the
+// band table of experiments/creases). Run with --gtest_also_run_disabled_tests to see it fail.
+INSTANTIATE_TEST_SUITE_P(DISABLED_CreasedPiecesMissed, NewPieceOnline, ::testing::Values("creases"));
 
 TEST(CreaseRetry, SmoothPieceKeepsItsFigures) {
   // No regression where there is no crease: the online mode's targets on a smooth piece with rims
