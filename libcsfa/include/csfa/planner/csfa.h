@@ -41,19 +41,25 @@
 //   probes <= ScanResult::occupiedLeaves, which counts both.
 // (ScanResult::retries and ::primaryProbes report them; tests/planner/crease_retry_test.cpp checks
 // the bound on several pieces, orders and memories.)
-// Fine steps along the crease line (refine N > 0). A footprint of radius a cannot read within about
-// a/2 of a crease from either face, and a reading straddling it (rungs H+1, H+2) lands about 3 mm off
-// the line: at the step d such readings cover the line only where the beam circle happens to be
-// turned favourably. So a near-crease rung that reads a point whose normal turned from its parent's
-// (by 5 degrees or more) starts a walk along the crease line c = n_parent x n, both ways: its pose
-// moved by s = d/2^N along c, and on from each fine step that reads a point whose normal stays within
-// 20 degrees of the previous one, until a step returns no data or finds its pose taken. Each fine
-// step consumes a free ball of radius s/2 in pose space (the pose as the point q + d n, as for the
-// retries), so the walks add a finite number of probes, and each is counted in occupiedLeaves:
-// probes <= ScanResult::occupiedLeaves still holds. They are RetryKind::Along records in
-// ScanResult::retries (rung: the fine step's position along its walk), outside the ladder bound. Every order
-// and memory takes retries the same way: a pending retry is served before the open list, and never tested
-// against the leaf memory, whose leaf its parent already holds.
+// Fine steps along the crease line (refine N > 0). A footprint of radius a reads no nearer to a crease
+// than a/2 to a from either face, depending on how the beam circle is turned, so at the step d
+// the crease line itself is within d of a reading only where the circle happens to be turned
+// favourably. A pose on the bisector of the two faces aimed at the crease line straddles it and reads
+// a point within d of the line and of both faces' first millimetre (2.9 mm off a right-angle crease,
+// 1.1-1.7 mm off 30-60 degree ones), so the planner walks such poses along the line at the fine step
+// s = d/2^N. Face normals are the normals many readings share (a plane's readings all read the
+// same; readings straddling a crease or on a curved surface scatter): a walk starts at a reading with
+// a face normal whose ancestor a few steps back has another face normal, turned by 20-150 degrees,
+// with the crease line where their tangent planes meet (within 2 (a + d) of both points). The first
+// pose is on the line (the target moved by (a/2) tan(turn/2) into the part at a convex crease and out
+// of it at a concave one, so that the beams' ranges centre on the stand-off); then the walk goes one
+// way and the other by s, each step taken only if the last one read a point that straddles the crease
+// (its normal more than 3 degrees from both faces' and within 20 of the step before), lies within d
+// of the line and not within 0.6 s of a point another walk read. Each fine step consumes a free ball
+// of radius s/2 in pose space (the pose as the point q + d n, as for the retries), so the walks add
+// a finite number of probes, counted in occupiedLeaves: probes <= ScanResult::occupiedLeaves still
+// holds. They are RetryKind::Along records in ScanResult::retries (rung: the step's position on its
+// walk), outside the ladders' bound of K per primary probe.
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -102,8 +108,8 @@ struct CreaseRetryOptions {
                              // where the tilted retries aim; default 5; (0, 100]
   double sharpDeg = 30.0;    // a reading whose normal turns more than this from its parent's counts as a
                              // sharp turn (ScanResult::sharpTurns), degrees; default 30; (0, 180]
-  std::size_t refine = 1;    // N: fine steps along a crease line at d/2^N from a reading near it (a
-                             // near-crease rung's); 0 = none; default 1; [0, 3]
+  std::size_t refine = 1;    // N: walks along crease lines at the fine step d/2^N (above); 0 = none;
+                             // default 1; [0, 3]
 };
 void validate(const CreaseRetryOptions& options);  // throws ParameterError naming the option
 // K: the most retries one failed primary probe can start (H + 2 with tilts, H without); 0 when off.

@@ -91,20 +91,16 @@ std::unique_ptr<VisitedMemory> balls(double radius, const Aabb& box) {
 double alongStep(const CreaseRetryOptions& o, double step) {
   return std::ldexp(step, -static_cast<int>(o.refine));
 }
-// A walk starts from a reading whose normal turned at least this from its parent's, and goes on while
-// each reading's normal stays within kAlongTurnDeg of the one before.
-constexpr double kMinTurnDeg = 20.0;
+// The walks along crease lines (planner/csfa.h, "Fine steps along the crease line").
+constexpr double kMinTurnDeg = 20.0;  // faces whose normals differ by 20-150 degrees meet at a crease
 constexpr double kMaxTurnDeg = 150.0;
-constexpr double kAlongTurnDeg = 20.0;
-constexpr double kStraddleDeg = 3.0;
-constexpr double kWalkPointsPerStep = 0.6;
-constexpr double kLineReach = 1.0;
-constexpr int kAncestors = 4;   // how far back a walk's start looks for the other face
-constexpr int kFaceVotes = 10;  // readings sharing a normal bin that make it a face's normal
-constexpr double kBinsPerUnit =
-    50.0;  // normal bins: components rounded to 1/50 (about 1 degree)  // a walk ends at a reading more than
-           // this many d from its line  // a walk ends at a reading within 0.6 s of another walk's  // a fine
-           // step's reading within this of a face's normal is on that face
+constexpr double kAlongTurnDeg = 20.0;      // a walk's reading turned more than this from the last ends it
+constexpr double kStraddleDeg = 3.0;        // a walk's reading this near a face's normal lies on that face
+constexpr double kWalkPointsPerStep = 0.6;  // a walk ends at a reading within 0.6 s of another walk's
+constexpr double kLineReach = 1.0;          // ... or more than this many d from its line
+constexpr int kAncestors = 4;               // how far back a walk's start looks for the other face
+constexpr int kFaceVotes = 10;              // readings sharing a normal bin that make it a face's normal
+constexpr double kBinsPerUnit = 50.0;       // normal bins: components rounded to 1/50 (about 1 degree)
 double cosDeg(double deg) { return std::cos(deg * std::numbers::pi / 180.0); }
 }  // namespace
 
@@ -199,7 +195,6 @@ void CreaseRetries::read(const Hypothesis& h, const std::optional<RetryTag>& tag
   // a crease or lie on a curved surface scatter. A walk starts where the fill has crossed a crease from
   // one face to another: this reading's normal and an ancestor's a few steps back are face normals
   // that differ by kMinTurnDeg or more; the crease line is where their planes meet.
-  if (tag && tag->along) return;
   if (++votes_[normalBin(nr)] < kFaceVotes) return;
   std::int64_t a = h.parent;
   for (int k = 0; k < kAncestors && a >= 0; ++k, a = parentOf_[a]) {

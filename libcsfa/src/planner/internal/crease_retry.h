@@ -15,27 +15,29 @@
 
 namespace csfa::internal {
 
-// Which ladder a pending retry belongs to and where on it.
+// Which ladder a pending retry belongs to and where on it, or which walk along a crease line.
 struct RetryTag {
   std::int64_t parent = -1;                        // index of the parent point in ScanResult::points
-  Eigen::Vector3d dir = Eigen::Vector3d::UnitX();  // unit tangent direction of the failed step
+  Eigen::Vector3d dir = Eigen::Vector3d::UnitX();  // unit tangent direction of the failed step (a fine
+                                                   // step's: of the walk along the line)
   int rung = 1;                                    // 1..K; for a fine step, its position on the walk
   bool along = false;                              // a fine step along a crease line
   Eigen::Vector3d faces[2];                        // a fine step's: the normals of the two faces
   Eigen::Vector3d line = Eigen::Vector3d::Zero();  // a fine step's: a point of the crease line (dir)
 };
 
-// Rung `rung` (1..K) of the ladder from point p with unit normal n along unit tangent t for step d:
-// the retry's target and normal, and its kind. Nothing for a rung past the last.
-// The pose on the crease line where the tangent planes of (p, np) and (q, nq) meet, when the normal
-// turned by 20-150 degrees and the line lies within a + d of both points: aimed along the bisector of
-// the two normals at the line, moved by (a/2) tan(turn/2) into the part at a convex crease and out of
-// it at a concave one. `along` receives the line's unit direction np x nq.
+// The first pose of a walk along the crease line where the tangent planes of (p, np) and (q, nq)
+// meet, when the normals differ by 20-150 degrees and the line lies within 2 (a + d) of both points:
+// along the bisector of the two normals, its target the line's point nearest the chord's midpoint
+// (`onLine`) moved by (a/2) tan(turn/2) into the part at a convex crease and out of it at a concave
+// one. `along` receives the line's unit direction np x nq.
 std::optional<Hypothesis> creaseLinePose(const CreaseRetryOptions& o, double d, const Eigen::Vector3d& p,
                                          const Eigen::Vector3d& np, const Eigen::Vector3d& q,
                                          const Eigen::Vector3d& nq, Eigen::Vector3d& along,
                                          Eigen::Vector3d& onLine);
 
+// Rung `rung` (1..K) of the ladder from point p with unit normal n along unit tangent t for step d:
+// the retry's target and normal, and its kind. Nothing for a rung past the last.
 struct Rung {
   Eigen::Vector3d point, normal;
   RetryKind kind = RetryKind::Shorter;
