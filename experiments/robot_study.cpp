@@ -27,15 +27,19 @@
 #include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "csfa/meshes/test_pieces.h"
+#include "csfa/robot/collision_model.h"
+#include "csfa/robot/robot_setup.h"
 #include "csfa/scan/simulated_scan.h"
 
 namespace {
@@ -48,6 +52,7 @@ struct Row {
   int policy = 0;
   std::string error;
   csfa::SimulatedScan scan;
+  std::size_t measuringContacts = 0;
 };
 
 csfa::SimulatedScanOptions optionsFor(const csfa::meshes::PieceInfo& piece, const Eigen::Vector3d& base,
@@ -70,43 +75,104 @@ std::string baseName(const Eigen::Vector3d& b) {
   return s;
 }
 
-void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir) {
-  std::ofstream csv(dir / "table.csv"), md(dir / "table.md");
-  csv << "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
-         "planned_transits,planned_moves,via_safe_point,branch_changes,blocked_targets,scan_wall_s,check_"
-         "wall_s\n";
-  md << "| piece | base mm | policy | collisions | moves | min clear. mm | coverage | scan time s | transits "
-        "| "
-        "unwinds | planned tr. / steps / via safe / branch / blocked | scan wall s | check wall s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+const char* const kHeader =
+    "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
+    "planned_transits,planned_moves,via_safe_point,branch_changes,blocked_targets,scan_wall_s,check_wall_s,"
+    "skipped_targets,shifted_standoffs,measuring_contacts";
+constexpr std::size_t kColumns = 20;
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+// The measuring configurations (moves that end at a probe) in contact with the mesh.
+std::size_t measuringContacts(const csfa::TriangleMesh& mesh, const csfa::SimulatedScanOptions& o,
+                              const csfa::RobotScanReport& report) {
+  const csfa::ArmObstacle truth = csfa::ArmObstacle::fromMesh(mesh);
+  const csfa::Ur10e arm(csfa::ur10eOptions(o.robot));
+  std::size_t n = 0;
+  for (const csfa::RobotMove& m : report.moves)
+    if (m.probe >= 0 && truth.clearance(arm, m.q, o.robot.geometry) < o.robot.geometry.contactTolerance) ++n;
+  return n;
+}
+
+// One table.csv row (kColumns fields).
+std::vector<std::string> csvFields(const Row& r) {
+  std::vector<std::string> f{r.piece, baseName(r.base), kPolicies[r.policy]};
+  if (!r.error.empty() || !r.scan.robot || !r.scan.robot->truth) {
+    f.push_back("error: " + r.error);
+    f.resize(kColumns);
+    return f;
+  }
+  const csfa::RobotScanReport& rr = *r.scan.robot;
+  const csfa::ScanCollisions& t = *rr.truth;
+  const csfa::AvoidanceReport a = rr.avoidance.value_or(csfa::AvoidanceReport{});
+  char line[512];
+  std::snprintf(line, sizeof line, "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu",
+                t.collisions, rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(),
+                rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint, a.branchChanges,
+                a.blockedTargets, r.scan.scanSeconds, t.seconds, a.skippedTargets, a.shiftedStandoffs,
+                r.measuringContacts);
+  for (const std::string& v : split(line)) f.push_back(v);
+  return f;
+}
+
+// The table.md row of a table.csv row (fields padded to kColumns; an empty field was not measured).
+std::string mdLine(std::vector<std::string> f) {
+  f.resize(kColumns);
+  const auto or_ = [](const std::string& v) { return v.empty() ? std::string("-") : v; };
+  if (f[3].rfind("error", 0) == 0)
+    return "| " + f[0] + " | " + f[1] + " | " + f[2] + " | " + f[3] + " |||||||||||";
+  char cov[32], time[32], mclr[32];
+  std::snprintf(cov, sizeof cov, "%.2f%%", 100.0 * std::stod(f[6]));
+  std::snprintf(time, sizeof time, "%.0f", std::stod(f[7]));
+  std::snprintf(mclr, sizeof mclr, "%.1f", std::stod(f[5]));
+  const std::string avoid = f[2] == "avoid" ? f[10] + " / " + f[11] + " / " + f[12] + " / " + f[13] + " / " +
+                                                  f[14] + " / " + or_(f[17]) + " / " + or_(f[18])
+                                            : "-";
+  return "| " + f[0] + " | " + f[1] + " | " + f[2] + " | " + f[3] + " | " + or_(f[19]) + " | " + f[4] +
+         " | " + mclr + " | " + cov + " | " + time + " | " + f[8] + " | " + f[9] + " | " + avoid + " | " +
+         f[15] + " | " + f[16] + " |";
+}
+
+// Writes table.csv and table.md. With `merge`, the rows of the table.csv already in `dir` are kept in
+// their order and only those of the same (piece, base, policy) as a new row are replaced (new rows not
+// in it are appended); rows of an older table lack the newer columns (left empty, "-" in table.md).
+void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir, bool merge) {
+  std::vector<std::vector<std::string>> table;
+  if (merge) {
+    std::ifstream old(dir / "table.csv");
+    std::string line;
+    std::getline(old, line);  // header
+    while (std::getline(old, line))
+      if (!line.empty()) table.push_back(split(line));
+  }
   for (const Row& r : rows) {
-    const std::string head = r.piece + "," + baseName(r.base) + "," + kPolicies[r.policy];
-    if (!r.error.empty() || !r.scan.robot || !r.scan.robot->truth) {
-      csv << head << ",error: " << r.error << '\n';
-      md << "| " << r.piece << " | " << baseName(r.base) << " | " << kPolicies[r.policy]
-         << " | error: " << r.error << " |||||||||\n";
-      continue;
-    }
-    const csfa::RobotScanReport& rr = *r.scan.robot;
-    const csfa::ScanCollisions& t = *rr.truth;
-    const csfa::AvoidanceReport a = rr.avoidance.value_or(csfa::AvoidanceReport{});
-    char line[512];
-    std::snprintf(line, sizeof line, "%s,%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f",
-                  head.c_str(), t.collisions, rr.moves.size(), t.minClearance, r.scan.coverage.coverage,
-                  rr.totalSeconds(), rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves,
-                  a.viaSafePoint, a.branchChanges, a.blockedTargets, r.scan.scanSeconds, t.seconds);
-    csv << line << '\n';
-    const std::string avoid =
-        rr.avoidance ? std::to_string(a.plannedTransits) + " / " + std::to_string(a.plannedMoves) + " / " +
-                           std::to_string(a.viaSafePoint) + " / " + std::to_string(a.branchChanges) + " / " +
-                           std::to_string(a.blockedTargets)
-                     : "-";
-    std::snprintf(line, sizeof line,
-                  "| %s | %s | %s | %zu | %zu | %.1f | %.2f%% | %.0f | %zu | %zu | %s | %.1f | %.1f |",
-                  r.piece.c_str(), baseName(r.base).c_str(), kPolicies[r.policy], t.collisions,
-                  rr.moves.size(), t.minClearance, 100.0 * r.scan.coverage.coverage, rr.totalSeconds(),
-                  rr.transits, rr.unwinds, avoid.c_str(), r.scan.scanSeconds, t.seconds);
-    md << line << '\n';
+    std::vector<std::string> f = csvFields(r);
+    const auto same = [&](const std::vector<std::string>& t) {
+      return t.size() >= 3 && t[0] == f[0] && t[1] == f[1] && t[2] == f[2];
+    };
+    const auto at = std::find_if(table.begin(), table.end(), same);
+    if (at != table.end())
+      *at = std::move(f);
+    else
+      table.push_back(std::move(f));
+  }
+  std::ofstream csv(dir / "table.csv"), md(dir / "table.md");
+  csv << kHeader << '\n';
+  md << "| piece | base mm | policy | collisions | at measuring poses | moves | min clear. mm | coverage | "
+        "scan time s | transits | unwinds | planned tr. / steps / via safe / branch / blocked / skipped / "
+        "shifted | scan wall s | check wall s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::vector<std::string>& f : table) {
+    f.resize(kColumns);
+    for (std::size_t i = 0; i < f.size(); ++i) csv << (i ? "," : "") << f[i];
+    csv << '\n';
+    md << mdLine(f) << '\n';
   }
 }
 
@@ -117,20 +183,43 @@ int main(int argc, char** argv) {
   std::string out = "notebooks-exports/robot";
   double step = 6.0, motionLimit = 0.5;
   int threads = 0;
-  std::vector<std::string> only;
+  std::vector<std::string> only, policies;
+  bool merge = false;
   app.add_option("--out", out, "Output folder for table.csv and table.md");
   app.add_option("--step", step, "Step d, mm (default 6: twice the toolkit's, to keep the study short)");
   app.add_option("--motion-limit", motionLimit, "The motion-limit policy's --motion-limit, rad");
   app.add_option("--threads", threads, "Scans in parallel (0: all cores)");
   app.add_option("--pieces", only, "Only these pieces")->delimiter(',');
+  app.add_option("--policies", policies, "Only these policies (plain, motion-limit, avoid)")->delimiter(',');
+  app.add_flag("--merge", merge,
+               "Replace only the rows run in the table.csv already in --out (the others are kept)");
   CLI11_PARSE(app, argc, argv);
   const std::vector<Eigen::Vector3d> bases{{-650.0, 0.0, -300.0}, {0.0, -700.0, -300.0}};
+  for (const std::string& p : policies)
+    if (std::find(std::begin(kPolicies), std::end(kPolicies), p) == std::end(kPolicies)) {
+      std::cerr << "robot_study: --policies: unknown policy '" << p << "' (plain, motion-limit, avoid)\n";
+      return 2;
+    }
+  for (const std::string& name : only) {
+    const auto& all = csfa::meshes::pieces();
+    if (std::none_of(all.begin(), all.end(), [&](const auto& p) { return p.name == name; })) {
+      std::cerr << "robot_study: --pieces: unknown piece '" << name << "'\n";
+      return 2;
+    }
+  }
+  if (merge && !std::filesystem::exists(std::filesystem::path(out) / "table.csv")) {
+    std::cerr << "robot_study: --merge: no table.csv in " << out << '\n';
+    return 2;
+  }
 
   std::vector<Row> rows;
   for (const csfa::meshes::PieceInfo& p : csfa::meshes::pieces()) {
     if (!only.empty() && std::find(only.begin(), only.end(), p.name) == only.end()) continue;
     for (const Eigen::Vector3d& b : bases)
-      for (int policy = 0; policy < 3; ++policy) rows.push_back({p.name, b, policy, {}, {}});
+      for (int policy = 0; policy < 3; ++policy)
+        if (policies.empty() ||
+            std::find(policies.begin(), policies.end(), kPolicies[policy]) != policies.end())
+          rows.push_back({p.name, b, policy, {}, {}});
   }
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0)
@@ -140,14 +229,16 @@ int main(int argc, char** argv) {
     Row& r = rows[i];
     try {
       const csfa::TriangleMesh mesh = csfa::meshes::makePiece(r.piece);
-      r.scan = csfa::simulateScan(
-          mesh, optionsFor(csfa::meshes::pieceInfo(r.piece), r.base, r.policy, step, motionLimit));
+      const csfa::SimulatedScanOptions o =
+          optionsFor(csfa::meshes::pieceInfo(r.piece), r.base, r.policy, step, motionLimit);
+      r.scan = csfa::simulateScan(mesh, o);
+      if (r.scan.robot) r.measuringContacts = measuringContacts(mesh, o, *r.scan.robot);
     } catch (const std::exception& e) {
       r.error = e.what();
     }
   });
   std::filesystem::create_directories(out);
-  writeTables(rows, out);
+  writeTables(rows, out, merge);
   std::cerr << "robot_study: " << rows.size() << " scans in "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s -> " << out
             << '\n';

@@ -62,7 +62,10 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
                         {"planning_failures", a.planningFailures},
                         {"waypoints", a.waypoints},
                         {"branch_changes", a.branchChanges},
-                        {"blocked_targets", a.blockedTargets}};
+                        {"blocked_targets", a.blockedTargets},
+                        {"skipped_targets", a.skippedTargets},
+                        {"shifted_standoffs", a.shiftedStandoffs},
+                        {"guessed_points", a.guessedPoints}};
   }
   return out;
 }

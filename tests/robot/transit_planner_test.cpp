@@ -64,9 +64,11 @@ TEST(PointObstacle, ClearanceMatchesBruteForceWithinTenPercent) {
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < 3000; ++i) pts.emplace_back(-700 + 400 * u(rng), 300 * u(rng), 100 + 150 * u(rng));
   PointObstacle obstacle(10.0);
-  // Synced in three pieces: the tree and the tail searched one by one both count.
-  for (const std::size_t n : {std::size_t{100}, std::size_t{2000}, pts.size()})
-    obstacle.sync(std::vector<Eigen::Vector3d>(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(n)));
+  // Added in three pieces: the tree and the tail searched one by one both count.
+  const std::span<const Eigen::Vector3d> all(pts);
+  obstacle.add(all.subspan(0, 100));
+  obstacle.add(all.subspan(100, 1900));
+  obstacle.add(all.subspan(2000));
   EXPECT_EQ(obstacle.size(), pts.size());
   int positive = 0;
   for (int trial = 0; trial < 30; ++trial) {
@@ -88,7 +90,7 @@ TEST(TransitPlanner, PlansAroundTheDiscoveredPanelCollisionFreeAndRepeatably) {
   const std::vector<Eigen::Vector3d> pts = panelPoints(kPanelCentre, 120.0, 10.0);
   const double margin = 10.0;
   PointObstacle obstacle(margin);
-  obstacle.sync(pts);
+  obstacle.add(pts);
   const JointVector from = sweepEnd(-0.8), to = sweepEnd(0.8);
   ASSERT_TRUE(obstacle.checkMove(arm, from, to, g).contact);  // the straight sweep goes through it
   AvoidanceOptions o;
@@ -115,7 +117,7 @@ TEST(TransitPlanner, ClearLineIsKeptAndBlockedEndsAreNotPlanned) {
   const Ur10e arm;
   const ArmGeometry g;
   PointObstacle obstacle(10.0);
-  obstacle.sync(panelPoints(kPanelCentre, 120.0, 10.0));
+  obstacle.add(panelPoints(kPanelCentre, 120.0, 10.0));
   JointVector a = sweepEnd(-0.8), b = sweepEnd(0.8);
   a[1] = b[1] = -0.6;  // the arm raised: the sweep passes above the panel
   const TransitPlan straight = planTransit(arm, a, b, obstacle, g, {}, 1);
@@ -151,7 +153,7 @@ TEST(AvoidingRobot, TransitGoesDirectWhenPlannedAndThroughTheSafePointOtherwise)
     EXPECT_EQ(report.moves.back().probe, 0);
     // Every executed move is clear of the grown points.
     PointObstacle obstacle(AvoidanceOptions{}.margin);
-    obstacle.sync(pts);
+    obstacle.add(pts);
     for (std::size_t i = 1; i < report.moves.size(); ++i)
       EXPECT_FALSE(obstacle.checkMove(arm.kinematics(), report.moves[i - 1].q, report.moves[i].q, g).contact);
     EXPECT_GT(report.motionSeconds, 0.0);

@@ -51,6 +51,8 @@ void validate(const MotionOptions& o) {
   if (!positive(o.speed)) throw ParameterError("joint_speed", "must be > 0 rad/s");
   if (!positive(o.acceleration)) throw ParameterError("joint_acceleration", "must be > 0 rad/s^2");
   if (!(o.dwell >= 0.0) || !std::isfinite(o.dwell)) throw ParameterError("dwell", "must be >= 0 s");
+  if (!(o.standoffShift >= 0.0 && o.standoffShift <= 10.0))
+    throw ParameterError("standoff_shift", "must be in [0, 10] mm, got " + formatNumber(o.standoffShift));
   if (!o.home.allFinite()) throw ParameterError("home", "must be finite");
 }
 
@@ -135,13 +137,34 @@ void MotionPolicy::move(const JointVector& to, MoveKind kind, std::int64_t probe
   report_.moves.push_back(mv);
 }
 
-std::optional<MotionPolicy::Candidate> MotionPolicy::evaluate(const Hypothesis& h) const {
-  const SensorPose pose = poseFor(h, standoff_);
+std::optional<MotionPolicy::Candidate> MotionPolicy::admitted(const Hypothesis& h, const SensorPose& pose,
+                                                              bool& reachable) {
   const JointVector q = robot_.configuration();
   const std::vector<JointVector> sols = robot_.kinematics().solveAxis(pose.origin, pose.axis, q);
-  if (sols.empty()) return std::nullopt;
+  reachable = !sols.empty();
+  if (!reachable) return std::nullopt;
   const auto [best, cost] = leastMotion(sols, q, m_, robot_.kinematics().options());
-  return Candidate{h, pose, best, cost};
+  const std::optional<JointVector> taken = robot_.admit(best);
+  if (!taken) return std::nullopt;
+  if (*taken == best) return Candidate{h, pose, best, cost};
+  return Candidate{h, pose, *taken, motionCost(q, *taken, m_.weights), true};
+}
+
+MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h) {
+  bool reachable = false;
+  if (std::optional<Candidate> c = admitted(h, poseFor(h, standoff_), reachable)) return {std::move(c)};
+  if (!reachable) return {};
+  // Refused at the stand-off: the same axis a little farther, then a little nearer.
+  if (m_.standoffShift > 0.0) {
+    for (const double s : {standoff_ + m_.standoffShift, standoff_ - m_.standoffShift}) {
+      bool shiftedReachable = false;
+      if (std::optional<Candidate> c = admitted(h, poseFor(h, s), shiftedReachable)) {
+        c->shifted = true;
+        return {std::move(c)};
+      }
+    }
+  }
+  return {std::nullopt, true};
 }
 
 bool MotionPolicy::admissible(const Candidate& c) {
@@ -158,13 +181,14 @@ std::optional<MotionPolicy::Candidate> MotionPolicy::popCandidates(Planner& plan
   while (aside.size() < m_.candidates) {
     const std::optional<Hypothesis> h = planner.next();
     if (!h) break;
-    std::optional<Candidate> c = evaluate(*h);
-    if (!c) {
-      // Out of reach: a probe with no data for the planner (it hypothesises nothing from here).
-      report_.unreachable.push_back(h->point);
+    Evaluation e = evaluate(*h);
+    if (!e.candidate) {
+      // Out of reach or refused: a probe with no data for the planner (it hypothesises nothing from here).
+      (e.refused ? report_.refused : report_.unreachable).push_back(h->point);
       planner.report(*h, poseFor(*h, standoff_), std::nullopt);
       continue;
     }
+    std::optional<Candidate>& c = e.candidate;
     if (admissible(*c)) return c;
     aside.push_back(std::move(*c));
   }
@@ -181,8 +205,13 @@ void MotionPolicy::transit(Candidate& pick) {
     return;
   }
   move(leastMotion(safe, q, m_, robot_.kinematics().options()).first, MoveKind::SafePoint, -1);
-  // From the safe point the least-motion configuration of the target may differ.
-  pick = evaluate(pick.h).value_or(pick);
+  // From the safe point the least-motion configuration of the target may differ (the pose the robot
+  // admitted stays: a refusal here would leave the move to the safe point without a target).
+  bool reachable = false;
+  if (std::optional<Candidate> c = admitted(pick.h, pick.pose, reachable)) {
+    c->shifted = pick.shifted;
+    pick = *c;
+  }
 }
 
 std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
@@ -216,6 +245,8 @@ std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
   const auto probe = static_cast<std::int64_t>(planner.result().probeCount());
   if (kind == MoveKind::Transit) transit(*pick);
   if (kind == MoveKind::PushBackPick) ++report_.pushBackPicks;
+  if (pick->otherConfiguration) ++report_.otherConfigurations;
+  if (pick->shifted) ++report_.shiftedStandoffs;
   move(pick->q, kind, probe);
   report_.targets.push_back(pick->pose);
   at_ = pick->pose;

@@ -195,6 +195,7 @@ void validate(const AvoidanceOptions& o) {
     throw ParameterError("plan_iterations", "must be in [1, 1e6]");
   if (!(o.range > 0.0 && o.range <= 6.3)) throw ParameterError("plan_range", "must be in (0, 6.3] rad");
   if (!(o.window > 0.0 && o.window <= 6.3)) throw ParameterError("plan_window", "must be in (0, 6.3] rad");
+  if (o.frontierSteps > 10) throw ParameterError("avoid_frontier", "must be in [0, 10] steps");
 }
 
 struct PointObstacle::Impl {
@@ -214,16 +215,15 @@ PointObstacle::PointObstacle(PointObstacle&&) noexcept = default;
 PointObstacle& PointObstacle::operator=(PointObstacle&&) noexcept = default;
 PointObstacle::~PointObstacle() = default;
 
-void PointObstacle::sync(const std::vector<Eigen::Vector3d>& points) {
+void PointObstacle::add(std::span<const Eigen::Vector3d> points) {
   Impl& m = *impl_;
-  if (points.size() <= m.points.size()) return;
-  for (std::size_t i = m.points.size(); i < points.size(); ++i) {
-    if (m.points.empty() && i == 0) m.lo = m.hi = points[0];
-    m.lo = m.lo.cwiseMin(points[i]);
-    m.hi = m.hi.cwiseMax(points[i]);
+  if (points.empty()) return;
+  if (m.points.empty()) m.lo = m.hi = points[0];
+  for (const Eigen::Vector3d& p : points) {
+    m.lo = m.lo.cwiseMin(p);
+    m.hi = m.hi.cwiseMax(p);
   }
-  m.points.insert(m.points.end(), points.begin() + static_cast<std::ptrdiff_t>(m.points.size()),
-                  points.end());
+  m.points.insert(m.points.end(), points.begin(), points.end());
   if (m.points.size() - m.built > std::max<std::size_t>(256, m.built / 4)) {
     m.tree.rebuild(m.points);
     m.built = m.points.size();
@@ -322,7 +322,30 @@ void AvoidingRobot::run(const JointVector& to, MoveKind kind, std::int64_t probe
   executed_.push_back(mv);
 }
 
-JointVector AvoidingRobot::clearBranch(const JointVector& target) {
+void AvoidingRobot::syncDiscovered() {
+  const std::vector<Eigen::Vector3d>& pts = discovered_();
+  if (pts.size() <= discoveredTaken_) return;
+  obstacle_.add(std::span<const Eigen::Vector3d>(pts).subspan(discoveredTaken_));
+  discoveredTaken_ = pts.size();
+}
+
+void AvoidingRobot::expect(std::span<const Hypothesis> pushed) {
+  const std::size_t n = setup_.options.frontierSteps;
+  if (n == 0 || pushed.empty()) return;
+  const std::vector<Eigen::Vector3d>& pts = discovered_();
+  guessed_.clear();
+  for (const Hypothesis& h : pushed) {
+    guessed_.push_back(h.point);
+    if (h.parent < 0 || static_cast<std::size_t>(h.parent) >= pts.size()) continue;
+    const Eigen::Vector3d& from = pts[static_cast<std::size_t>(h.parent)];
+    for (std::size_t k = 2; k <= n; ++k) guessed_.push_back(from + static_cast<double>(k) * (h.point - from));
+  }
+  syncDiscovered();  // the discovered points first: the obstacle's order does not depend on when it syncs
+  obstacle_.add(guessed_);
+  report_.guessedPoints += guessed_.size();
+}
+
+std::optional<JointVector> AvoidingRobot::clearConfiguration(const JointVector& target) const {
   const Ur10e& k = arm_.kinematics();
   if (obstacle_.clearance(k, target, setup_.geometry) >= setup_.geometry.contactTolerance) return target;
   // The pose itself is reached inside the grown points: another IK branch of the same tool pose may not be.
@@ -337,12 +360,24 @@ JointVector AvoidingRobot::clearBranch(const JointVector& target) {
       bestCost = cost;
     }
   }
-  if (!best) {
+  return best;
+}
+
+std::optional<JointVector> AvoidingRobot::admit(const JointVector& q) {
+  syncDiscovered();
+  std::optional<JointVector> c = clearConfiguration(q);
+  if (!c && setup_.options.measureBlocked) return q;
+  return c;
+}
+
+JointVector AvoidingRobot::clearBranch(const JointVector& target) {
+  const std::optional<JointVector> c = clearConfiguration(target);
+  if (!c) {
     ++report_.blockedTargets;
     return target;
   }
-  ++report_.branchChanges;
-  return *best;
+  if (*c != target) ++report_.branchChanges;
+  return *c;
 }
 
 void AvoidingRobot::plannedOrStraight(const RobotMove& given) {
@@ -372,7 +407,7 @@ void AvoidingRobot::plannedOrStraight(const RobotMove& given) {
 
 void AvoidingRobot::execute(const RobotMove& given) {
   const auto t0 = std::chrono::steady_clock::now();
-  obstacle_.sync(discovered_());
+  syncDiscovered();
   if (given.kind == MoveKind::Start) {
     arm_.execute(given);  // no motion counted, as the policy does
     executed_.push_back(given);
@@ -422,6 +457,10 @@ void AvoidingRobot::finish(RobotScanReport& report) {
     at = mv.q;
   }
   report.avoidance = report_;
+  // The measuring poses the policy took from admit(): other IK branches, shifted stand-offs, skips.
+  report.avoidance->branchChanges += report.otherConfigurations;
+  report.avoidance->shiftedStandoffs = report.shiftedStandoffs;
+  report.avoidance->skippedTargets = report.refused.size();
 }
 
 }  // namespace csfa

@@ -72,6 +72,7 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
     }
     if (!pick) break;
     planner.report(pick->target, pick->pose, sensor.measure(pick->pose));
+    if (avoiding) avoiding->expect(planner.lastPushed());
     prefetchPushed(planner, sensor, ahead);
     countVisits(sensor, pick->pose, out);
     if (options.progress && ++count % every == 0)

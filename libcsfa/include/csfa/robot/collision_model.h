@@ -141,7 +141,11 @@ struct AvoidanceReport {
   std::size_t planningFailures = 0;  // plans that failed (transits and blocked steps)
   std::size_t waypoints = 0;         // configurations added between a move's ends
   std::size_t branchChanges = 0;     // targets reached by another IK branch (the decided one not clear)
-  std::size_t blockedTargets = 0;    // targets with no IK branch clear of the discovered points
+  std::size_t blockedTargets = 0;    // targets measured with no IK branch clear of the discovered points
+                                     // (AvoidanceOptions::measureBlocked)
+  std::size_t skippedTargets = 0;    // targets not measured: no clear IK branch at any stand-off tried
+  std::size_t shiftedStandoffs = 0;  // targets measured at a shifted stand-off (MotionOptions::standoffShift)
+  std::size_t guessedPoints = 0;     // guessed surface points beyond the frontier in the obstacle
   double planningSeconds = 0.0;      // wall time spent checking and planning, s
 };
 

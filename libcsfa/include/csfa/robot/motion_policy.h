@@ -5,6 +5,14 @@
 //   * Unreachable (no IK solution within the joint limits): recorded in RobotScanReport::unreachable and
 //     reported to the planner as a probe with no data, so the scan terminates and nothing is silently
 //     dropped. It hypothesises no neighbours: the surface beyond it is what the robot cannot scan.
+//   * Refused by the robot (Robot::admit; with --avoid-collisions: no IK branch of the tool pose is
+//     clear of the discovered points, robot/transit_planner.h): the same tool axis at the stand-off
+//     +MotionOptions::standoffShift, then -standoffShift, is asked for (counted in shiftedStandoffs);
+//     the sensor then measures from the pose the robot takes, so a reading outside the sensor's range
+//     window is no data, as anywhere else. When the robot refuses all of them the target is skipped:
+//     recorded in RobotScanReport::refused and reported to the planner as a probe with no data, like an
+//     unreachable one (consumed, so the termination bound below holds). A configuration the robot
+//     answers with instead (another IK branch) is the one moved to, and its motion is the cost.
 //   * Least motion: of all configurations (8 IK branches x the 2 pi turns within the limits, the free
 //     roll about the tool axis solved through q6 for the axial tool), the one minimising the weighted
 //     joint motion  cost = sum_j w_j |q_j - q_j(current)|  (MotionOptions::weights) plus the joint
@@ -30,9 +38,9 @@
 //     taken and the robot travels through a safe retract point: tool pointing down (-z) above the centre
 //     of the workspace box, MotionOptions::retractHeight above its top. If the safe point itself is out
 //     of reach the transit goes direct (counted in transitsWithoutSafePoint).
-// Each loop iteration probes exactly one hypothesis (or consumes one unreachable), so the planner's
-// termination bound (probes <= workspace leaves, consuming rule) is kept; IK runs at most K times per
-// probe plus once per unreachable hypothesis.
+// Each loop iteration probes exactly one hypothesis (or consumes one unreachable or refused), so the
+// planner's termination bound (probes <= workspace leaves, consuming rule) is kept; IK runs at most K
+// times per probe plus once per unreachable hypothesis (three times per refused stand-off).
 //
 // Scan time: every move is a synchronous joint move; each joint follows a trapezoidal velocity profile
 // with its own speed and acceleration limit, and the move takes the longest joint time. Each probe adds
@@ -65,7 +73,9 @@ struct MotionOptions {
   double retractHeight = 100.0;  // safe point height above the workspace box top, mm; default 100; >= 0
   JointVector speed = ur10eSpeedLimits();                 // per-joint speed limit, rad/s; > 0
   JointVector acceleration = JointVector::Constant(4.0);  // per-joint acceleration, rad/s^2; default 4; > 0
-  double dwell = 0.05;  // time per measurement (settle + read), s; default 0.05; >= 0
+  double dwell = 0.05;         // time per measurement (settle + read), s; default 0.05; >= 0
+  double standoffShift = 4.0;  // a pose the robot refuses is tried again at the stand-off + and - this,
+                               // mm; default 4 (the tri-laser's window is 30 +- 5 mm); [0, 10], 0 = off
   JointVector home = (JointVector() << 0.0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966,
                       -1.5707963267948966, 0.0)
                          .finished();  // configuration the start pose's branch is chosen nearest to, rad
@@ -91,6 +101,10 @@ struct RobotScanReport {
   std::vector<RobotMove> moves;              // in execution order
   std::vector<SensorPose> targets;           // tool poses visited by the robot, in probe order
   std::vector<Eigen::Vector3d> unreachable;  // hypothesis points with no configuration
+  std::vector<Eigen::Vector3d> refused;      // hypothesis points skipped: the robot refused every pose
+  std::size_t otherConfigurations = 0;       // probes taken at the configuration the robot answered
+                                             // with instead of the least-motion one (Robot::admit)
+  std::size_t shiftedStandoffs = 0;          // probes measured at the stand-off +- standoffShift
   std::size_t reachable = 0;                 // probes the robot executed
   std::size_t pushBacks = 0;                 // hypotheses set aside and reinserted
   std::size_t pushBackPicks = 0;             // probes of a hypothesis below the top of the open list
@@ -133,8 +147,17 @@ class MotionPolicy {
     SensorPose pose;
     JointVector q;
     double cost = 0.0;
+    bool otherConfiguration = false;  // q is the robot's answer, not the least-motion configuration
+    bool shifted = false;             // pose is at a shifted stand-off
   };
-  std::optional<Candidate> evaluate(const Hypothesis& h) const;
+  struct Evaluation {
+    std::optional<Candidate> candidate;  // nothing: out of reach, or refused by the robot
+    bool refused = false;                // reachable, but the robot refused every stand-off tried
+  };
+  Evaluation evaluate(const Hypothesis& h);
+  // The least-motion configuration for `pose` as the robot admits it; nothing when out of reach or
+  // refused (`reachable` says which).
+  std::optional<Candidate> admitted(const Hypothesis& h, const SensorPose& pose, bool& reachable);
   bool admissible(const Candidate& c);
   void move(const JointVector& to, MoveKind kind, std::int64_t probe);
   // Pops up to K candidates: the first within the limit, or nothing with `aside` holding the rest.

@@ -3,7 +3,11 @@
 // (robot/motion_policy.h) plans with its kinematics and tells it every move it decides, joint
 // configuration and kind (a step, a push-back pick, the safe point and the transit from it), before
 // the sensor is asked to measure. A simulated UR10e follows them; a real driver would execute them.
+// Before a target is taken, the policy asks the robot whether it may measure from the configuration it
+// chose (admit): an arm that knows its obstacles may answer with another configuration of the same
+// tool pose, or refuse the pose.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "csfa/robot/ur10e.h"
@@ -36,6 +40,11 @@ class Robot {
   virtual JointVector configuration() const = 0;
   // Moves the arm to move.q (a real driver returns once the move is done).
   virtual void execute(const RobotMove& move) = 0;
+  // Whether the arm may measure at `q` (a configuration the motion policy chose for a target's tool
+  // pose, not yet moved to): `q` itself, another configuration of the same tool pose, or nothing when
+  // the arm refuses the pose (MotionPolicy then tries another stand-off or skips the target). Default:
+  // `q`, every reachable pose is taken.
+  virtual std::optional<JointVector> admit(const JointVector& q) { return q; }
 };
 
 // A simulated UR10e: it is where it was last told to go.

@@ -59,9 +59,19 @@ void describeFields(RobotSetup& o, Fields&& f) {
   f("head_radius", o.geometry.headRadius, "Cradle and sensor head cylinder radius (collision model), mm");
   f("floor", o.geometry.floor, "World z of a table plane the arm must not touch, mm (default: none)");
   f("avoid_collisions", o.avoidCollisions,
-    "Plan transits and blocked moves against the discovered points (OMPL RRT-Connect), the safe point "
-    "only when planning fails");
+    "Plan transits and blocked moves against the discovered points and the guessed surface just beyond "
+    "them (OMPL RRT-Connect), the safe point only when planning fails; a target whose every IK branch "
+    "touches them is tried at the stand-off +- --standoff-shift and otherwise skipped (not measured: "
+    "coverage drops where the wrist does not fit; metrics robot.avoidance.skipped_targets)");
   f("avoid_margin", o.avoidance.margin, "Clearance the arm keeps from every discovered point, mm; [0, 200]");
+  f("avoid_frontier", o.avoidance.frontierSteps,
+    "Guessed surface points per open-list target for the avoidance, 1..N steps out from its parent; "
+    "[0, 10], 0 = none");
+  f("measure_blocked", o.avoidance.measureBlocked,
+    "With --avoid-collisions: measure a target with no clear IK branch anyway instead of skipping it "
+    "(keeps coverage, collides at that pose)");
+  f("standoff_shift", o.motion.standoffShift,
+    "A measuring pose the robot refuses is tried at the stand-off + and - this, mm; [0, 10], 0 = off");
   f("plan_seed", o.avoidance.seed, "RRT-Connect sampling seed (same seed, same joint path)");
   f("plan_iterations", o.avoidance.iterations, "RRT-Connect iterations before a plan fails; [1, 1e6]");
 }

@@ -9,9 +9,20 @@
 //   * Unknown space is treated conservatively by the check itself: a configuration or move counts as
 //     clear only when a lower bound on its clearance says so (the conservative advancement of
 //     collision_model.h with every point a sphere of radius margin), never by interpolation.
-//   * A target whose configuration lies inside the grown points is reached by the least-motion IK branch
-//     of the same tool pose that is clear of them, when one exists (branchChanges; blockedTargets when
-//     none does: the move is then executed as decided).
+//   * Just beyond the frontier the surface is not known, but the planner has guessed it: every target
+//     it puts on the open list (Planner::lastPushed) is a point a step d from the point it came from,
+//     on that point's tangent plane. AvoidanceOptions::frontierSteps of those guesses along the same
+//     line (the target itself, then 2d, 3d, ... out) join the obstacle as points like the discovered
+//     ones (expect()), so that the arm keeps the margin from the surface it is about to discover too.
+//     They stay when the real surface turns away (a guess beyond an edge): conservative.
+//   * The measuring pose (Robot::admit, asked by the motion policy before a target is taken): a
+//     configuration inside the grown points is replaced by the least-motion IK branch of the same tool
+//     pose that is clear of them (branch_changes); when no branch is clear the pose is refused, and the
+//     policy tries the stand-off +- MotionOptions::standoffShift and then skips the target: it is
+//     reported to the planner as a probe with no data and counted in skippedTargets (the surface there
+//     is what the arm cannot measure without touching what it has seen). With
+//     AvoidanceOptions::measureBlocked such a target is measured anyway, as decided (blockedTargets),
+//     which keeps coverage and leaves the collisions at the measuring pose.
 //   * Every move the motion policy decides is checked as a straight line in joint space. A clear one is
 //     executed as it is; a blocked one (and every transit, which would go through the safe point) is
 //     planned with OMPL's RRT-Connect in joint space, within a box around its two ends, and the path
@@ -28,8 +39,10 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
+#include "csfa/planner/planner.h"
 #include "csfa/robot/collision_model.h"
 #include "csfa/robot/motion_policy.h"
 #include "csfa/robot/robot.h"
@@ -43,11 +56,15 @@ struct AvoidanceOptions {
   double range = 0.25;            // RRT-Connect's longest step in joint space (Euclidean), rad; (0, 6.3]
   double window = 1.5;            // sampling box: the two ends' box grown by this per joint, rad, within
                                   // the joint limits; (0, 6.3]
+  std::size_t frontierSteps = 1;  // guessed surface points per open-list target, at 1..n steps out from
+                                  // its parent (1: the target itself); default 1; [0, 10], 0 = none
+  bool measureBlocked = false;    // measure targets with no clear IK branch anyway (no skipping);
+                                  // default off
 };
 void validate(const AvoidanceOptions& options);  // throws ParameterError naming the option
 
 // The discovered points as an obstacle for the arm, every point a sphere of radius `margin`. It only
-// grows (sync), as the planner's discovered points do. Move-only.
+// grows (add), as the planner's discovered points do. Move-only.
 class PointObstacle {
  public:
   explicit PointObstacle(double margin);
@@ -55,8 +72,8 @@ class PointObstacle {
   PointObstacle& operator=(PointObstacle&&) noexcept;
   ~PointObstacle();
 
-  // Takes the points of `points` beyond the size() it holds (the planner's list only grows).
-  void sync(const std::vector<Eigen::Vector3d>& points);
+  // Appends points (the obstacle only grows).
+  void add(std::span<const Eigen::Vector3d> points);
   std::size_t size() const;
   // Clearance of the body at q to the grown points (and the floor), mm; 0 inside. Infinite when empty.
   double clearance(const Ur10e& robot, const JointVector& q, const ArmGeometry& geometry) const;
@@ -97,6 +114,11 @@ class AvoidingRobot : public Robot {
   const Ur10e& kinematics() const override { return arm_.kinematics(); }
   JointVector configuration() const override { return arm_.configuration(); }
   void execute(const RobotMove& move) override;
+  // `q` when it is clear of the grown points, else the least-motion clear IK branch of its tool pose,
+  // else nothing (or `q` with AvoidanceOptions::measureBlocked).
+  std::optional<JointVector> admit(const JointVector& q) override;
+  // The targets the planner just put on the open list: their guessed surface joins the obstacle.
+  void expect(std::span<const Hypothesis> pushed);
   // The policy's report with the moves as executed (waypoints added, safe points taken out where the
   // transit was planned), their travel and time, and the avoidance figures.
   void finish(RobotScanReport& report);
@@ -106,12 +128,16 @@ class AvoidingRobot : public Robot {
   void plannedOrStraight(const RobotMove& move);
   // `target`, or the least-motion IK branch of its tool pose that is clear of the grown points.
   JointVector clearBranch(const JointVector& target);
+  std::optional<JointVector> clearConfiguration(const JointVector& target) const;
+  void syncDiscovered();  // adds the discovered points not yet in the obstacle
 
   Robot& arm_;
   AvoidanceSetup setup_;
   MotionOptions motion_;
   std::function<const std::vector<Eigen::Vector3d>&()> discovered_;
   PointObstacle obstacle_;
+  std::size_t discoveredTaken_ = 0;  // discovered points already in obstacle_
+  std::vector<Eigen::Vector3d> guessed_;
   JointVector initial_;
   std::optional<RobotMove> pendingSafePoint_;
   std::vector<RobotMove> executed_;

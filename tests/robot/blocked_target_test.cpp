@@ -1,0 +1,276 @@
+// Targets the arm cannot measure without touching what it has discovered (--avoid-collisions): a target
+// whose every IK branch is inside the grown points is skipped (a no-data probe for the planner) and
+// never moved to; one that is clear a few millimetres farther out is measured from there; on a part
+// where the wrist does not fit, no measuring pose of the avoiding scan touches the true mesh, and the
+// same seed gives the same joint path byte for byte.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <span>
+#include <sstream>
+
+#include "csfa/io/robot_files.h"
+#include "csfa/meshes/test_pieces.h"
+#include "csfa/robot/collision_model.h"
+#include "csfa/robot/motion_policy.h"
+#include "csfa/robot/robot_setup.h"
+#include "csfa/robot/transit_planner.h"
+#include "csfa/scan/simulated_scan.h"
+
+namespace csfa {
+namespace {
+
+constexpr double kStandoff = 30.0;
+
+// Hands out a fixed list of targets and records what it is told.
+class ListPlanner : public Planner {
+ public:
+  explicit ListPlanner(std::vector<Hypothesis> targets) : open_(std::move(targets)) {}
+  void begin(const Hypothesis&) override {}
+  std::optional<Hypothesis> next() override {
+    if (open_.empty()) return std::nullopt;
+    Hypothesis h = open_.front();
+    open_.erase(open_.begin());
+    return h;
+  }
+  void putBack(const std::vector<Hypothesis>& aside) override {
+    open_.insert(open_.begin(), aside.begin(), aside.end());
+  }
+  void report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) override {
+    reported.push_back({h.point, pose, reading.has_value()});
+    result_.addProbe({h.point, pose, reading ? ProbeOutcome::Surface : ProbeOutcome::Boundary}, -1);
+  }
+  std::size_t openTargets() const override { return open_.size(); }
+  const ScanResult& result() const override { return result_; }
+  ScanResult takeResult() override { return std::move(result_); }
+  void streamProbes(const ProbeStreamOptions&) override {}
+
+  struct Report {
+    Eigen::Vector3d target;
+    SensorPose pose;
+    bool data = false;
+  };
+  std::vector<Report> reported;
+
+ private:
+  std::vector<Hypothesis> open_;
+  ScanResult result_;
+};
+
+// A configuration with the tool pointing down at a comfortable reach, turned about the base by q1.
+JointVector down(double q1) {
+  return (JointVector() << q1, -1.2, 1.6, -1.97, -1.5707963267948966, 0.0).finished();
+}
+
+// The target whose measuring pose at kStandoff is the tool pose of q.
+Hypothesis targetAt(const Ur10e& arm, const JointVector& q) {
+  const Eigen::Isometry3d t = arm.toolPose(q);
+  const Eigen::Vector3d axis = t.linear().col(2);
+  return {t.translation() + kStandoff * axis, -axis, -1};
+}
+
+struct Rig {
+  ArmGeometry geometry;
+  std::vector<Eigen::Vector3d> discovered;
+  SimulatedUr10e arm{Ur10eOptions{}, down(0.6)};
+  MotionOptions motion;
+  AvoidanceOptions avoid;
+  Aabb workspace{Eigen::Vector3d(-300, -300, -100), Eigen::Vector3d(300, 300, 100)};
+};
+
+TEST(BlockedTarget, EveryBranchInsideTheDiscoveredPointsIsSkippedAndNotExecuted) {
+  for (const bool measure : {false, true}) {
+    Rig rig;
+    rig.avoid.measureBlocked = measure;
+    const Ur10e& k = rig.arm.kinematics();
+    // A discovered point at the blocked target's TCP: every IK branch of that pose, at any stand-off
+    // within +-4 mm, has the sensor head on it.
+    const Hypothesis blocked = targetAt(k, down(0.0)), clear = targetAt(k, down(0.3));
+    rig.discovered.push_back(k.toolPose(down(0.0)).translation());
+    AvoidingRobot avoid(rig.arm, {rig.geometry, rig.avoid}, rig.motion,
+                        [&]() -> const std::vector<Eigen::Vector3d>& { return rig.discovered; });
+    MotionPolicy policy(avoid, rig.motion, rig.workspace, kStandoff);
+    ASSERT_TRUE(policy.start(poseFor(targetAt(k, down(0.6)), kStandoff)));
+    ListPlanner planner({blocked, clear});
+    const std::optional<MotionPolicy::Pick> pick = policy.next(planner);
+    ASSERT_TRUE(pick);
+    RobotScanReport report = policy.finish();
+    avoid.finish(report);
+    ASSERT_TRUE(report.avoidance);
+    // The arm is never at the blocked pose: no executed configuration has its TCP within 10 mm of it.
+    const auto visits = [&](const Eigen::Vector3d& tcp) {
+      for (const RobotMove& m : report.moves)
+        if ((k.toolPose(m.q).translation() - tcp).norm() < 10.0) return true;
+      return false;
+    };
+    if (measure) {
+      // Measured as decided: the collision at the measuring pose is left in.
+      EXPECT_EQ((pick->target.point - blocked.point).norm(), 0.0);
+      EXPECT_TRUE(visits(rig.discovered[0]));
+      EXPECT_EQ(report.avoidance->blockedTargets, 1u);
+      EXPECT_EQ(report.avoidance->skippedTargets, 0u);
+      EXPECT_TRUE(planner.reported.empty());
+      continue;
+    }
+    EXPECT_EQ((pick->target.point - clear.point).norm(), 0.0);
+    EXPECT_FALSE(visits(rig.discovered[0]));
+    ASSERT_EQ(planner.reported.size(), 1u);  // the skipped one: a probe with no data
+    EXPECT_EQ((planner.reported[0].target - blocked.point).norm(), 0.0);
+    EXPECT_FALSE(planner.reported[0].data);
+    ASSERT_EQ(report.refused.size(), 1u);
+    EXPECT_EQ(report.avoidance->skippedTargets, 1u);
+    EXPECT_EQ(report.avoidance->blockedTargets, 0u);
+    EXPECT_EQ(report.reachable, 1u);
+    EXPECT_TRUE(report.unreachable.empty());
+    PointObstacle obstacle(rig.avoid.margin);
+    obstacle.add(rig.discovered);
+    for (const RobotMove& m : report.moves)
+      EXPECT_GE(obstacle.clearance(k, m.q, rig.geometry), rig.geometry.contactTolerance);
+  }
+}
+
+TEST(BlockedTarget, ClearFartherOutIsMeasuredFromTheShiftedStandoff) {
+  Rig rig;
+  const Ur10e& k = rig.arm.kinematics();
+  const JointVector q = down(0.0);
+  const Eigen::Isometry3d tcp = k.toolPose(q);
+  const Eigen::Vector3d axis = tcp.linear().col(2);
+  // A point on the tool axis ahead of the TCP, placed where the pose just touches it (the smallest
+  // distance ahead at which the grown point is clear, less 1 mm): 4 mm farther out it is clear.
+  double ahead = 0.0;
+  for (; ahead < 60.0; ahead += 0.25) {
+    PointObstacle probe(rig.avoid.margin);
+    const std::vector<Eigen::Vector3d> one{tcp.translation() + ahead * axis};
+    probe.add(one);
+    if (probe.clearance(k, q, rig.geometry) >= rig.geometry.contactTolerance) break;
+  }
+  ASSERT_GT(ahead, 1.0);
+  ASSERT_LT(ahead, 60.0);
+  rig.discovered.push_back(tcp.translation() + (ahead - 1.0) * axis);
+  AvoidingRobot avoid(rig.arm, {rig.geometry, rig.avoid}, rig.motion,
+                      [&]() -> const std::vector<Eigen::Vector3d>& { return rig.discovered; });
+  MotionPolicy policy(avoid, rig.motion, rig.workspace, kStandoff);
+  ASSERT_TRUE(policy.start(poseFor(targetAt(k, down(0.6)), kStandoff)));
+  const Hypothesis h = targetAt(k, q);
+  ListPlanner planner({h});
+  const std::optional<MotionPolicy::Pick> pick = policy.next(planner);
+  ASSERT_TRUE(pick);
+  // The pose the robot takes, and so the one the sensor measures from: the stand-off + 4 mm.
+  EXPECT_NEAR((pick->pose.origin - (h.point + (kStandoff + rig.motion.standoffShift) * h.normal)).norm(), 0.0,
+              1e-9);
+  EXPECT_NEAR((k.toolPose(avoid.configuration()).translation() - pick->pose.origin).norm(), 0.0, 1e-6);
+  RobotScanReport report = policy.finish();
+  avoid.finish(report);
+  EXPECT_EQ(report.avoidance->shiftedStandoffs, 1u);
+  EXPECT_EQ(report.avoidance->skippedTargets, 0u);
+  EXPECT_EQ(report.targets.back().origin, pick->pose.origin);
+  // Without the shift the same target is skipped.
+  Rig off;
+  off.motion.standoffShift = 0.0;
+  off.discovered = rig.discovered;
+  AvoidingRobot avoid2(off.arm, {off.geometry, off.avoid}, off.motion,
+                       [&]() -> const std::vector<Eigen::Vector3d>& { return off.discovered; });
+  MotionPolicy policy2(avoid2, off.motion, off.workspace, kStandoff);
+  ASSERT_TRUE(policy2.start(poseFor(targetAt(k, down(0.6)), kStandoff)));
+  ListPlanner planner2({h});
+  EXPECT_FALSE(policy2.next(planner2));
+  EXPECT_EQ(policy2.finish().refused.size(), 1u);
+}
+
+std::string jointsCsv(const RobotScanReport& report, const std::string& name) {
+  const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / name;
+  writeJointsCsv(p, report);
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Brute force: the clearance of the body at q to every point grown by `margin` (the head a flat-ended
+// cylinder), mm; 0 inside.
+double bruteClearance(const Ur10e& arm, const JointVector& q, const ArmGeometry& g,
+                      std::span<const Eigen::Vector3d> pts, double margin) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Capsule& c : armBodies(arm, q, g)) {
+    for (const Eigen::Vector3d& p : pts) {
+      double d = 0.0;
+      if (!c.flat) {
+        d = pointSegmentDistance(p, c.a, c.b) - c.radius;
+      } else {
+        const Eigen::Vector3d u = (c.b - c.a).normalized();
+        const double t = (p - c.a).dot(u), len = (c.b - c.a).norm();
+        const double radial = std::max(0.0, (p - c.a - t * u).norm() - c.radius);
+        const double axial = t < 0 ? -t : std::max(0.0, t - len);
+        d = std::hypot(radial, axial);
+      }
+      best = std::min(best, d - margin);
+    }
+  }
+  return std::max(best, 0.0);
+}
+
+struct MeasuringPoses {
+  std::size_t insideDiscovered = 0;  // inside the points discovered before the probe, grown by the margin
+  std::size_t touchingMesh = 0;      // in contact with the true mesh
+};
+
+MeasuringPoses measuringPoses(const TriangleMesh& mesh, const SimulatedScan& out, const RobotSetup& setup) {
+  const ArmObstacle truth = ArmObstacle::fromMesh(mesh);
+  const Ur10e arm(ur10eOptions(setup));
+  const ScanResult& scan = out.scan;
+  // Points discovered before probe p: one past the largest point index of the Surface probes before it.
+  std::vector<std::size_t> before(scan.probeCount() + 1, 0);
+  for (std::size_t p = 0; p < scan.probeCount(); ++p) {
+    const CompactProbe c = scan.probeList.at(p);
+    before[p + 1] = (c.flags & CompactProbe::kSurface) ? std::max<std::size_t>(before[p], c.point + 1) : before[p];
+  }
+  MeasuringPoses n;
+  for (const RobotMove& m : out.robot->moves) {
+    if (m.probe < 0) continue;
+    const std::span<const Eigen::Vector3d> known(scan.points.data(), before[static_cast<std::size_t>(m.probe)]);
+    if (bruteClearance(arm, m.q, setup.geometry, known, setup.avoidance.margin) <= 0.0) ++n.insideDiscovered;
+    if (truth.clearance(arm, m.q, setup.geometry) < setup.geometry.contactTolerance) ++n.touchingMesh;
+  }
+  return n;
+}
+
+TEST(BlockedTarget, AvoidingBowlScanNeverMeasuresInsideWhatItHasSeenAndRepeats) {
+  // A small bowl scanned from inside: near its wall the wrist does not fit.
+  const TriangleMesh mesh = meshes::bowl(80.0);
+  SimulatedScanOptions o;
+  o.step = 10.0;
+  o.online = true;
+  o.robot.model = "ur10e";
+  o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650.0, 0.0, -300.0));
+  o.robot.motionLimit = 0.5;
+  o.robot.avoidCollisions = true;
+  SimulatedScanOptions measured = o;
+  measured.robot.avoidance.measureBlocked = true;
+  const SimulatedScan skip = simulateScan(mesh, o), keep = simulateScan(mesh, measured);
+  ASSERT_TRUE(skip.robot && skip.robot->avoidance && keep.robot && keep.robot->avoidance);
+  const MeasuringPoses skipped = measuringPoses(mesh, skip, o.robot);
+  const MeasuringPoses kept = measuringPoses(mesh, keep, measured.robot);
+  // The case this is about: measuring every target puts the arm inside the discovered surface (and
+  // against the true bowl) at some measuring poses.
+  EXPECT_GT(keep.robot->avoidance->blockedTargets, 0u);
+  EXPECT_GT(kept.insideDiscovered, 0u);
+  EXPECT_GT(kept.touchingMesh, 0u);
+  // Skipping: no measuring pose inside what had been discovered (by the brute force), those targets
+  // consumed as probes with no data, and fewer measuring poses against the true bowl. The ones left
+  // touch surface not yet discovered when the pose was taken.
+  EXPECT_GT(skip.robot->avoidance->skippedTargets, 0u);
+  EXPECT_EQ(skip.robot->refused.size(), skip.robot->avoidance->skippedTargets);
+  EXPECT_EQ(skip.robot->avoidance->blockedTargets, 0u);
+  EXPECT_EQ(skipped.insideDiscovered, 0u);
+  EXPECT_LT(skipped.touchingMesh, kept.touchingMesh);
+  // Same seed, same joints.csv.
+  const SimulatedScan again = simulateScan(mesh, o);
+  EXPECT_EQ(jointsCsv(*skip.robot, "blocked_a.csv"), jointsCsv(*again.robot, "blocked_b.csv"));
+}
+
+}  // namespace
+}  // namespace csfa
