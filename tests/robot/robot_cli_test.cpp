@@ -105,6 +105,10 @@ TEST_F(RobotCli, AvoidingScanIsCheckedAgainstTheMeshAndRepeatsByteForByte) {
   // Every transit was either planned direct or kept the safe point.
   EXPECT_EQ(avoid.at("planned_transits").get<std::size_t>() + avoid.at("via_safe_point").get<std::size_t>(),
             robot.at("transits").get<std::size_t>());
+  // The flat plate: nothing blocked, so nothing skipped and every target measured at the stand-off.
+  EXPECT_EQ(avoid.at("skipped_targets").get<std::size_t>(), 0u);
+  EXPECT_EQ(avoid.at("shifted_standoffs").get<std::size_t>(), 0u);
+  EXPECT_GT(avoid.at("guessed_points").get<std::size_t>(), 0u);
   EXPECT_EQ(lineCount(a / "joints.csv"), 2 + robot.at("reachable").get<std::size_t>() +
                                              avoid.at("via_safe_point").get<std::size_t>() +
                                              avoid.at("waypoints").get<std::size_t>());
@@ -118,7 +122,11 @@ TEST_F(RobotCli, BadRobotOptionsAreOneLineErrors) {
         "--robot ur10e --base 0,-700,-300 --floor nan", "--avoid-collisions",
         "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-margin -1",
         "--robot ur10e --base 0,-700,-300 --avoid-collisions --plan-iterations 0", "--convex-rule",
-        "--robot ur10e --base 0,-700,-300 --joint-centring -1", "--stream-above -3"}) {
+        "--robot ur10e --base 0,-700,-300 --joint-centring -1", "--stream-above -3",
+        "--robot ur10e --base 0,-700,-300 --measure-blocked",
+        "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-frontier 11",
+        "--robot ur10e --base 0,-700,-300 --standoff-shift 12",
+        "--robot ur10e --base 0,-700,-300 --standoff-shift nan"}) {
     const CliResult r = csfa(kPlate + args + " --out " + (dir_ / "bad").string(), dir_);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
