@@ -9,7 +9,8 @@
 //   plain          no motion limit: every target reached by a straight joint move, no transit
 //   motion-limit   --motion-limit L: targets beyond L go through the fixed safe point (the paper's)
 //   avoid          --motion-limit L --avoid-collisions: moves planned against the discovered points
-//                  (robot/transit_planner.h), the safe point only when planning fails
+//                  (robot/transit_planner.h), the safe point only when planning fails, and targets with
+//                  no IK branch clear of them tried at the stand-off +- 4 mm and otherwise skipped
 // Creased pieces scan with the crease retries (as `csfa pieces` does). The true collisions come from
 // the collision check against the mesh (robot/collision_model.h), which the planner and the avoidance
 // never see.
@@ -17,12 +18,20 @@
 // Inputs: none. Outputs, in --out (default notebooks-exports/robot): table.csv and table.md, one row per
 // (piece, base, policy): true collisions (moves that touch), min clearance mm, coverage, robot scan
 // time s (motion + dwell), transits, unwinds, avoidance (planned transits, planned steps, via the safe
-// point), and the wall seconds of the scan and of the check. Scans run in parallel (TBB); each is
-// deterministic, so the table equals a serial run's apart from the seconds columns.
+// point, IK-branch changes, blocked, skipped and shifted-stand-off targets), the measuring
+// configurations in contact with the mesh (moves that end at a probe, checked at their end only), and
+// the wall seconds of the scan and of the check. Scans run in parallel (TBB); each is deterministic, so
+// the table equals a serial run's apart from the seconds columns.
+//
+// Part of the table: --pieces P1,P2 and --policies avoid,... run only those rows; with --merge the rows
+// of the table.csv already in --out are kept and only the rows run are replaced (rows from an older
+// table lack the newer columns, "-" in table.md). Unknown names are an error (exit 2).
 //
 // Command (from the build folder; about three minutes on two shared cores at the default 6 mm step,
 // twice the toolkit's 3 mm, to keep it short):
 //   ./experiments/robot_study --threads 2 --out ../notebooks-exports/robot
+// Only the avoiding rows, merged into the existing table:
+//   nice ./experiments/robot_study --threads 1 --policies avoid --merge --out ../notebooks-exports/robot
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
@@ -78,8 +87,8 @@ std::string baseName(const Eigen::Vector3d& b) {
 const char* const kHeader =
     "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
     "planned_transits,planned_moves,via_safe_point,branch_changes,blocked_targets,scan_wall_s,check_wall_s,"
-    "skipped_targets,shifted_standoffs,measuring_contacts";
-constexpr std::size_t kColumns = 20;
+    "skipped_targets,shifted_standoffs,measuring_contacts,tilted_poses";
+constexpr std::size_t kColumns = 21;
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -112,11 +121,12 @@ std::vector<std::string> csvFields(const Row& r) {
   const csfa::ScanCollisions& t = *rr.truth;
   const csfa::AvoidanceReport a = rr.avoidance.value_or(csfa::AvoidanceReport{});
   char line[512];
-  std::snprintf(line, sizeof line, "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu",
-                t.collisions, rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(),
-                rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint, a.branchChanges,
+  std::snprintf(line, sizeof line,
+                "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu,%zu", t.collisions,
+                rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(), rr.transits,
+                rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint, a.branchChanges,
                 a.blockedTargets, r.scan.scanSeconds, t.seconds, a.skippedTargets, a.shiftedStandoffs,
-                r.measuringContacts);
+                r.measuringContacts, a.tiltedPoses);
   for (const std::string& v : split(line)) f.push_back(v);
   return f;
 }
@@ -131,9 +141,10 @@ std::string mdLine(std::vector<std::string> f) {
   std::snprintf(cov, sizeof cov, "%.2f%%", 100.0 * std::stod(f[6]));
   std::snprintf(time, sizeof time, "%.0f", std::stod(f[7]));
   std::snprintf(mclr, sizeof mclr, "%.1f", std::stod(f[5]));
-  const std::string avoid = f[2] == "avoid" ? f[10] + " / " + f[11] + " / " + f[12] + " / " + f[13] + " / " +
-                                                  f[14] + " / " + or_(f[17]) + " / " + or_(f[18])
-                                            : "-";
+  const std::string avoid = f[2] == "avoid"
+                                ? f[10] + " / " + f[11] + " / " + f[12] + " / " + f[13] + " / " + f[14] +
+                                      " / " + or_(f[17]) + " / " + or_(f[18]) + " / " + or_(f[20])
+                                : "-";
   return "| " + f[0] + " | " + f[1] + " | " + f[2] + " | " + f[3] + " | " + or_(f[19]) + " | " + f[4] +
          " | " + mclr + " | " + cov + " | " + time + " | " + f[8] + " | " + f[9] + " | " + avoid + " | " +
          f[15] + " | " + f[16] + " |";
@@ -166,7 +177,7 @@ void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir,
   csv << kHeader << '\n';
   md << "| piece | base mm | policy | collisions | at measuring poses | moves | min clear. mm | coverage | "
         "scan time s | transits | unwinds | planned tr. / steps / via safe / branch / blocked / skipped / "
-        "shifted | scan wall s | check wall s |\n"
+        "shifted / tilted | scan wall s | check wall s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::vector<std::string>& f : table) {
     f.resize(kColumns);

@@ -65,6 +65,7 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
                         {"blocked_targets", a.blockedTargets},
                         {"skipped_targets", a.skippedTargets},
                         {"shifted_standoffs", a.shiftedStandoffs},
+                        {"tilted_poses", a.tiltedPoses},
                         {"guessed_points", a.guessedPoints}};
   }
   return out;

@@ -5,6 +5,7 @@
 // same seed gives the same joint path byte for byte.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -40,7 +41,8 @@ class ListPlanner : public Planner {
   void putBack(const std::vector<Hypothesis>& aside) override {
     open_.insert(open_.begin(), aside.begin(), aside.end());
   }
-  void report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) override {
+  void report(const Hypothesis& h, const SensorPose& pose,
+              const std::optional<Measurement>& reading) override {
     reported.push_back({h.point, pose, reading.has_value()});
     result_.addProbe({h.point, pose, reading ? ProbeOutcome::Surface : ProbeOutcome::Boundary}, -1);
   }
@@ -168,9 +170,27 @@ TEST(BlockedTarget, ClearFartherOutIsMeasuredFromTheShiftedStandoff) {
   EXPECT_EQ(report.avoidance->shiftedStandoffs, 1u);
   EXPECT_EQ(report.avoidance->skippedTargets, 0u);
   EXPECT_EQ(report.targets.back().origin, pick->pose.origin);
-  // Without the shift the same target is skipped.
+  // Without the shift, the tilted axis (through the target, 20 deg off the normal) is taken.
+  {
+    Rig tilt;
+    tilt.motion.standoffShift = 0.0;
+    tilt.discovered = rig.discovered;
+    AvoidingRobot arm(tilt.arm, {tilt.geometry, tilt.avoid}, tilt.motion,
+                      [&]() -> const std::vector<Eigen::Vector3d>& { return tilt.discovered; });
+    MotionPolicy p(arm, tilt.motion, tilt.workspace, kStandoff);
+    ASSERT_TRUE(p.start(poseFor(targetAt(k, down(0.6)), kStandoff)));
+    ListPlanner l({h});
+    const std::optional<MotionPolicy::Pick> t = p.next(l);
+    ASSERT_TRUE(t);
+    EXPECT_NEAR(std::acos(std::clamp(t->pose.axis.dot(-h.normal), -1.0, 1.0)) * 180.0 / 3.141592653589793,
+                tilt.motion.refusedTilt, 1e-9);
+    EXPECT_NEAR((t->pose.origin + kStandoff * t->pose.axis - h.point).norm(), 0.0, 1e-9);  // through it
+    EXPECT_EQ(p.finish().tiltedPoses, 1u);
+  }
+  // Without the shift or the tilt the same target is skipped.
   Rig off;
   off.motion.standoffShift = 0.0;
+  off.motion.refusedTilt = 0.0;
   off.discovered = rig.discovered;
   AvoidingRobot avoid2(off.arm, {off.geometry, off.avoid}, off.motion,
                        [&]() -> const std::vector<Eigen::Vector3d>& { return off.discovered; });
@@ -226,12 +246,14 @@ MeasuringPoses measuringPoses(const TriangleMesh& mesh, const SimulatedScan& out
   std::vector<std::size_t> before(scan.probeCount() + 1, 0);
   for (std::size_t p = 0; p < scan.probeCount(); ++p) {
     const CompactProbe c = scan.probeList.at(p);
-    before[p + 1] = (c.flags & CompactProbe::kSurface) ? std::max<std::size_t>(before[p], c.point + 1) : before[p];
+    before[p + 1] =
+        (c.flags & CompactProbe::kSurface) ? std::max<std::size_t>(before[p], c.point + 1) : before[p];
   }
   MeasuringPoses n;
   for (const RobotMove& m : out.robot->moves) {
     if (m.probe < 0) continue;
-    const std::span<const Eigen::Vector3d> known(scan.points.data(), before[static_cast<std::size_t>(m.probe)]);
+    const std::span<const Eigen::Vector3d> known(scan.points.data(),
+                                                 before[static_cast<std::size_t>(m.probe)]);
     if (bruteClearance(arm, m.q, setup.geometry, known, setup.avoidance.margin) <= 0.0) ++n.insideDiscovered;
     if (truth.clearance(arm, m.q, setup.geometry) < setup.geometry.contactTolerance) ++n.touchingMesh;
   }

@@ -51,6 +51,8 @@ void validate(const MotionOptions& o) {
   if (!positive(o.speed)) throw ParameterError("joint_speed", "must be > 0 rad/s");
   if (!positive(o.acceleration)) throw ParameterError("joint_acceleration", "must be > 0 rad/s^2");
   if (!(o.dwell >= 0.0) || !std::isfinite(o.dwell)) throw ParameterError("dwell", "must be >= 0 s");
+  if (!(o.refusedTilt >= 0.0 && o.refusedTilt <= 45.0))
+    throw ParameterError("refused_tilt", "must be in [0, 45] deg, got " + formatNumber(o.refusedTilt));
   if (!(o.standoffShift >= 0.0 && o.standoffShift <= 10.0))
     throw ParameterError("standoff_shift", "must be in [0, 10] mm, got " + formatNumber(o.standoffShift));
   if (!o.home.allFinite()) throw ParameterError("home", "must be finite");
@@ -164,6 +166,20 @@ MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h) {
       }
     }
   }
+  // Then the axis tilted about the target point (it still passes through it).
+  if (m_.refusedTilt > 0.0) {
+    const Eigen::Vector3d n = h.normal.normalized(), u = n.unitOrthogonal(), v = n.cross(u);
+    const double a = m_.refusedTilt * kDeg;
+    for (const Eigen::Vector3d& t : {u, v, Eigen::Vector3d(-u), Eigen::Vector3d(-v)}) {
+      Hypothesis tilted = h;
+      tilted.normal = std::cos(a) * n + std::sin(a) * t;
+      bool tiltedReachable = false;
+      if (std::optional<Candidate> c = admitted(h, poseFor(tilted, standoff_), tiltedReachable)) {
+        c->tilted = true;
+        return {std::move(c)};
+      }
+    }
+  }
   return {std::nullopt, true};
 }
 
@@ -210,6 +226,7 @@ void MotionPolicy::transit(Candidate& pick) {
   bool reachable = false;
   if (std::optional<Candidate> c = admitted(pick.h, pick.pose, reachable)) {
     c->shifted = pick.shifted;
+    c->tilted = pick.tilted;
     pick = *c;
   }
 }
@@ -247,6 +264,7 @@ std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
   if (kind == MoveKind::PushBackPick) ++report_.pushBackPicks;
   if (pick->otherConfiguration) ++report_.otherConfigurations;
   if (pick->shifted) ++report_.shiftedStandoffs;
+  if (pick->tilted) ++report_.tiltedPoses;
   move(pick->q, kind, probe);
   report_.targets.push_back(pick->pose);
   at_ = pick->pose;

@@ -460,6 +460,7 @@ void AvoidingRobot::finish(RobotScanReport& report) {
   // The measuring poses the policy took from admit(): other IK branches, shifted stand-offs, skips.
   report.avoidance->branchChanges += report.otherConfigurations;
   report.avoidance->shiftedStandoffs = report.shiftedStandoffs;
+  report.avoidance->tiltedPoses = report.tiltedPoses;
   report.avoidance->skippedTargets = report.refused.size();
 }
 

@@ -145,6 +145,7 @@ struct AvoidanceReport {
                                      // (AvoidanceOptions::measureBlocked)
   std::size_t skippedTargets = 0;    // targets not measured: no clear IK branch at any stand-off tried
   std::size_t shiftedStandoffs = 0;  // targets measured at a shifted stand-off (MotionOptions::standoffShift)
+  std::size_t tiltedPoses = 0;       // targets measured with a tilted axis (MotionOptions::refusedTilt)
   std::size_t guessedPoints = 0;     // guessed surface points beyond the frontier in the obstacle
   double planningSeconds = 0.0;      // wall time spent checking and planning, s
 };

@@ -9,7 +9,11 @@
 //     clear of the discovered points, robot/transit_planner.h): the same tool axis at the stand-off
 //     +MotionOptions::standoffShift, then -standoffShift, is asked for (counted in shiftedStandoffs);
 //     the sensor then measures from the pose the robot takes, so a reading outside the sensor's range
-//     window is no data, as anywhere else. When the robot refuses all of them the target is skipped:
+//     window is no data, as anywhere else. Then the sensor axis tilted by MotionOptions::refusedTilt
+//     about the target point, towards the four tangent directions in turn (n.unitOrthogonal(), n x that,
+//     and their negatives; counted in tiltedPoses): the axis still passes through the target, and the
+//     reading is the sensor's at that pose (the point where the axis meets the surface, its normal
+//     from the beams). When the robot refuses all of them the target is skipped:
 //     recorded in RobotScanReport::refused and reported to the planner as a probe with no data, like an
 //     unreachable one (consumed, so the termination bound below holds). A configuration the robot
 //     answers with instead (another IK branch) is the one moved to, and its motion is the cost.
@@ -40,7 +44,8 @@
 //     of reach the transit goes direct (counted in transitsWithoutSafePoint).
 // Each loop iteration probes exactly one hypothesis (or consumes one unreachable or refused), so the
 // planner's termination bound (probes <= workspace leaves, consuming rule) is kept; IK runs at most K
-// times per probe plus once per unreachable hypothesis (three times per refused stand-off).
+// times per probe plus once per unreachable hypothesis (seven times per refused target: three
+// stand-offs, four tilts).
 //
 // Scan time: every move is a synchronous joint move; each joint follows a trapezoidal velocity profile
 // with its own speed and acceleration limit, and the move takes the longest joint time. Each probe adds
@@ -76,6 +81,8 @@ struct MotionOptions {
   double dwell = 0.05;         // time per measurement (settle + read), s; default 0.05; >= 0
   double standoffShift = 4.0;  // a pose the robot refuses is tried again at the stand-off + and - this,
                                // mm; default 4 (the tri-laser's window is 30 +- 5 mm); [0, 10], 0 = off
+  double refusedTilt = 20.0;   // then the sensor axis tilted by this about the target, deg; default 20;
+                               // [0, 45], 0 = off
   JointVector home = (JointVector() << 0.0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966,
                       -1.5707963267948966, 0.0)
                          .finished();  // configuration the start pose's branch is chosen nearest to, rad
@@ -105,6 +112,7 @@ struct RobotScanReport {
   std::size_t otherConfigurations = 0;       // probes taken at the configuration the robot answered
                                              // with instead of the least-motion one (Robot::admit)
   std::size_t shiftedStandoffs = 0;          // probes measured at the stand-off +- standoffShift
+  std::size_t tiltedPoses = 0;               // probes measured with the axis tilted by refusedTilt
   std::size_t reachable = 0;                 // probes the robot executed
   std::size_t pushBacks = 0;                 // hypotheses set aside and reinserted
   std::size_t pushBackPicks = 0;             // probes of a hypothesis below the top of the open list
@@ -149,6 +157,7 @@ class MotionPolicy {
     double cost = 0.0;
     bool otherConfiguration = false;  // q is the robot's answer, not the least-motion configuration
     bool shifted = false;             // pose is at a shifted stand-off
+    bool tilted = false;              // pose has the axis tilted by refusedTilt
   };
   struct Evaluation {
     std::optional<Candidate> candidate;  // nothing: out of reach, or refused by the robot

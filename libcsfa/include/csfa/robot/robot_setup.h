@@ -61,7 +61,8 @@ void describeFields(RobotSetup& o, Fields&& f) {
   f("avoid_collisions", o.avoidCollisions,
     "Plan transits and blocked moves against the discovered points and the guessed surface just beyond "
     "them (OMPL RRT-Connect), the safe point only when planning fails; a target whose every IK branch "
-    "touches them is tried at the stand-off +- --standoff-shift and otherwise skipped (not measured: "
+    "touches them is tried at the stand-off +- --standoff-shift and tilted by --refused-tilt, and "
+    "otherwise skipped (not measured: "
     "coverage drops where the wrist does not fit; metrics robot.avoidance.skipped_targets)");
   f("avoid_margin", o.avoidance.margin, "Clearance the arm keeps from every discovered point, mm; [0, 200]");
   f("avoid_frontier", o.avoidance.frontierSteps,
@@ -72,6 +73,8 @@ void describeFields(RobotSetup& o, Fields&& f) {
     "(keeps coverage, collides at that pose)");
   f("standoff_shift", o.motion.standoffShift,
     "A measuring pose the robot refuses is tried at the stand-off + and - this, mm; [0, 10], 0 = off");
+  f("refused_tilt", o.motion.refusedTilt,
+    "Then with the sensor axis tilted by this about the target (four directions), deg; [0, 45], 0 = off");
   f("plan_seed", o.avoidance.seed, "RRT-Connect sampling seed (same seed, same joint path)");
   f("plan_iterations", o.avoidance.iterations, "RRT-Connect iterations before a plan fails; [1, 1e6]");
 }
