@@ -285,6 +285,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   validate(options);
   State& s = *state_;
   s.options = options;
+  s.open.deriveFrom(s.result.points, s.result.normals, options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
   const double cell = balls ? options.exclusionRadius : options.leafWidth;
   MemoryOptions memory{options.leafWidth, memoryBox(options.workspace, cell), options.memory};

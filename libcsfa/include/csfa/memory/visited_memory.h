@@ -32,6 +32,11 @@ struct MemoryOptions {
   Aabb workspace;          // box the memory covers, mm; points outside are never stored
   MemoryBackend backend = MemoryBackend::Hash;  // container; default hash; answers never depend on it
   double radius = 0.0;  // exclusion radius (proximity only), mm; > 0 and box / r < 2^20
+  // Proximity only: stored points whose exact coordinates stay in memory (the comparisons read them only
+  // for a distance within ~1e-5 r of r); later ones go to an unnamed file in `spillFolder`. Default
+  // 2^20 (24 MB); 0 = from the first; all stay in memory when the file cannot be created.
+  std::size_t exactInMemory = std::size_t{1} << 20;
+  std::string spillFolder = "";  // proximity only: where that file lives; empty = the system temp folder
 };
 
 class VisitedMemory {

@@ -1,9 +1,13 @@
 #include "planner/internal/open_list.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <unordered_map>
+
+#include "csfa/geometry/tangent_frame.h"
 
 namespace csfa::internal {
 
@@ -45,30 +49,111 @@ OpenList::~OpenList() = default;
 OpenList::OpenList(OpenList&&) noexcept = default;
 OpenList& OpenList::operator=(OpenList&&) noexcept = default;
 
-void OpenList::append(const Hypothesis& h, std::uint32_t uid) {
-  slots_.push_back({h, uid, true});
-  seqOfUid_[uid] = frontSeq_ + static_cast<std::int64_t>(slots_.size()) - 1;
+namespace {
+bool sameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+}
+}  // namespace
+
+void OpenList::deriveFrom(const std::vector<Eigen::Vector3d>& points,
+                          const std::vector<Eigen::Vector3d>& normals, double step) {
+  parentPoints_ = &points;
+  parentNormals_ = &normals;
+  step_ = step;
+  for (Frame& f : frames_) f.parent = -1;
+}
+
+const OpenList::Frame& OpenList::frameOf(std::uint32_t parent) const {
+  Frame& f = frames_[parent % 64];
+  if (f.parent != std::int64_t{parent}) {
+    const TangentFrame t = tangentFrame((*parentNormals_)[parent]);
+    f = {std::int64_t{parent}, t.x, t.y};
+  }
+  return f;
+}
+
+// The neighbour `code` of point `parent`, computed as the planner computes it: p + d * dir.
+Eigen::Vector3d OpenList::derived(std::uint32_t parent, std::uint8_t code) const {
+  const Frame& f = frameOf(parent);
+  const Eigen::Vector3d& n = (*parentNormals_)[parent];
+  Eigen::Vector3d dir;
+  switch (code >> 1) {
+    case 0:
+      dir = f.x;
+      break;
+    case 1:
+      dir = f.y;
+      break;
+    case 2:
+      dir = n.cross(f.x);
+      break;
+    default:
+      dir = n.cross(f.y);
+      break;
+  }
+  if (!(code & 1)) dir = -dir;
+  return (*parentPoints_)[parent] + step_ * dir;
+}
+
+OpenList::Slot OpenList::encode(const Hypothesis& h) {
+  if (parentPoints_ && h.parent >= 0 && static_cast<std::uint64_t>(h.parent) < parentPoints_->size() &&
+      static_cast<std::uint64_t>(h.parent) < kNoUid) {
+    const auto parent = static_cast<std::uint32_t>(h.parent);
+    if (sameBits(h.normal, (*parentNormals_)[parent]))
+      for (std::uint8_t code = 0; code < kExplicit; ++code)
+        if (sameBits(derived(parent, code), h.point)) return {parent, kNoUid, code, true};
+  }
+  std::uint32_t i = 0;
+  if (!freeExplicit_.empty()) {
+    i = freeExplicit_.back();
+    freeExplicit_.pop_back();
+    explicit_[i] = h;
+  } else {
+    i = static_cast<std::uint32_t>(explicit_.size());
+    explicit_.push_back(h);
+  }
+  return {i, kNoUid, kExplicit, true};
+}
+
+Eigen::Vector3d OpenList::pointOf(const Slot& s) const {
+  return s.code == kExplicit ? explicit_[s.ref].point : derived(s.ref, s.code);
+}
+
+Hypothesis OpenList::at(const Slot& s) const {
+  if (s.code == kExplicit) return explicit_[s.ref];
+  return {derived(s.ref, s.code), (*parentNormals_)[s.ref], std::int64_t{s.ref}};
+}
+
+void OpenList::index(Slot& s, std::int64_t seq) {
+  if (!index_) return;
+  s.uid = static_cast<std::uint32_t>(points_.size());
+  points_.push_back(pointOf(s));
+  seqOfUid_.push_back(seq);
+  index_->add(points_.back(), s.uid);
+}
+
+void OpenList::append(Slot s) {
+  s.live = true;
+  const std::int64_t seq = frontSeq_ + static_cast<std::int64_t>(slots_.size());
+  if (s.uid == kNoUid)
+    index(s, seq);
+  else
+    seqOfUid_[s.uid] = seq;
+  slots_.push_back(s);
   ++live_;
 }
 
-void OpenList::push_back(const Hypothesis& h) {
-  const auto uid = static_cast<std::uint32_t>(points_.size());
-  points_.push_back(h.point);
-  seqOfUid_.push_back(kNoSlot);
-  if (index_) index_->add(h.point, uid);
-  append(h, uid);
-}
+void OpenList::push_back(const Hypothesis& h) { append(encode(h)); }
 
 void OpenList::push_front(const Hypothesis& h) {
-  const auto uid = static_cast<std::uint32_t>(points_.size());
-  points_.push_back(h.point);
-  if (index_) index_->add(h.point, uid);
-  slots_.push_front({h, uid, true});
-  seqOfUid_.push_back(--frontSeq_);
+  Slot s = encode(h);
+  index(s, frontSeq_ - 1);
+  slots_.push_front(s);
+  --frontSeq_;
   ++live_;
 }
 
-const Hypothesis& OpenList::back() const { return slots_.back().h; }
+Hypothesis OpenList::back() const { return at(slots_.back()); }
 
 void OpenList::pop_back() {
   kill(frontSeq_ + static_cast<std::int64_t>(slots_.size()) - 1);
@@ -78,8 +163,11 @@ void OpenList::pop_back() {
 void OpenList::kill(std::int64_t seq) {
   Slot& s = slotOf(seq);
   s.live = false;
-  seqOfUid_[s.uid] = kNoSlot;
-  if (index_) index_->remove(s.h.point, s.uid);
+  if (s.uid != kNoUid) {
+    seqOfUid_[s.uid] = kNoSlot;
+    index_->remove(points_[s.uid], s.uid);
+  }
+  if (s.code == kExplicit) freeExplicit_.push_back(s.ref);
   --live_;
   ++dead_;
 }
@@ -103,7 +191,8 @@ void OpenList::compact() {
   slots_.swap(kept);
   frontSeq_ = 0;
   dead_ = 0;
-  for (std::size_t i = 0; i < slots_.size(); ++i) seqOfUid_[slots_[i].uid] = static_cast<std::int64_t>(i);
+  for (std::size_t i = 0; i < slots_.size(); ++i)
+    if (slots_[i].uid != kNoUid) seqOfUid_[slots_[i].uid] = static_cast<std::int64_t>(i);
 }
 
 // The scan over the whole list, top to bottom, exactly as the shortest order first did it.
@@ -114,9 +203,10 @@ void OpenList::searchLinear(const Eigen::Vector3d& last,
   for (std::int64_t seq = frontSeq_ + static_cast<std::int64_t>(slots_.size()); seq-- > frontSeq_;) {
     const Slot& s = slotOf(seq);
     if (!s.live) continue;
-    const double distance = (s.h.point - last).norm();
+    const Eigen::Vector3d point = pointOf(s);
+    const double distance = (point - last).norm();
     if (!(distance < bestDistance)) continue;
-    if (occupied(s.h.point)) {
+    if (occupied(point)) {
       taken.push_back(seq);
       continue;
     }
@@ -137,7 +227,7 @@ void OpenList::searchIndexed(const Eigen::Vector3d& last, double cell,
   while (seq-- > frontSeq_) {
     const Slot& s = slotOf(seq);
     if (!s.live) continue;
-    if (occupied(s.h.point)) {
+    if (occupied(pointOf(s))) {
       taken.push_back(seq);
       continue;
     }
@@ -148,12 +238,12 @@ void OpenList::searchIndexed(const Eigen::Vector3d& last, double cell,
     std::reverse(taken.begin(), taken.end());
     return;
   }
-  const Eigen::Vector3d& top = slotOf(best).h.point;
+  const Eigen::Vector3d top = pointOf(slotOf(best));
   if (!index_) {
     index_ = std::make_unique<Index>();
     index_->cell = cell;
-    for (const Slot& s : slots_)
-      if (s.live) index_->add(s.h.point, s.uid);
+    for (std::size_t i = 0; i < slots_.size(); ++i)
+      if (slots_[i].live) index(slots_[i], frontSeq_ + static_cast<std::int64_t>(i));
   }
   const double radius = (top - last).norm();
   std::vector<std::int64_t> candidates;
@@ -166,7 +256,7 @@ void OpenList::searchIndexed(const Eigen::Vector3d& last, double cell,
   const double cells = (hi - lo + 1.0).prod();
   if (cells > double(live_)) {  // a ball wider than the list: the list itself is shorter to go through
     for (const Slot& s : slots_)
-      if (s.live) consider(s.uid);
+      if (s.live) consider(s.uid);  // every live slot has a uid once the grid exists
   } else {
     for (double x = lo.x(); x <= hi.x(); ++x)
       for (double y = lo.y(); y <= hi.y(); ++y)
@@ -180,10 +270,10 @@ void OpenList::searchIndexed(const Eigen::Vector3d& last, double cell,
   std::sort(candidates.begin(), candidates.end(), std::greater<>());
   double bestDistance = radius;
   for (const std::int64_t s : candidates) {
-    const Slot& slot = slotOf(s);
-    const double distance = (slot.h.point - last).norm();
+    const Eigen::Vector3d& point = points_[slotOf(s).uid];
+    const double distance = (point - last).norm();
     if (!(distance < bestDistance)) continue;
-    if (occupied(slot.h.point)) {
+    if (occupied(point)) {
       taken.push_back(s);
       continue;
     }
@@ -204,7 +294,7 @@ std::vector<Hypothesis> OpenList::moveNearestFreeToTop(
   std::vector<Hypothesis> dropped;
   dropped.reserve(taken.size());
   for (const std::int64_t seq : taken) {
-    dropped.push_back(slotOf(seq).h);
+    dropped.push_back(at(slotOf(seq)));
     kill(seq);
   }
   if (best != kNone) moveToTop(best);
@@ -215,10 +305,10 @@ std::vector<Hypothesis> OpenList::moveNearestFreeToTop(
 
 void OpenList::moveToTop(std::int64_t seq) {
   Slot& s = slotOf(seq);
-  s.live = false;  // moved, not dropped: its point stays in the grid
+  s.live = false;  // moved, not dropped: its point stays in the grid, its explicit entry is kept
   --live_;
   ++dead_;
-  append(s.h, s.uid);
+  append(s);
 }
 
 bool OpenList::moveBestNearToTop(const Eigen::Vector3d& last, double nearest, double slack,
@@ -228,10 +318,10 @@ bool OpenList::moveBestNearToTop(const Eigen::Vector3d& last, double nearest, do
   std::int64_t best = kNone;
   double bestScore = 0, bestDistance = 0;
   auto consider = [&](std::int64_t seq) {
-    const Slot& s = slotOf(seq);
-    const double distance = (s.h.point - last).norm();
-    if (!(distance <= radius) || occupied(s.h.point)) return;
-    const double v = score(s.h);
+    const Hypothesis h = at(slotOf(seq));
+    const double distance = (h.point - last).norm();
+    if (!(distance <= radius) || occupied(h.point)) return;
+    const double v = score(h);
     if (best == kNone || v < bestScore ||
         (v == bestScore && (distance < bestDistance || (distance == bestDistance && seq > best)))) {
       best = seq;

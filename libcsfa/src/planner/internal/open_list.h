@@ -8,6 +8,12 @@
 // dead slot behind and appends it again; dropping an entry kills its slot. Dead slots are skipped and
 // compacted away once they outnumber the live ones, so the stack order of the live entries is exactly
 // that of the deque the list replaces.
+//
+// Storage: 12 bytes per entry. After deriveFrom(points, normals, d), an entry pushed from point j at
+// p_j + d * dir with the normal n_j, dir one of +-x, +-y of n_j's tangent frame or +-(n_j x x),
+// +-(n_j x y) (the lifo and scanline neighbours), is kept as (j, dir) and rebuilt when read; the check
+// that rebuilding gives the pushed point and normal bit for bit is made when it is pushed. Any other
+// entry (the start, a --prefer row, no deriveFrom) is kept whole in a side table whose slots are reused.
 #include <Eigen/Core>
 #include <climits>
 #include <cstddef>
@@ -34,9 +40,13 @@ class OpenList {
   OpenList(OpenList&&) noexcept;
   OpenList& operator=(OpenList&&) noexcept;
 
+  // Entries hypothesised from points[j] (the planner's points and normals, which must outlive the list
+  // and only grow) at a step of `step` mm are stored as (j, direction).
+  void deriveFrom(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
+                  double step);
   void push_back(const Hypothesis& h);
   void push_front(const Hypothesis& h);
-  const Hypothesis& back() const;  // the top; the list must not be empty
+  Hypothesis back() const;  // the top; the list must not be empty
   void pop_back();
   bool empty() const { return live_ == 0; }
   std::size_t size() const { return live_; }
@@ -59,13 +69,28 @@ class OpenList {
 
  private:
   struct Slot {
-    Hypothesis h;
-    std::uint32_t uid = 0;  // index of its point in points_ (kept when the entry moves)
+    std::uint32_t ref = 0;       // derived: the parent point's index; explicit: index into explicit_
+    std::uint32_t uid = kNoUid;  // index of its point in points_ (kept when the entry moves); once
+                                 // the grid exists
+    std::uint8_t code = 0;       // direction (derived) or kExplicit
     bool live = true;
   };
+  struct Frame {
+    std::int64_t parent = -1;
+    Eigen::Vector3d x, y;  // tangentFrame(normals[parent])
+  };
+  static constexpr std::uint32_t kNoUid = UINT32_MAX;
+  static constexpr std::uint8_t kExplicit = 8;
   struct Index;
   Slot& slotOf(std::int64_t seq) { return slots_[static_cast<std::size_t>(seq - frontSeq_)]; }
-  void append(const Hypothesis& h, std::uint32_t uid);
+  const Slot& slotOf(std::int64_t seq) const { return slots_[static_cast<std::size_t>(seq - frontSeq_)]; }
+  Slot encode(const Hypothesis& h);
+  Hypothesis at(const Slot& s) const;
+  Eigen::Vector3d pointOf(const Slot& s) const;
+  const Frame& frameOf(std::uint32_t parent) const;
+  Eigen::Vector3d derived(std::uint32_t parent, std::uint8_t code) const;
+  void index(Slot& s, std::int64_t seq);  // gives s a uid and puts it in the grid, when there is one
+  void append(Slot s);
   void kill(std::int64_t seq);  // the slot leaves the list (and the tree)
   void trim();                  // dead slots off both ends
   void compact();
@@ -81,7 +106,13 @@ class OpenList {
   std::deque<Slot> slots_;
   std::int64_t frontSeq_ = 0;  // sequence number of slots_.front()
   std::size_t live_ = 0, dead_ = 0;
-  std::vector<Eigen::Vector3d> points_;               // by uid: every point ever pushed
+  const std::vector<Eigen::Vector3d>* parentPoints_ = nullptr;   // deriveFrom's
+  const std::vector<Eigen::Vector3d>* parentNormals_ = nullptr;  // deriveFrom's
+  double step_ = 0.0;
+  mutable Frame frames_[64];                          // by parent % 64: the recent parents' frames
+  std::vector<Hypothesis> explicit_;                  // the entries not derived
+  std::vector<std::uint32_t> freeExplicit_;           // slots of explicit_ to reuse
+  std::vector<Eigen::Vector3d> points_;               // by uid: every point pushed since the grid exists
   std::vector<std::int64_t> seqOfUid_;                // by uid: the live slot holding it, or kNoSlot
   std::unique_ptr<Index> index_;                      // built at the first indexed search
   static constexpr std::int64_t kNoSlot = INT64_MIN;  // sequence numbers go negative (push_front)
