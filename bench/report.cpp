@@ -15,6 +15,7 @@
 //                peak memory and phases (see scaleSection).
 // Usage: csfa-bench-report [--quick] [--scale]   (--quick: smaller sizes, for a smoke run)
 //        csfa-bench-report --scan      (the scan and memory sections alone, memory fills at 1e5 cells)
+//        csfa-bench-report --sweep     (the sweep section alone)
 //        csfa-bench-report --scale-run FOLDER [SIDE_MM STEP_MM]   (the scale section alone, into FOLDER)
 #include <fcntl.h>
 #include <pcl/kdtree/kdtree_flann.h>
@@ -535,6 +536,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   const bool withScale = argc > 1 && std::strcmp(argv[argc - 1], "--scale") == 0;
+  if (argc > 1 && std::strcmp(argv[1], "--sweep") == 0) {
+    nlohmann::json r{{"sweep", sweepSection(false)}};
+    r["load_average_1min"] = loadAverage();
+    std::cout << r.dump() << "\n";
+    return 0;
+  }
   if (argc > 1 && std::strcmp(argv[1], "--order") == 0) {
     std::cout << nlohmann::json{{"order", orderSection(false)}}.dump() << "\n";
     return 0;
