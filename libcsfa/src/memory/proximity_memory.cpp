@@ -163,10 +163,10 @@ class ProximityMemory final : public VisitedMemory {
 
   bool occupied(const Eigen::Vector3d& p) const override {
     if (!inWorkspace(p)) return true;
-    return nearAny(p);
+    return remembered(p);
   }
   bool occupy(const Eigen::Vector3d& p) override {
-    if (!inWorkspace(p) || nearAny(p)) return false;
+    if (!inWorkspace(p) || remembered(p)) return false;
     insert(p);
     return true;
   }
@@ -277,6 +277,20 @@ class ProximityMemory final : public VisitedMemory {
     block(b.head).r[b.headCount++] = r;
     b.cells |= std::uint64_t{1} << r.cell;
     exact_.push(p);
+    recentCount_ = 0;
+  }
+
+  // nearAny(p), from the answers given since the last insertion when p is one of the last four points
+  // asked about. The planner asks about a target when it pops it and again when it takes it, and the
+  // target popped is often the neighbour it asked about last.
+  bool remembered(const Eigen::Vector3d& p) const {
+    for (int i = 0; i < recentCount_; ++i)
+      if (std::memcmp(recent_[i].p.data(), p.data(), sizeof(double) * 3) == 0) return recent_[i].near;
+    const bool near = nearAny(p);
+    recent_[recentNext_] = {p, near};
+    recentNext_ = (recentNext_ + 1) % 4;
+    recentCount_ = std::min(recentCount_ + 1, 4);
+    return near;
   }
 
   // Any stored point within r of p, among p's cell and, per axis, the neighbour across p's nearer face.
@@ -338,6 +352,12 @@ class ProximityMemory final : public VisitedMemory {
   std::size_t mask_ = 0, bricks_ = 0, count_ = 0, blocks_ = 0;
   std::vector<std::unique_ptr<Block[]>> chunks_;
   ExactPoints exact_;
+  struct Answer {
+    Eigen::Vector3d p;
+    bool near = false;
+  };
+  mutable Answer recent_[4];  // the last answers since the last insertion
+  mutable int recentCount_ = 0, recentNext_ = 0;
 };
 
 }  // namespace
