@@ -49,6 +49,8 @@ class OpenList {
   Hypothesis back() const;  // the top; the list must not be empty
   void pop_back();
   bool empty() const { return live_ == 0; }
+  // Live entries kept whole (not derived from a parent point and a direction).
+  std::size_t explicitEntries() const { return explicit_.size() - freeExplicit_.size(); }
   std::size_t size() const { return live_; }
 
   // The shortest order's step. Going down from the top, an entry is a candidate while it is nearer to
