@@ -1,5 +1,7 @@
 // The open list's storage (planner/internal/open_list.h): entries derived from their parent point and a
 // direction come back bit for bit, and only the others are kept whole.
+#include "planner/internal/open_list.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -8,7 +10,6 @@
 #include <random>
 
 #include "csfa/geometry/tangent_frame.h"
-#include "planner/internal/open_list.h"
 
 namespace csfa {
 namespace {
@@ -52,7 +53,8 @@ TEST(OpenListStorage, DerivedEntriesComeBackBitForBit) {
     points.push_back(p);
     normals.push_back(n);
     const TangentFrame f = tangentFrame(n);
-    const Eigen::Vector3d dirs[8] = {-f.x, f.x, -f.y, f.y, -n.cross(f.x), n.cross(f.x), -n.cross(f.y), n.cross(f.y)};
+    const Eigen::Vector3d dirs[8] = {-f.x,          f.x,          -f.y,          f.y,
+                                     -n.cross(f.x), n.cross(f.x), -n.cross(f.y), n.cross(f.y)};
     for (const Eigen::Vector3d& dir : dirs)
       if (pick(rng) < 5) push({p + d * dir, n, j}, pick(rng) == 0, false);
     if (pick(rng) == 0) {
