@@ -115,18 +115,26 @@ TEST_F(RobotCli, AvoidingScanIsCheckedAgainstTheMeshAndRepeatsByteForByte) {
 }
 
 TEST_F(RobotCli, BadRobotOptionsAreOneLineErrors) {
-  for (const std::string args :
-       {"--robot ur5 --base 0,0,0", "--robot ur10e", "--robot ur10e --base 1,2",
-        "--robot ur10e --base 0,-700,-300 --motion-limit -1", "--base 0,0,0", "--check-collisions",
-        "--floor -50", "--robot ur10e --base 0,-700,-300 --head-radius 0",
-        "--robot ur10e --base 0,-700,-300 --floor nan", "--avoid-collisions",
-        "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-margin -1",
-        "--robot ur10e --base 0,-700,-300 --avoid-collisions --plan-iterations 0", "--convex-rule",
-        "--robot ur10e --base 0,-700,-300 --joint-centring -1", "--stream-above -3",
-        "--robot ur10e --base 0,-700,-300 --measure-blocked",
-        "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-frontier 11",
-        "--robot ur10e --base 0,-700,-300 --standoff-shift 12",
-        "--robot ur10e --base 0,-700,-300 --standoff-shift nan"}) {
+  for (const std::string args : {"--robot ur5 --base 0,0,0",
+                                 "--robot ur10e",
+                                 "--robot ur10e --base 1,2",
+                                 "--robot ur10e --base 0,-700,-300 --motion-limit -1",
+                                 "--base 0,0,0",
+                                 "--check-collisions",
+                                 "--floor -50",
+                                 "--robot ur10e --base 0,-700,-300 --head-radius 0",
+                                 "--robot ur10e --base 0,-700,-300 --floor nan",
+                                 "--avoid-collisions",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-margin -1",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --plan-iterations 0",
+                                 "--convex-rule",
+                                 "--robot ur10e --base 0,-700,-300 --joint-centring -1",
+                                 "--stream-above -3",
+                                 "--robot ur10e --base 0,-700,-300 --measure-blocked",
+                                 "--measure-blocked",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-frontier 11",
+                                 "--robot ur10e --base 0,-700,-300 --standoff-shift 12",
+                                 "--robot ur10e --base 0,-700,-300 --standoff-shift nan"}) {
     const CliResult r = csfa(kPlate + args + " --out " + (dir_ / "bad").string(), dir_);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

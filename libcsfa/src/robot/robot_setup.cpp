@@ -8,6 +8,8 @@
 namespace csfa {
 
 void validate(const RobotSetup& o) {
+  if (o.avoidance.measureBlocked && !o.avoidCollisions)
+    throw ParameterError("measure_blocked", "needs avoid_collisions");
   if (!o.enabled()) {
     if (o.base || o.motionLimit || o.geometry.floor || o.checkCollisions)
       throw ParameterError(o.base              ? "base"
@@ -25,8 +27,6 @@ void validate(const RobotSetup& o) {
     throw ParameterError("tool_offset", "must be in [0, 1000] mm, got " + formatNumber(o.toolOffset));
   if (o.motionLimit && !(*o.motionLimit >= 0.0 && std::isfinite(*o.motionLimit)))
     throw ParameterError("motion_limit", "must be >= 0 rad (0: none), got " + formatNumber(*o.motionLimit));
-  if (o.avoidance.measureBlocked && !o.avoidCollisions)
-    throw ParameterError("measure_blocked", "needs avoid_collisions");
   validate(o.motion);
   validate(o.geometry);
   validate(o.avoidance);
