@@ -11,6 +11,7 @@
 #include <random>
 
 #include "csfa/error.h"
+#include "support/brute_clearance.h"
 
 namespace csfa {
 namespace {
@@ -25,27 +26,7 @@ std::vector<Eigen::Vector3d> panelPoints(const Eigen::Vector3d& centre, double s
   return pts;
 }
 
-// Brute force: the clearance of the body at q to every point grown by `margin`.
-double bruteClearance(const Ur10e& arm, const JointVector& q, const ArmGeometry& g,
-                      const std::vector<Eigen::Vector3d>& pts, double margin) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Capsule& c : armBodies(arm, q, g)) {
-    for (const Eigen::Vector3d& p : pts) {
-      double d = 0.0;
-      if (!c.flat) {
-        d = pointSegmentDistance(p, c.a, c.b) - c.radius;
-      } else {
-        const Eigen::Vector3d u = (c.b - c.a).normalized();
-        const double t = (p - c.a).dot(u), len = (c.b - c.a).norm();
-        const double radial = std::max(0.0, (p - c.a - t * u).norm() - c.radius);
-        const double axial = t < 0 ? -t : std::max(0.0, t - len);
-        d = std::hypot(radial, axial);
-      }
-      best = std::min(best, d - margin);
-    }
-  }
-  return std::max(best, 0.0);
-}
+using testing::bruteClearance;
 
 constexpr double kD1 = 180.7;
 const Eigen::Vector3d kPanelCentre(-800, 0, kD1);
