@@ -93,7 +93,8 @@ void describeFields(PlannerSetup& o, Fields&& f) {
     "Visited-memory backend: hash (default, fast), octree (PCL, the paper's; same answers) or proximity");
   f("probe_budget", o.probeBudget, "Stop after this many probes (0: none; literal: 2e7)");
   f("order", o.order,
-    "Probe order: lifo (Algorithm 2's stack, default), scanline (boustrophedon rows) or shortest");
+    "Probe order: lifo (Algorithm 2's stack, default), scanline (boustrophedon rows) or shortest (rows "
+    "following the frontier; with --robot and no --prefer they run around the robot's base)");
   f("prefer", o.prefer, "DX,DY,DZ: row direction for scanline/shortest, projected into each tangent plane");
   f("crease_retry", o.creaseRetry,
     "Retry steps with no data shorter, then tilted (creases): off (default), on, or auto (on with --online)");
