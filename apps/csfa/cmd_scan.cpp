@@ -148,14 +148,16 @@ void scanAndPublish(ScanCommand& c, StagedFolder& folder, const TriangleMesh& me
   o.cancel = &interruptRequested();  // Ctrl-C / SIGTERM: the drive loop stops before the next probe
   o.checkpoint = checkpoint;
   streamInto(o, folder, c.files);
-  const SimulatedScan s = simulateScan(mesh, o);
+  SimulatedScanOptions scanOnly = o;  // evaluated below, while the files are written
+  scanOnly.evaluate = false;
+  SimulatedScan s = simulateScan(mesh, scanOnly);
   if (s.cancelled) {
     if (checkpoint && !checkpoint->empty())
       throw InterruptedWithCheckpoint(interruptSignal(), checkpoint->checkpointedProbes(), c.out);
     throwIfInterrupted();  // unwinds: nothing is published
   }
 
-  const nlohmann::json metrics = writeScanFiles(folder, s, o.step, o.evaluate, o.record, c.files.format);
+  const nlohmann::json metrics = evaluateWhileWriting(folder, mesh, o, s, c.files.format);
   nlohmann::json run = runJson(o, s, c.mesh.describe());
   describeFields(c.files, OptionsJson(run["options"]));
   run["mesh_faces"] = mesh.faces.size();

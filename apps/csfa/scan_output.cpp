@@ -1,6 +1,7 @@
 #include "scan_output.h"
 
 #include <cstdio>
+#include <future>
 
 #include "command.h"
 #include "csfa/io/readings_csv.h"
@@ -46,8 +47,9 @@ nlohmann::json runJson(SimulatedScanOptions o, const SimulatedScan& s, const std
   return run;
 }
 
-nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step,
-                              bool groundTruth, bool readings, PlyFormat format) {
+namespace {
+// The data files that need no evaluation: points, path, readings and the robot's joints.
+void writeDataFiles(const StagedFolder& folder, const SimulatedScan& s, bool readings, PlyFormat format) {
   writePointCloudPly(folder.file("points.ply"), s.scan.points, s.scan.normals, format);
   writePathCsv(folder.file("path.csv"), s.scan);
   writePathPly(folder.file("path.ply"), s.scan, format);
@@ -56,7 +58,28 @@ nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s
     writeJointsCsv(folder.file("joints.csv"), *s.robot);
     writeRoboDkCsv(folder.file("path_robodk.csv"), *s.robot);
   }
+}
+}  // namespace
+
+nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step,
+                              bool groundTruth, bool readings, PlyFormat format) {
+  writeDataFiles(folder, s, readings, format);
   const nlohmann::json metrics = metricsJson(s, step, groundTruth);
+  writeText(folder.file("metrics.json"), metrics.dump(2) + "\n");
+  return metrics;
+}
+
+nlohmann::json evaluateWhileWriting(const StagedFolder& folder, const TriangleMesh& mesh,
+                                    const SimulatedScanOptions& o, SimulatedScan& s, PlyFormat format) {
+  if (!o.evaluate) return writeScanFiles(folder, s, o.step, false, o.record, format);
+  // The writer reads s.scan, s.readings and the robot's moves and targets; the evaluation writes
+  // s.coverage, s.accuracy, the unreachable area and the robot's collision truth: no field is shared.
+  // The future is waited for also when the evaluation throws (its destructor joins).
+  std::future<void> files =
+      std::async(std::launch::async, [&] { writeDataFiles(folder, s, o.record, format); });
+  evaluateScan(mesh, o, s);
+  files.get();
+  const nlohmann::json metrics = metricsJson(s, o.step, true);
   writeText(folder.file("metrics.json"), metrics.dump(2) + "\n");
   return metrics;
 }

@@ -21,6 +21,12 @@ nlohmann::json runJson(SimulatedScanOptions options, const SimulatedScan& s, con
 nlohmann::json writeScanFiles(const StagedFolder& folder, const SimulatedScan& s, double step,
                               bool groundTruth, bool readings, PlyFormat format = PlyFormat::Ascii);
 
+// `csfa scan`'s files for a scan taken without evaluation (options.evaluate false): the data files are
+// written on a second thread while `s` is evaluated against the mesh as options say (evaluateScan),
+// then metrics.json; returns its content. The files are those writeScanFiles writes.
+nlohmann::json evaluateWhileWriting(const StagedFolder& folder, const TriangleMesh& mesh,
+                                    const SimulatedScanOptions& options, SimulatedScan& s, PlyFormat format);
+
 // Streams the scan's probe records into `folder` beyond files.streamAbove of them (0: all in memory).
 void streamInto(SimulatedScanOptions& options, const StagedFolder& folder, const ScanFileOptions& files);
 
