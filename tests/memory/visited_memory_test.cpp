@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -164,6 +165,35 @@ TEST(VisitedMemory, OccupiedManyAnswersAsSingleLookups) {
     EXPECT_GT(taken, 3000);
     EXPECT_GT(free, 3000);
   }
+}
+
+// A solid block of leaves filled in random order: every position of the hash's 8 x 8 x 8 bricks is set,
+// the table is rebuilt many times as it grows, and every leaf of the block and of a shell around it
+// answers as the octree does (the bit of each leaf, not only its brick).
+TEST(VisitedMemory, HashAgreesWithOctreeOnEveryLeafOfASolidBlock) {
+  const double w = 0.5;
+  auto octree = makeVisitedMemory(opts(w, {-40, -40, -40}, {40, 40, 40}, MemoryBackend::Octree));
+  auto hash = makeVisitedMemory(opts(w, {-40, -40, -40}, {40, 40, 40}, MemoryBackend::Hash));
+  std::vector<Eigen::Vector3d> centres;
+  for (int i = 0; i < 37; ++i)
+    for (int j = 0; j < 29; ++j)
+      for (int k = 0; k < 23; ++k)
+        if ((i * 7 + j * 3 + k) % 5 != 0) centres.emplace_back(-9.1 + i * w, -7.3 + j * w, -5.2 + k * w);
+  std::mt19937_64 rng(7);
+  std::shuffle(centres.begin(), centres.end(), rng);
+  for (const Eigen::Vector3d& p : centres) ASSERT_EQ(octree->occupy(p), hash->occupy(p));
+  std::size_t taken = 0, free = 0;
+  for (int i = -3; i < 40; ++i)
+    for (int j = -3; j < 32; ++j)
+      for (int k = -3; k < 26; ++k) {
+        const Eigen::Vector3d p(-9.1 + i * w, -7.3 + j * w, -5.2 + k * w);
+        const bool o = octree->occupied(p);
+        ASSERT_EQ(o, hash->occupied(p)) << p.transpose();
+        (o ? taken : free) += 1;
+      }
+  EXPECT_EQ(octree->occupiedLeaves(), hash->occupiedLeaves());
+  EXPECT_EQ(taken, centres.size());
+  EXPECT_GT(free, 10000u);
 }
 
 TEST(VisitedMemory, HashStaysUnderSixteenBytesPerLeaf) {

@@ -1,8 +1,9 @@
-// Fast backend: an open-addressing (linear probing) hash of 4x4x4 bricks of leaves, each slot a brick key
-// and a 64-bit occupancy mask. The leaf keys are PCL's own octree keys (internal/pcl_key_grid.h), so this
-// backend answers every query exactly as the octree does; only the container differs. 16 bytes per
-// slot, load kept in (0.5, 0.8]: 20-32 bytes per brick, i.e. 2-3 bytes per leaf on a scanned surface
-// (a brick cut by a surface holds ~8-16 visited leaves) and at most 32 for isolated leaves.
+// Fast backend: an open-addressing (linear probing) hash of 8x8x8 bricks of leaves. A slot is a brick key
+// (8 bytes, in one array) and the brick's 512-bit occupancy mask (one 64-byte cache line, in a second
+// array at the same index). The leaf keys are PCL's own octree keys (internal/pcl_key_grid.h), so this
+// backend answers every query exactly as the octree does; only the container differs. 72 bytes per
+// slot, load kept in (0.5, 0.8]: 90-144 bytes per brick, i.e. about 1-2 bytes per leaf on a scanned
+// surface (a brick cut by a surface holds ~64-128 visited leaves) and at most 144 for isolated leaves.
 #include "memory/internal/hash_memory.h"
 
 #include <algorithm>
@@ -19,20 +20,20 @@ __extension__ typedef unsigned __int128 Wide;  // the 128-bit product of the ran
 
 namespace {
 
-// Leaves are grouped in bricks of 4 x 4 x 4; a slot holds a brick's key and a 64-bit occupancy mask.
-// A scan visits leaves along a surface, so consecutive calls mostly hit the brick of the previous call
-// (one cache line holds four slots) instead of a random slot per leaf.
-constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // brick keys use 57 bits: never all ones
+// Leaves are grouped in bricks of 8 x 8 x 8. A scan visits leaves along a surface, so consecutive calls
+// mostly read the brick of the previous call: a neighbour one step (about two leaves) away lies in the
+// same brick about three times in four, and then costs no look-up in the table at all (the hints below).
+constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // brick keys use 54 bits: never all ones
 constexpr unsigned kBits = 21;                       // bits per axis of a leaf key; depth <= 21 enforced
-constexpr unsigned kBrickBits = kBits - 2;
+constexpr unsigned kBrickBits = kBits - 3;
 
 std::uint64_t brickOf(const PclKey& k) {
-  return (std::uint64_t{k.x >> 2} << (2 * kBrickBits)) | (std::uint64_t{k.y >> 2} << kBrickBits) |
-         std::uint64_t{k.z >> 2};
+  return (std::uint64_t{k.x >> 3} << (2 * kBrickBits)) | (std::uint64_t{k.y >> 3} << kBrickBits) |
+         std::uint64_t{k.z >> 3};
 }
-std::uint64_t bitOf(const PclKey& k) {
-  return std::uint64_t{1} << ((k.x & 3u) << 4 | (k.y & 3u) << 2 | (k.z & 3u));
-}
+// The leaf's word of the mask (its x in the brick) and its bit in that word (y, z).
+unsigned wordOf(const PclKey& k) { return k.x & 7u; }
+std::uint64_t bitOf(const PclKey& k) { return std::uint64_t{1} << ((k.y & 7u) << 3 | (k.z & 7u)); }
 
 // A 64-bit mixer (the murmur3 finaliser): neighbouring bricks land in unrelated slots.
 inline std::uint64_t mix(std::uint64_t h) {
@@ -46,109 +47,126 @@ inline std::uint64_t mix(std::uint64_t h) {
 
 class BrickSet {
  public:
-  BrickSet() { rebuild(256); }
+  BrickSet() { rebuild(64); }
   bool contains(const PclKey& k) const {
     const std::uint64_t brick = brickOf(k);
     std::uint32_t& hint = hints_[hintOf(k)];
-    if (slots_[hint].brick == brick) return (slots_[hint].bits & bitOf(k)) != 0;
+    if (keys_[hint] == brick) return (masks_[hint].w[wordOf(k)] & bitOf(k)) != 0;
     for (std::size_t i = slot(brick);; i = next(i)) {
-      const Slot& s = slots_[i];
-      if (s.brick == brick) {
+      if (keys_[i] == brick) {
         hint = static_cast<std::uint32_t>(i);
-        return (s.bits & bitOf(k)) != 0;
+        return (masks_[i].w[wordOf(k)] & bitOf(k)) != 0;
       }
-      if (s.brick == kEmpty) return false;
+      if (keys_[i] == kEmpty) return false;
     }
   }
-  // Starts loading the slot contains(k) will read first, unless the hint already names it.
+  // Starts loading the key contains(k) will read first, unless the hint already names its brick.
   void prefetch(const PclKey& k) const {
     const std::uint64_t brick = brickOf(k);
-    if (slots_[hints_[hintOf(k)]].brick != brick) __builtin_prefetch(&slots_[slot(brick)]);
+    if (keys_[hints_[hintOf(k)]] != brick) __builtin_prefetch(&keys_[slot(brick)]);
   }
   // Returns true if `k` was not there.
   bool insert(const PclKey& k) {
     const std::uint64_t brick = brickOf(k), bit = bitOf(k);
+    const unsigned word = wordOf(k);
     std::uint32_t& hint = hints_[hintOf(k)];
-    std::size_t i = slots_[hint].brick == brick ? hint : slot(brick);
+    std::size_t i = keys_[hint] == brick ? hint : slot(brick);
     for (;; i = next(i)) {
-      Slot& s = slots_[i];
-      if (s.brick == brick) {
-        if (s.bits & bit) return false;
-        s.bits |= bit;
+      if (keys_[i] == brick) {
+        std::uint64_t& w = masks_[i].w[word];
+        if (w & bit) return false;
+        w |= bit;
         ++leaves_;
         hint = static_cast<std::uint32_t>(i);
         return true;
       }
-      if (s.brick == kEmpty) break;
+      if (keys_[i] == kEmpty) break;
     }
-    slots_[i] = {brick, bit};
+    keys_[i] = brick;
+    masks_[i].w[word] = bit;
     hint = static_cast<std::uint32_t>(i);
     ++leaves_;
-    if (++bricks_ > limit_) rebuild(slots_.size() + slots_.size() / 2);
+    if (++bricks_ > limit_) rebuild(keys_.size() + keys_.size() / 2);
     return true;
   }
   std::size_t size() const { return leaves_; }
-  std::size_t bytes() const { return slots_.capacity() * sizeof(Slot); }
+  std::size_t bytes() const {
+    return keys_.capacity() * sizeof(std::uint64_t) + masks_.capacity() * sizeof(Mask);
+  }
   // Every stored leaf key, then the set emptied (used when the octree grows and keys move).
   std::vector<PclKey> drain() {
     std::vector<PclKey> keys;
     keys.reserve(leaves_);
-    for (const Slot& s : slots_) {
-      if (s.brick == kEmpty) continue;
-      const auto bx = static_cast<std::uint32_t>(s.brick >> (2 * kBrickBits)) << 2;
-      const auto by = static_cast<std::uint32_t>((s.brick >> kBrickBits) & ((1u << kBrickBits) - 1)) << 2;
-      const auto bz = static_cast<std::uint32_t>(s.brick & ((1u << kBrickBits) - 1)) << 2;
-      for (unsigned b = 0; b < 64; ++b)
-        if (s.bits >> b & 1u) keys.push_back({bx | (b >> 4), by | ((b >> 2) & 3u), bz | (b & 3u)});
+    for (std::size_t i = 0; i < keys_.size(); ++i) {
+      const std::uint64_t b = keys_[i];
+      if (b == kEmpty) continue;
+      const auto bx = static_cast<std::uint32_t>(b >> (2 * kBrickBits)) << 3;
+      const auto by = static_cast<std::uint32_t>((b >> kBrickBits) & ((1u << kBrickBits) - 1)) << 3;
+      const auto bz = static_cast<std::uint32_t>(b & ((1u << kBrickBits) - 1)) << 3;
+      for (unsigned x = 0; x < 8; ++x)
+        for (unsigned bit = 0; bit < 64; ++bit)
+          if (masks_[i].w[x] >> bit & 1u) keys.push_back({bx | x, by | (bit >> 3), bz | (bit & 7u)});
     }
-    slots_.clear();
+    keys_.clear();
+    masks_.clear();
     leaves_ = bricks_ = 0;
-    rebuild(256);
+    rebuild(64);
     return keys;
   }
 
  private:
-  struct Slot {
-    std::uint64_t brick;
-    std::uint64_t bits;
+  struct alignas(64) Mask {
+    std::uint64_t w[8] = {};  // w[x] bit (y * 8 + z): leaf (x, y, z) of the brick
   };
   // Multiply-shift range reduction: capacities need not be powers of two, so growth by 1.5x keeps the
   // table between 50% and 80% full.
   std::size_t slot(std::uint64_t brick) const {
-    return static_cast<std::size_t>((static_cast<Wide>(mix(brick)) * slots_.size()) >> 64);
+    return static_cast<std::size_t>((static_cast<Wide>(mix(brick)) * keys_.size()) >> 64);
   }
-  std::size_t next(std::size_t i) const { return i + 1 == slots_.size() ? 0 : i + 1; }
+  std::size_t next(std::size_t i) const { return i + 1 == keys_.size() ? 0 : i + 1; }
   void rebuild(std::size_t capacity) {
-    std::vector<Slot> old;
-    old.swap(slots_);
-    slots_.assign(capacity, Slot{kEmpty, 0});
+    std::vector<std::uint64_t> oldKeys;
+    std::vector<Mask> oldMasks;
+    oldKeys.swap(keys_);
+    oldMasks.swap(masks_);
+    keys_.assign(capacity, kEmpty);
+    masks_.assign(capacity, Mask{});
     hints_.fill(0);
     limit_ = capacity / 5 * 4;
-    for (const Slot& s : old) {
-      if (s.brick == kEmpty) continue;
-      std::size_t i = slot(s.brick);
-      while (slots_[i].brick != kEmpty) i = next(i);
-      slots_[i] = s;
+    for (std::size_t j = 0; j < oldKeys.size(); ++j) {
+      if (oldKeys[j] == kEmpty) continue;
+      std::size_t i = slot(oldKeys[j]);
+      while (keys_[i] != kEmpty) i = next(i);
+      keys_[i] = oldKeys[j];
+      masks_[i] = oldMasks[j];
     }
   }
-  std::vector<Slot> slots_;
+  std::vector<std::uint64_t> keys_;  // brick key or kEmpty, by slot
+  std::vector<Mask> masks_;          // the brick's leaves, by slot
   std::size_t leaves_ = 0, bricks_ = 0, limit_ = 0;
   // Slots of recently touched bricks, direct-mapped on the brick's low coordinate bits: a scan's
   // consecutive calls stay among a few neighbouring bricks. Only hints, checked against the key.
+  static constexpr unsigned kHintBits = 3;
+  static constexpr std::uint32_t kHintMask = (1u << kHintBits) - 1;
   static std::size_t hintOf(const PclKey& k) {
-    return ((k.x >> 2) & 3u) << 4 | ((k.y >> 2) & 3u) << 2 | ((k.z >> 2) & 3u);
+    return ((k.x >> 3) & kHintMask) << (2 * kHintBits) | ((k.y >> 3) & kHintMask) << kHintBits |
+           ((k.z >> 3) & kHintMask);
   }
-  mutable std::array<std::uint32_t, 64> hints_{};
+  mutable std::array<std::uint32_t, std::size_t{1} << (3 * kHintBits)> hints_{};
 };
 
 class HashMemory final : public VisitedMemory {
  public:
   explicit HashMemory(const MemoryOptions& options)
       : VisitedMemory(options), grid_(options.leafWidth, options.workspace.min, options.workspace.max) {
+    for (int a = 0; a < 3; ++a) {
+      lo_[a] = options.workspace.min[a];
+      hi_[a] = options.workspace.max[a];
+    }
     checkDepth();
   }
   bool occupied(const Eigen::Vector3d& p) const override {
-    if (!inWorkspace(p)) return true;
+    if (!PclKeyGrid::within(p, lo_, hi_)) return true;
     const auto q = PclKeyGrid::toFloat(p);
     return grid_.inBox(q) && set_.contains(grid_.key(q));
   }
@@ -162,7 +180,7 @@ class HashMemory final : public VisitedMemory {
       for (std::size_t i = 0; i < n; ++i) {
         const Eigen::Vector3d& p = points[first + i];
         look[i] = false;
-        if (!inWorkspace(p)) {
+        if (!PclKeyGrid::within(p, lo_, hi_)) {
           answers[first + i] = true;
           continue;
         }
@@ -180,7 +198,7 @@ class HashMemory final : public VisitedMemory {
     }
   }
   bool occupy(const Eigen::Vector3d& p) override {
-    if (!inWorkspace(p)) return false;
+    if (!PclKeyGrid::within(p, lo_, hi_)) return false;
     const auto q = PclKeyGrid::toFloat(p);
     if (!grid_.inBox(q)) {
       // The octree grows a level; existing keys move up by the old side on the shifted axes.
@@ -201,6 +219,7 @@ class HashMemory final : public VisitedMemory {
     if (grid_.depth() > kBits)
       throw ParameterError("hash memory: more than 2^21 leaves per axis (use a wider --leaf)");
   }
+  double lo_[3], hi_[3];  // the workspace box (inWorkspace)
   PclKeyGrid grid_;
   BrickSet set_;
 };

@@ -40,9 +40,10 @@ class PclKeyGrid {
     return {{static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())}};
   }
 
+  // The six comparisons combined without branches (they are all made; the answer is the same).
   bool inBox(const FloatPoint& p) const {
-    return !(p.v[0] < min_[0] || p.v[1] < min_[1] || p.v[2] < min_[2] || p.v[0] >= max_[0] ||
-             p.v[1] >= max_[1] || p.v[2] >= max_[2]);
+    return !((p.v[0] < min_[0]) | (p.v[1] < min_[1]) | (p.v[2] < min_[2]) | (p.v[0] >= max_[0]) |
+             (p.v[1] >= max_[1]) | (p.v[2] >= max_[2]));
   }
 
   // genOctreeKeyforPoint, masked to the bits the tree walks (OctreeKey::getChildIdxWithDepthMask).
@@ -50,9 +51,19 @@ class PclKeyGrid {
   // both within ~1e-9 of the exact quotient for keys < 2^21, so their integer parts agree unless the
   // quotient lies within 1e-7 of an integer; only then is the division itself done. The key is PCL's
   // bit for bit.
+  // The three axes are computed side by side with one branch for the rare quotient near an integer.
   PclKey key(const FloatPoint& p) const {
-    const std::uint32_t mask = depth_ >= 32 ? 0xFFFFFFFFu : ((1u << depth_) - 1u);
-    return {axisKey(p.v[0], 0) & mask, axisKey(p.v[1], 1) & mask, axisKey(p.v[2], 2) & mask};
+    std::uint32_t whole[3];
+    bool near = false;
+    for (int a = 0; a < 3; ++a) {
+      const double q = (static_cast<double>(p.v[a]) - min_[a]) * inverse_;
+      whole[a] = static_cast<std::uint32_t>(q);
+      const double f = q - static_cast<double>(whole[a]);
+      near = near | !(f > 1e-7) | !(f < 1.0 - 1e-7);
+    }
+    if (near) [[unlikely]]
+      for (int a = 0; a < 3; ++a) whole[a] = axisKey(p.v[a], a);
+    return {whole[0] & mask_, whole[1] & mask_, whole[2] & mask_};
   }
   // Only for points inBox(): then d >= 0, so truncation is floor (and cheaper than std::floor).
   std::uint32_t axisKey(float v, int a) const {
@@ -87,6 +98,7 @@ class PclKeyGrid {
             shift(a, cells);
           }
         ++depth_;
+        setMask();
         const double grown = static_cast<double>(1u << depth_) * resolution_ - kMinValue;
         for (int a = 0; a < 3; ++a) max_[a] = min_[a] + grown;
       } else {
@@ -101,6 +113,11 @@ class PclKeyGrid {
   }
 
   unsigned depth() const { return depth_; }
+  // Whether the double point lies in [lo, hi] on every axis (Aabb::contains without branches).
+  static bool within(const Eigen::Vector3d& p, const double (&lo)[3], const double (&hi)[3]) {
+    return (p.x() >= lo[0]) & (p.y() >= lo[1]) & (p.z() >= lo[2]) & (p.x() <= hi[0]) & (p.y() <= hi[1]) &
+           (p.z() <= hi[2]);
+  }
 
  private:
   void keyBitSize(bool empty) {
@@ -113,6 +130,7 @@ class PclKeyGrid {
     depth_ = std::max<std::uint32_t>(
         std::min<std::uint32_t>(32, static_cast<std::uint32_t>(std::ceil(std::log2(maxVoxels) - kMinValue))),
         0);
+    setMask();
     const double side = static_cast<double>(1u << depth_) * resolution_;
     if (empty) {
       for (int a = 0; a < 3; ++a) {
@@ -127,9 +145,12 @@ class PclKeyGrid {
     }
   }
 
+  void setMask() { mask_ = depth_ >= 32 ? 0xFFFFFFFFu : ((1u << depth_) - 1u); }
+
   double resolution_, inverse_;
   double min_[3], max_[3];
   unsigned depth_ = 0;
+  std::uint32_t mask_ = 0;  // the key bits the tree reads: 2^depth - 1
   bool defined_ = true;
 };
 
