@@ -99,8 +99,8 @@ void ProbeList::push(const ProbeRecord& r, std::int64_t parent, std::size_t poin
   bool derived = false;
   if (parent >= 0 && static_cast<std::size_t>(parent) < normals.size() &&
       static_cast<std::uint64_t>(parent) <= std::numeric_limits<std::uint32_t>::max()) {
-    const Eigen::Vector3d n = normals[static_cast<std::size_t>(parent)].normalized();
     if (std::isnan(standoff_)) {
+      const Eigen::Vector3d n = normals[static_cast<std::size_t>(parent)].normalized();
       const double s = standoffOf(r.target, n, r.pose);
       if (std::isfinite(s) && s > 0.0 &&
           sameBits(poseFor({r.target, normals[static_cast<std::size_t>(parent)], parent}, s).origin,

@@ -95,13 +95,38 @@ Eigen::Vector3d OpenList::derived(std::uint32_t parent, std::uint8_t code) const
   return (*parentPoints_)[parent] + step_ * dir;
 }
 
+// The two codes whose direction lies along the step from the parent to `point`: +-x or +-y of the
+// parent's frame, whichever the step is more nearly along, then the same direction as +-(n x y) or
+// +-(n x x) (n x x = y and n x y = -x up to rounding).
+void OpenList::likelyCodes(std::uint32_t parent, const Eigen::Vector3d& point,
+                           std::uint8_t (&codes)[2]) const {
+  const Frame& f = frameOf(parent);
+  const Eigen::Vector3d move = point - (*parentPoints_)[parent];
+  const double a = move.dot(f.x), b = move.dot(f.y);
+  if (std::abs(a) >= std::abs(b)) {
+    codes[0] = a > 0.0 ? 1 : 0;  // +x, -x
+    codes[1] = a > 0.0 ? 6 : 7;  // -(n x y), +(n x y)
+  } else {
+    codes[0] = b > 0.0 ? 3 : 2;  // +y, -y
+    codes[1] = b > 0.0 ? 5 : 4;  // +(n x x), -(n x x)
+  }
+}
+
 OpenList::Slot OpenList::encode(const Hypothesis& h) {
   if (parentPoints_ && h.parent >= 0 && static_cast<std::uint64_t>(h.parent) < parentPoints_->size() &&
       static_cast<std::uint64_t>(h.parent) < kNoUid) {
     const auto parent = static_cast<std::uint32_t>(h.parent);
-    if (sameBits(h.normal, (*parentNormals_)[parent]))
-      for (std::uint8_t code = 0; code < kExplicit; ++code)
+    if (sameBits(h.normal, (*parentNormals_)[parent])) {
+      // The codes along the step are tried first (one of them nearly always rebuilds the point), then
+      // every other code, so an entry is derived whenever any code rebuilds it bit for bit.
+      std::uint8_t likely[2];
+      likelyCodes(parent, h.point, likely);
+      for (const std::uint8_t code : likely)
         if (sameBits(derived(parent, code), h.point)) return {parent, kNoUid, code, true};
+      for (std::uint8_t code = 0; code < kExplicit; ++code)
+        if (code != likely[0] && code != likely[1] && sameBits(derived(parent, code), h.point))
+          return {parent, kNoUid, code, true};
+    }
   }
   std::uint32_t i = 0;
   if (!freeExplicit_.empty()) {

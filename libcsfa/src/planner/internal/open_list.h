@@ -91,6 +91,7 @@ class OpenList {
   Eigen::Vector3d pointOf(const Slot& s) const;
   const Frame& frameOf(std::uint32_t parent) const;
   Eigen::Vector3d derived(std::uint32_t parent, std::uint8_t code) const;
+  void likelyCodes(std::uint32_t parent, const Eigen::Vector3d& point, std::uint8_t (&codes)[2]) const;
   void index(Slot& s, std::int64_t seq);  // gives s a uid and puts it in the grid, when there is one
   void append(Slot s);
   void kill(std::int64_t seq);  // the slot leaves the list (and the tree)
