@@ -6,6 +6,7 @@
 #include <CGAL/Simple_cartesian.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -86,7 +87,9 @@ ErrorStats errorStats(std::vector<double> values) {
   ErrorStats s;
   s.count = values.size();
   if (values.empty()) return s;
-  std::sort(values.begin(), values.end());
+  // In parallel: the sorted values are the same whatever sort made them, so the sum in sorted order
+  // (the mean) is too.
+  tbb::parallel_sort(values.begin(), values.end());
   s.mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
   const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(values.size())));
   s.p99 = values[std::max<std::size_t>(rank, 1) - 1];
