@@ -17,7 +17,7 @@ namespace csfa {
 
 enum class MemoryBackend {
   Octree,     // PCL's OctreePointCloudOccupancy: the paper's structure
-  Hash,       // hash of 4^3 bricks of PCL's octree leaves: the same answers, ~2-3 bytes per surface leaf
+  Hash,       // hash of 8^3 bricks of PCL's octree leaves: the same answers, ~1-2 bytes per surface leaf
   Proximity,  // balls instead of leaves: a point is taken when within `radius` (the exclusion
               // radius) of a stored point; orientation-free, used by the online mode
 };
