@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
 
 #include "csfa/error.h"
 #include "support/fixtures.h"
@@ -91,6 +95,69 @@ TEST(ReadPointCloud, Issue12_BinaryVertexCountMustMatchTheData) {
       "property float y\nproperty float z\nend_header\n" +
           std::string(24, '\0'));
   EXPECT_THROW(readPointCloud(dir / "extra.ply"), InputError);
+}
+
+// The text files are formatted in parallel pieces of batches of records: over several batches and a
+// remainder, every byte is that of printf("%.6f") lines written one after another.
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(WriteScanFiles, ParallelFormattingGivesThePrintfLinesInOrder) {
+  const fs::path dir = testing::freshTempDir("parallel_text");
+  ScanResult scan;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-2000.0, 2000.0);
+  const std::size_t n = 160'001;  // two full batches of 65536 records and a remainder (points too)
+  for (std::size_t i = 0; i < n; ++i) {
+    ProbeRecord r;
+    r.target = {u(rng), u(rng), 1e-7 * u(rng)};
+    r.pose = {r.target + Eigen::Vector3d(0, 0, 30), Eigen::Vector3d(0, 0, -1)};
+    if (i % 7 != 3) {
+      r.outcome = ProbeOutcome::Surface;
+      r.measured = r.target + Eigen::Vector3d(0.001 * u(rng), 0, -0.5);
+    }
+    scan.addProbe(r, -1);
+    if (r.outcome == ProbeOutcome::Surface) {
+      scan.points.push_back(r.measured);
+      scan.normals.push_back(Eigen::Vector3d(u(rng), u(rng), 3000.0).normalized());
+    }
+  }
+  writePathCsv(dir / "path.csv", scan);
+  writePathPly(dir / "path.ply", scan);
+  writePointCloudPly(dir / "points.ply", scan.points, scan.normals);
+
+  auto f = [](double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6f", v);
+    return std::string(b);
+  };
+  auto v3 = [&](const Eigen::Vector3d& v, const char* sep) {
+    return f(v.x()) + sep + f(v.y()) + sep + f(v.z());
+  };
+  std::string csv = "index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z\n";
+  std::string path, edges;
+  std::size_t i = 0;
+  for (const ProbeRecord& r : scan.probeRecords()) {
+    const bool surface = r.outcome == ProbeOutcome::Surface;
+    csv += std::to_string(i) + "," + v3(r.target, ",") + "," +
+           (surface ? "surface," + v3(r.measured, ",") + "\n" : std::string("boundary,,,\n"));
+    path += v3(r.target, " ") + (surface ? " 255 220 0\n" : " 255 0 0\n");
+    if (i > 0) edges += std::to_string(i - 1) + " " + std::to_string(i) + "\n";
+    ++i;
+  }
+  ASSERT_EQ(i, n);
+  EXPECT_TRUE(slurp(dir / "path.csv") == csv);
+  const std::string ply = slurp(dir / "path.ply");
+  const std::size_t body = ply.find("end_header\n") + 11;
+  EXPECT_TRUE(ply.substr(body) == path + edges);
+  std::string points;
+  for (std::size_t k = 0; k < scan.points.size(); ++k)
+    points += v3(scan.points[k], " ") + " " + v3(scan.normals[k], " ") + "\n";
+  const std::string cloud = slurp(dir / "points.ply");
+  EXPECT_TRUE(cloud.substr(cloud.find("end_header\n") + 11) == points);
+  EXPECT_GT(scan.points.size(), 2u * 65536u);
 }
 
 }  // namespace
