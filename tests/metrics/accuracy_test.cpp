@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -27,6 +30,32 @@ TEST(Accuracy, SummaryIsMeanNearestRankP99AndMax) {
   EXPECT_EQ(s.max, 1000.0);
   EXPECT_EQ(errorStats({7.0}).p99, 7.0);
   EXPECT_EQ(errorStats({}).count, 0u);
+}
+
+// Above 2^16 values the statistics sort by radix: the mean (summed in sorted order), p99 and max are
+// those of std::sort bit for bit, on values of both signs with zeros, duplicates and a wide range.
+TEST(ErrorStats, LargeInputsGiveTheStdSortFiguresBitForBit) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> v(300'000);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = i % 17 == 0 ? 0.0 : i % 23 == 0 ? v[i / 2] : std::ldexp(g(rng), static_cast<int>(i % 40) - 20);
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const double mean = std::accumulate(sorted.begin(), sorted.end(), 0.0) / double(sorted.size());
+  const auto rank = static_cast<std::size_t>(std::ceil(0.99 * double(sorted.size())));
+  const ErrorStats s = errorStats(v);
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(s.mean), std::bit_cast<std::uint64_t>(mean));
+  EXPECT_EQ(s.p99, sorted[rank - 1]);
+  EXPECT_EQ(s.max, sorted.back());
+  EXPECT_EQ(s.count, v.size());
+  // Non-negative values only, as the accuracy report has (distances and angles).
+  for (double& x : v) x = std::abs(x);
+  sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const double mean2 = std::accumulate(sorted.begin(), sorted.end(), 0.0) / double(sorted.size());
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(errorStats(v).mean), std::bit_cast<std::uint64_t>(mean2));
+  EXPECT_EQ(errorStats(v).p99, sorted[rank - 1]);
 }
 
 TEST(Accuracy, ExactPointsOnAPlaneHaveNoError) {
