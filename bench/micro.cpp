@@ -4,6 +4,11 @@
 //   build/bin/csfa_microbench --benchmark_filter=Memory
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "csfa/metrics/accuracy.h"
 #include "workloads.h"
 
 namespace csfa::bench {
@@ -128,6 +133,34 @@ void scanBench(benchmark::State& state, bool speculative) {
 }
 BENCHMARK_CAPTURE(scanBench, Scan_Speculative, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(scanBench, Scan_AtProbeTime, false)->Unit(benchmark::kMillisecond);
+
+// The accuracy report's statistics over 1e7 values (its distances): errorStats (a radix sort of the
+// values) against the std::sort it replaced, the same figures.
+const std::vector<double>& errorValues() {
+  static const std::vector<double> v = [] {
+    std::mt19937_64 rng(3);
+    std::exponential_distribution<double> e(100.0);
+    std::vector<double> out(10'000'000);
+    for (double& x : out) x = e(rng);
+    return out;
+  }();
+  return v;
+}
+void errorStatsBench(benchmark::State& state, bool radix) {
+  const std::vector<double>& v = errorValues();
+  for (auto _ : state) {
+    if (radix) {
+      benchmark::DoNotOptimize(errorStats(v).mean);
+    } else {
+      std::vector<double> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      benchmark::DoNotOptimize(std::accumulate(sorted.begin(), sorted.end(), 0.0));
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * v.size()));
+}
+BENCHMARK_CAPTURE(errorStatsBench, ErrorStats_Radix, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(errorStatsBench, ErrorStats_StdSort, false)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace csfa::bench

@@ -97,19 +97,19 @@ TEST(ReadPointCloud, Issue12_BinaryVertexCountMustMatchTheData) {
   EXPECT_THROW(readPointCloud(dir / "extra.ply"), InputError);
 }
 
-// The text files are formatted in parallel pieces of batches of records: over several batches and a
-// remainder, every byte is that of printf("%.6f") lines written one after another.
+// The text writers over more rows than one output buffer (1 MiB) holds: every byte is that of
+// printf("%.6f") lines written one after another.
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-TEST(WriteScanFiles, ParallelFormattingGivesThePrintfLinesInOrder) {
+TEST(WriteScanFiles, TextFilesArePrintfLinesInOrder) {
   const fs::path dir = testing::freshTempDir("parallel_text");
   ScanResult scan;
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-2000.0, 2000.0);
-  const std::size_t n = 160'001;  // two full batches of 65536 records and a remainder (points too)
+  const std::size_t n = 160'001;  // about 20 MB of path.csv
   for (std::size_t i = 0; i < n; ++i) {
     ProbeRecord r;
     r.target = {u(rng), u(rng), 1e-7 * u(rng)};
@@ -157,7 +157,7 @@ TEST(WriteScanFiles, ParallelFormattingGivesThePrintfLinesInOrder) {
     points += v3(scan.points[k], " ") + " " + v3(scan.normals[k], " ") + "\n";
   const std::string cloud = slurp(dir / "points.ply");
   EXPECT_TRUE(cloud.substr(cloud.find("end_header\n") + 11) == points);
-  EXPECT_GT(scan.points.size(), 2u * 65536u);
+  EXPECT_GT(scan.points.size(), 100'000u);
 }
 
 }  // namespace

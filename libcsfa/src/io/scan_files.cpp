@@ -1,8 +1,5 @@
 #include "csfa/io/scan_files.h"
 
-#include <tbb/parallel_for.h>
-
-#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -21,42 +18,8 @@ namespace csfa {
 
 namespace {
 
-// "%.6f" numbers and integers via std::to_chars (correctly rounded like printf, an order of magnitude
-// faster, and locale-free), appended to a string.
-class Text {
- public:
-  explicit Text(std::string& buf) : buf_(buf) {}
-  Text& operator<<(std::string_view s) {
-    buf_.append(s);
-    return *this;
-  }
-  Text& operator<<(char c) {
-    buf_.push_back(c);
-    return *this;
-  }
-  Text& number(double v) {
-    char tmp[64];
-    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v, std::chars_format::fixed, 6);
-    buf_.append(tmp, r.ptr);
-    return *this;
-  }
-  Text& integer(std::size_t v) {
-    char tmp[32];
-    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
-    buf_.append(tmp, r.ptr);
-    return *this;
-  }
-  Text& vec3(const Eigen::Vector3d& v, char sep) {
-    number(v.x()) << sep;
-    number(v.y()) << sep;
-    return number(v.z());
-  }
-
- private:
-  std::string& buf_;
-};
-
-// Buffered text output; flushes every 1 MiB so large scans never hold a whole file.
+// Buffered text output with "%.6f" numbers via std::to_chars (correctly rounded like printf, an order
+// of magnitude faster, and locale-free). Flushes every 1 MiB so large scans never hold a whole file.
 class TextSink {
  public:
   explicit TextSink(const std::filesystem::path& path) : path_(path), out_(path, std::ios::binary) {
@@ -64,36 +27,29 @@ class TextSink {
     buf_.reserve(kChunk + 4096);
   }
   TextSink& operator<<(std::string_view s) {
-    Text(buf_) << s;
+    buf_.append(s);
     return maybeFlush();
   }
   TextSink& operator<<(char c) {
-    Text(buf_) << c;
+    buf_.push_back(c);
     return maybeFlush();
   }
   TextSink& number(double v) {
-    Text(buf_).number(v);
+    char tmp[64];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v, std::chars_format::fixed, 6);
+    buf_.append(tmp, r.ptr);
     return maybeFlush();
   }
   TextSink& integer(std::size_t v) {
-    Text(buf_).integer(v);
+    char tmp[32];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+    buf_.append(tmp, r.ptr);
     return maybeFlush();
   }
   TextSink& vec3(const Eigen::Vector3d& v, char sep) {
-    Text(buf_).vec3(v, sep);
-    return maybeFlush();
-  }
-  // Lines [0, count), line(i, text) appending line i: formatted in parallel pieces, written in order, so
-  // the bytes are those of a loop over i.
-  template <class Line>
-  void lines(std::size_t count, Line&& line) {
-    constexpr std::size_t kPieces = 16;
-    std::string pieces[kPieces];
-    tbb::parallel_for(std::size_t{0}, kPieces, [&](std::size_t k) {
-      Text t(pieces[k]);
-      for (std::size_t i = count * k / kPieces; i < count * (k + 1) / kPieces; ++i) line(i, t);
-    });
-    for (const std::string& piece : pieces) *this << std::string_view(piece);
+    number(v.x()) << sep;
+    number(v.y()) << sep;
+    return number(v.z());
   }
   void close() {
     flush();
@@ -117,24 +73,6 @@ class TextSink {
   std::string buf_;
 };
 
-// Records, in order, in batches of kBatch handed to batch(first, records).
-constexpr std::size_t kBatch = std::size_t{1} << 16;
-template <class Batch>
-void inBatches(const ScanResult& scan, Batch&& batch) {
-  std::vector<ProbeRecord> records;
-  records.reserve(kBatch);
-  std::size_t first = 0;
-  for (const ProbeRecord& p : scan.probeRecords()) {  // in order and in blocks, streamed records too
-    records.push_back(p);
-    if (records.size() == kBatch) {
-      batch(first, records);
-      first += records.size();
-      records.clear();
-    }
-  }
-  if (!records.empty()) batch(first, records);
-}
-
 }  // namespace
 
 void writeText(const std::filesystem::path& path, const std::string& text) {
@@ -151,12 +89,10 @@ void writePointCloudPly(const std::filesystem::path& path, const std::vector<Eig
   out.integer(points.size());
   out << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float "
          "ny\nproperty float nz\nend_header\n";
-  for (std::size_t first = 0; first < points.size(); first += kBatch)
-    out.lines(std::min(kBatch, points.size() - first), [&](std::size_t k, Text& t) {
-      const std::size_t i = first + k;
-      t.vec3(points[i], ' ') << ' ';
-      t.vec3(i < normals.size() ? normals[i] : Eigen::Vector3d::Zero(), ' ') << '\n';
-    });
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    out.vec3(points[i], ' ') << ' ';
+    out.vec3(i < normals.size() ? normals[i] : Eigen::Vector3d::Zero(), ' ') << '\n';
+  }
   out.close();
 }
 
@@ -308,19 +244,17 @@ OrientedPointCloud readOrientedPointCloud(const std::filesystem::path& path) {
 void writePathCsv(const std::filesystem::path& path, const ScanResult& scan) {
   TextSink out(path);
   out << "index,target_x,target_y,target_z,result,measured_x,measured_y,measured_z\n";
-  inBatches(scan, [&](std::size_t first, const std::vector<ProbeRecord>& records) {
-    out.lines(records.size(), [&](std::size_t k, Text& t) {
-      const ProbeRecord& p = records[k];
-      t.integer(first + k) << ',';
-      t.vec3(p.target, ',') << ',';
-      if (p.outcome == ProbeOutcome::Surface) {
-        t << "surface,";
-        t.vec3(p.measured, ',') << '\n';
-      } else {
-        t << "boundary,,,\n";
-      }
-    });
-  });
+  std::size_t i = 0;
+  for (const ProbeRecord& p : scan.probeRecords()) {  // in order and in blocks, streamed records too
+    out.integer(i++) << ',';
+    out.vec3(p.target, ',') << ',';
+    if (p.outcome == ProbeOutcome::Surface) {
+      out << "surface,";
+      out.vec3(p.measured, ',') << '\n';
+    } else {
+      out << "boundary,,,\n";
+    }
+  }
   out.close();
 }
 
@@ -334,13 +268,10 @@ void writePathPly(const std::filesystem::path& path, const ScanResult& scan) {
          "green\nproperty uchar blue\nelement edge ";
   out.integer(n > 0 ? n - 1 : 0);
   out << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
-  inBatches(scan, [&](std::size_t, const std::vector<ProbeRecord>& records) {
-    out.lines(records.size(), [&](std::size_t k, Text& t) {
-      t.vec3(records[k].target, ' ');
-      t << (records[k].outcome == ProbeOutcome::Surface ? " 255 220 0\n" : " 255 0 0\n");  // yellow path,
-                                                                                           // red boundary
-    });
-  });
+  for (const ProbeRecord& p : scan.probeRecords()) {
+    out.vec3(p.target, ' ');
+    out << (p.outcome == ProbeOutcome::Surface ? " 255 220 0\n" : " 255 0 0\n");  // yellow path, red boundary
+  }
   for (std::size_t i = 1; i < n; ++i) {
     out.integer(i - 1) << ' ';
     out.integer(i) << '\n';
