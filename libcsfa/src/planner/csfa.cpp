@@ -291,6 +291,7 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
                                         const Eigen::Vector3d& n) {
   const auto parent = static_cast<std::int64_t>(result.points.size()) - 1;
   const TangentFrame f = tangentFrame(n);
+  open.knownFrame(parent, f.x, f.y);
   Eigen::Vector3d directions[4] = {-f.x, f.x, -f.y, f.y};
   bool extension = false;
   if (options.order != ProbeOrder::Lifo) {

@@ -72,6 +72,11 @@ const OpenList::Frame& OpenList::frameOf(std::uint32_t parent) const {
   return f;
 }
 
+void OpenList::knownFrame(std::int64_t parent, const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
+  if (parent >= 0 && parent < std::int64_t{kNoUid})
+    frames_[static_cast<std::uint64_t>(parent) % 64] = {parent, x, y};
+}
+
 // The neighbour `code` of point `parent`, computed as the planner computes it: p + d * dir.
 Eigen::Vector3d OpenList::derived(std::uint32_t parent, std::uint8_t code) const {
   const Frame& f = frameOf(parent);

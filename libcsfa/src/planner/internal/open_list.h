@@ -44,6 +44,9 @@ class OpenList {
   // and only grow) at a step of `step` mm are stored as (j, direction).
   void deriveFrom(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
                   double step);
+  // The tangent frame of points[parent] (tangentFrame(normals[parent]), as the planner has just computed
+  // it for its pushes), so that deriving that parent's entries does not compute it again.
+  void knownFrame(std::int64_t parent, const Eigen::Vector3d& x, const Eigen::Vector3d& y);
   void push_back(const Hypothesis& h);
   void push_front(const Hypothesis& h);
   Hypothesis back() const;  // the top; the list must not be empty
