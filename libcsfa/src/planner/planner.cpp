@@ -18,7 +18,7 @@ namespace csfa {
 
 SensorPose poseFor(const Hypothesis& h, double standoff) {
   const Eigen::Vector3d n = h.normal.normalized();
-  return {h.point + standoff * n, -n};
+  return {h.point + standoff * n, -n, h.roll};
 }
 
 namespace internal {
@@ -109,7 +109,7 @@ void ProbeList::push(const ProbeRecord& r, std::int64_t parent, std::size_t poin
     }
     if (!std::isnan(standoff_)) {
       const SensorPose p = poseFor({r.target, normals[static_cast<std::size_t>(parent)], parent}, standoff_);
-      derived = sameBits(p.origin, r.pose.origin) && sameBits(p.axis, r.pose.axis);
+      derived = sameBits(p.origin, r.pose.origin) && sameBits(p.axis, r.pose.axis) && r.pose.roll == 0.0;
     }
   }
   if (derived) {

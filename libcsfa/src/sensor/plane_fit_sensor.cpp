@@ -67,7 +67,11 @@ void PlaneFitSensor::restoreState(const std::string& state) {
 std::optional<Measurement> PlaneFitSensor::measure(const SensorPose& pose) {
   lastResidual_ = std::numeric_limits<double>::quiet_NaN();
   const Eigen::Vector3d axis = pose.axis.normalized();
-  const TangentFrame f = tangentFrame(axis);
+  TangentFrame f = tangentFrame(axis);
+  if (pose.roll != 0.0) {  // the tool frame turned about the axis: the pattern and the misalignments
+    const double c = std::cos(pose.roll), s = std::sin(pose.roll);
+    f = TangentFrame{c * f.x + s * f.y, c * f.y - s * f.x};
+  }
   const double r = impl_->rig.options().beamRadius;
   std::vector<internal::BeamShot> shots;
   shots.reserve(impl_->pattern.size());

@@ -48,6 +48,17 @@ std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis, double r
   return out;
 }
 
+std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis, double r, double roll) {
+  if (roll == 0.0) return beamOffsets(axis, r);
+  const TangentFrame f = tangentFrame(axis);
+  std::array<Eigen::Vector3d, 3> out;
+  for (int k = 0; k < 3; ++k) {
+    const double t = roll + 2.0 * std::numbers::pi * k / 3.0;
+    out[k] = r * (std::cos(t) * f.x + std::sin(t) * f.y);
+  }
+  return out;
+}
+
 TriLaser::TriLaser(const RayCaster& caster, const TriLaserOptions& options)
     : caster_(caster), options_(options), rng_(options.seed) {
   validate(options_);
@@ -76,7 +87,7 @@ double TriLaser::gaussian() { return internal::boxMuller(rng_, haveSpare_, spare
 
 void TriLaser::beams(const SensorPose& pose, Ray (&rays)[3], Eigen::Vector3d& axis) const {
   axis = pose.axis.normalized();
-  const auto offsets = beamOffsets(axis, options_.beamRadius);
+  const auto offsets = beamOffsets(axis, options_.beamRadius, pose.roll);
   for (int k = 0; k < 3; ++k) rays[k] = Ray{pose.origin + offsets[k], axis, options_.maxRange + 1.0};
 }
 
@@ -86,7 +97,8 @@ static_assert(kAheadSlots == std::size_t{1} << (64 - 52));
 
 bool samePose(const SensorPose& a, const SensorPose& b) {
   return std::memcmp(a.origin.data(), b.origin.data(), 3 * sizeof(double)) == 0 &&
-         std::memcmp(a.axis.data(), b.axis.data(), 3 * sizeof(double)) == 0;
+         std::memcmp(a.axis.data(), b.axis.data(), 3 * sizeof(double)) == 0 &&
+         std::memcmp(&a.roll, &b.roll, sizeof(double)) == 0;
 }
 }  // namespace
 

@@ -24,9 +24,11 @@ struct Hypothesis {
   Eigen::Vector3d point;
   Eigen::Vector3d normal;
   std::int64_t parent = -1;  // index into ScanResult::points of the point it was hypothesised from
+  double roll = 0.0;         // the sensor's turn about its axis (SensorPose::roll); default 0
 };
 
-// Where the sensor goes for `h`: origin at `standoff` along h.normal, looking along -h.normal.
+// Where the sensor goes for `h`: origin at `standoff` along h.normal, looking along -h.normal, turned
+// by h.roll.
 SensorPose poseFor(const Hypothesis& h, double standoff);
 
 enum class ProbeOutcome { Surface, Boundary };

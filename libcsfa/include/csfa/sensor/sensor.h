@@ -17,6 +17,10 @@ namespace csfa {
 struct SensorPose {
   Eigen::Vector3d origin;  // tool centre point (the sensor face), mm
   Eigen::Vector3d axis;    // unit beam direction (= -surface normal when placed on a surface)
+  double roll = 0.0;       // turn of the beam pattern about `axis`, radians, right-handed (from x
+                           // towards y of tangentFrame(axis), geometry/tangent_frame.h); default 0:
+                           // the pattern as that frame places it. The tri-laser and the plane-fit
+                           // sensors (sensor_model.h) read it; the point and line sensors ignore it
 };
 
 // A surface point and its normal as the sensor sees them.

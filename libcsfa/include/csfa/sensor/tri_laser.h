@@ -39,6 +39,9 @@ void validate(const TriLaserOptions& options);
 // Beam offsets from the tool centre in world, for a tool axis: r (cos t u + sin t v), t = 0, 120, 240
 // degrees, with (u, v) the paper's Gram-Schmidt tangent frame of the axis. Exposed for tests.
 std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis, double beamRadius);
+// The same with the pattern turned by `roll` radians about the axis (SensorPose::roll): t = roll + 0,
+// 120, 240 degrees. roll = 0 gives exactly the offsets above, bit for bit.
+std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis, double beamRadius, double roll);
 
 class TriLaser final : public Sensor {
  public:

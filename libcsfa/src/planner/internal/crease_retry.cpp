@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "csfa/error.h"
+#include "csfa/geometry/tangent_frame.h"
 
 namespace csfa {
 
@@ -92,8 +93,9 @@ double alongStep(const CreaseRetryOptions& o, double step) {
   return std::ldexp(step, -static_cast<int>(o.refine));
 }
 // The walks along crease lines (planner/csfa.h, "Fine steps along the crease line").
-constexpr double kMinTurnDeg = 20.0;  // faces whose normals differ by 20-150 degrees meet at a crease
-constexpr double kMaxTurnDeg = 150.0;
+constexpr double kMinTurnDeg = 20.0;        // faces whose normals differ by 20-155 degrees meet at a crease
+constexpr double kMaxTurnDeg = 155.0;       // 150, the sharpest bend the ladders reach, and 5 for the error
+                                            // of two measured normals (a 150-degree ridge reads 149.5-150.5)
 constexpr double kAlongTurnDeg = 20.0;      // a walk's reading turned more than this from the last ends it
 constexpr double kStraddleDeg = 3.0;        // a walk's reading this near a face's normal lies on that face
 constexpr double kWalkPointsPerStep = 0.6;  // a walk ends at a reading within 0.6 s of another walk's
@@ -101,6 +103,10 @@ constexpr double kLineReach = 1.0;          // ... or more than this many d from
 constexpr int kAncestors = 4;               // how far back a walk's start looks for the other face
 constexpr int kFaceVotes = 10;              // readings sharing a normal bin that make it a face's normal
 constexpr double kBinsPerUnit = 50.0;       // normal bins: components rounded to 1/50 (about 1 degree)
+// How far inside a face a face-edge walk keeps its two near beams, mm: five times the error of the
+// line's position that range noise of 0.01 mm puts there (about 0.002 rad of normal over up to
+// 2 (a + d) = 16 mm), so the beams stay on the face.
+constexpr double kEdgeMargin = 0.25;
 double cosDeg(double deg) { return std::cos(deg * std::numbers::pi / 180.0); }
 }  // namespace
 
@@ -112,6 +118,7 @@ CreaseRetries::CreaseRetries(const CreaseRetryOptions& options, double step, con
   if (options.refine > 0) {
     along_ = balls(0.5 * alongStep(options, step), workspace.grown(2 * step));
     alongPoints_ = balls(kWalkPointsPerStep * alongStep(options, step), workspace.grown(2 * step));
+    walked_ = balls(alongStep(options, step), workspace.grown(2 * step));
   }
 }
 
@@ -160,6 +167,30 @@ std::optional<Hypothesis> creaseLinePose(const CreaseRetryOptions& o, double d, 
   return Hypothesis{x + side * depth * bisector, bisector, -1};
 }
 
+Hypothesis faceEdgePose(const CreaseRetryOptions& o, const Eigen::Vector3d& onLine, const Eigen::Vector3d& n,
+                        const Eigen::Vector3d& side, double margin) {
+  const Eigen::Vector3d normal = n.normalized();
+  Hypothesis h{onLine + (0.5 * o.aperture + margin) * side, normal, -1};
+  // The tri-laser's beam k lies at roll + 120 k degrees in the tangent frame of the axis -n: beam 0
+  // along `side`, away from the line, puts beams 1 and 2 a/2 nearer the line than the axis.
+  const TangentFrame f = tangentFrame(-normal);
+  h.roll = std::atan2(side.dot(f.y), side.dot(f.x));
+  return h;
+}
+
+void CreaseRetries::startFaceWalks(const RetryTag& tag) {
+  for (int f = 1; f >= 0; --f) {
+    RetryTag t = tag;
+    t.face = f;
+    t.rung = 1;
+    Hypothesis h = faceEdgePose(options_, tag.line, tag.faces[f], tag.sides[f], kEdgeMargin);
+    h.parent = tag.parent;
+    // Its reading would land at its target (the face is a plane there): near another walk's, not read.
+    if (alongPoints_->occupied(h.point)) continue;
+    queueAlong(h, t);
+  }
+}
+
 void CreaseRetries::read(const Hypothesis& h, const std::optional<RetryTag>& tag,
                          std::span<const Eigen::Vector3d> points, std::span<const Eigen::Vector3d> normals) {
   const auto index = static_cast<std::int64_t>(points.size()) - 1;
@@ -169,15 +200,19 @@ void CreaseRetries::read(const Hypothesis& h, const std::optional<RetryTag>& tag
   const Eigen::Vector3d& nr = normals[index];
   if (tag && tag->along) {
     // A reading whose footprint lies on one face has that face's normal: off the line, the walk ends.
-    // One straddling the crease has a normal between them, the same all along a straight crease.
+    // One straddling the crease has a normal between them, the same all along a straight crease. A
+    // face-edge walk's readings lie on its face.
     const double cosOff = cosDeg(kStraddleDeg);
-    if (nr.dot(tag->faces[0]) > cosOff || nr.dot(tag->faces[1]) > cosOff) return;
-    if (tag->rung > 1 && nr.dot(normals[h.parent]) < cosDeg(kAlongTurnDeg)) return;
+    const bool onFace0 = nr.dot(tag->faces[0]) > cosOff, onFace1 = nr.dot(tag->faces[1]) > cosOff;
+    const bool onItsPart = tag->face < 0 ? !onFace0 && !onFace1 : tag->face == 0 ? onFace0 : onFace1;
     // A reading more than d from the line cannot cover it: the line was guessed wrong or has ended.
     const Eigen::Vector3d off = points[index] - tag->line;
-    if ((off - off.dot(tag->dir) * tag->dir).norm() > kLineReach * step_) return;
+    const bool nearLine = (off - off.dot(tag->dir) * tag->dir).norm() <= kLineReach * step_;
+    if (!onItsPart || !nearLine) return;
+    if (tag->rung > 1 && nr.dot(normals[h.parent]) < cosDeg(kAlongTurnDeg)) return;
     // A reading near one of another walk's: that walk has been along this line already.
     if (!alongPoints_->occupy(points[index])) return;
+    walked_->occupy(tag->line + off.dot(tag->dir) * tag->dir);
     const double s = alongStep(options_, step_);
     RetryTag t = *tag;
     t.parent = index;
@@ -185,36 +220,82 @@ void CreaseRetries::read(const Hypothesis& h, const std::optional<RetryTag>& tag
     // From the line's first pose both ways, one after the other (the second queued goes first).
     if (tag->rung == 1) {
       t.dir = -tag->dir;
-      queueAlong(Hypothesis{h.point + s * t.dir, h.normal, index}, t);
+      queueAlong(Hypothesis{h.point + s * t.dir, h.normal, index, h.roll}, t);
       t.dir = tag->dir;
     }
-    queueAlong(Hypothesis{h.point + s * t.dir, h.normal, index}, t);
+    queueAlong(Hypothesis{h.point + s * t.dir, h.normal, index, h.roll}, t);
     return;
   }
   // Face normals: a plane's readings share one normal, read again and again; readings that straddle
   // a crease or lie on a curved surface scatter. A walk starts where the fill has crossed a crease from
   // one face to another: this reading's normal and an ancestor's a few steps back are face normals
   // that differ by kMinTurnDeg or more; the crease line is where their planes meet.
-  if (++votes_[normalBin(nr)] < kFaceVotes) return;
+  const int votes = ++votes_[normalBin(nr)];
+  // A crossing met before both faces had their votes waits until they have: a short face is read
+  // from its far side before the fill crosses onto it, so its readings may all come too late.
+  if (votes == kFaceVotes) startDeferredWalks(points, normals);
+  bool deferred = false;
   std::int64_t a = h.parent;
   for (int k = 0; k < kAncestors && a >= 0; ++k, a = parentOf_[a]) {
     if (fine_[a] || normals[a].dot(nr) > cosDeg(kMinTurnDeg)) continue;
-    const auto it = votes_.find(normalBin(normals[a]));
-    if (it == votes_.end() || it->second < kFaceVotes) continue;
-    RetryTag t;
-    t.along = true;
-    t.parent = index;
-    Eigen::Vector3d line;
-    std::optional<Hypothesis> start =
-        creaseLinePose(options_, step_, points[a], normals[a], points[index], nr, t.dir, line);
-    if (!start) return;
-    start->parent = index;
-    t.faces[0] = normals[a];
-    t.faces[1] = nr;
-    t.line = line;
-    queueAlong(*start, t);
+    if (votes < kFaceVotes || !isFace(normals[a])) {
+      if (!deferred) deferred_.push_back({index, a});
+      deferred = true;
+      continue;
+    }
+    startWalk(a, index, points, normals);
     return;
   }
+}
+
+bool CreaseRetries::isFace(const Eigen::Vector3d& n) const {
+  const auto it = votes_.find(normalBin(n));
+  return it != votes_.end() && it->second >= kFaceVotes;
+}
+
+void CreaseRetries::startWalk(std::int64_t a, std::int64_t index, std::span<const Eigen::Vector3d> points,
+                              std::span<const Eigen::Vector3d> normals) {
+  RetryTag t;
+  t.along = true;
+  t.parent = index;
+  Eigen::Vector3d line;
+  std::optional<Hypothesis> start =
+      creaseLinePose(options_, step_, points[a], normals[a], points[index], normals[index], t.dir, line);
+  // A line walked there already (by a walk started from another crossing) is not walked again.
+  if (!start || walked_->occupied(line)) return;
+  start->parent = index;
+  t.faces[0] = normals[a];
+  t.faces[1] = normals[index];
+  t.line = line;
+  // In each face, across the line towards the face's reading.
+  const Eigen::Vector3d at[2] = {points[a], points[index]};
+  for (int f = 0; f < 2; ++f) {
+    Eigen::Vector3d w = t.faces[f].cross(t.dir).normalized();
+    if (w.dot(at[f] - line) < 0.0) w = -w;
+    t.sides[f] = w;
+  }
+  // At a convex crease the straddling pose's target lies (a/2) tan(turn/2) inside the part, and its
+  // reading as far from the line or farther (2.9 mm at a right angle, 4.3-5 mm at 120-150 degrees);
+  // where that is more than a face-edge pose's a/2 + margin, the faces' edges are walked instead.
+  const double turn = std::acos(std::clamp(normals[a].dot(normals[index]), -1.0, 1.0));
+  const bool convex = (points[index] - points[a]).dot(normals[a]) < 0.0;
+  if (convex && 0.5 * options_.aperture * std::tan(0.5 * turn) > 0.5 * options_.aperture + kEdgeMargin) {
+    startFaceWalks(t);
+    return;
+  }
+  queueAlong(*start, t);
+}
+
+void CreaseRetries::startDeferredWalks(std::span<const Eigen::Vector3d> points,
+                                       std::span<const Eigen::Vector3d> normals) {
+  std::size_t kept = 0;
+  for (const Crossing& c : deferred_) {
+    if (isFace(normals[c.at]) && isFace(normals[c.from]))
+      startWalk(c.from, c.at, points, normals);
+    else
+      deferred_[kept++] = c;
+  }
+  deferred_.resize(kept);
 }
 
 bool CreaseRetries::queue(std::int64_t parent, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
