@@ -14,9 +14,11 @@
 #include <optional>
 
 #include "csfa/error.h"
+#include "csfa/geometry/tangent_frame.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/scan/simulated_scan.h"
+#include "csfa/sensor/tri_laser.h"
 #include "support/fixtures.h"
 
 namespace csfa {
@@ -36,7 +38,7 @@ class CreaseSensor final : public Sensor {
     normalB_ = Eigen::Vector3d(std::sin(b), 0, std::cos(b));
   }
   std::optional<Measurement> measure(const SensorPose& pose) override {
-    const std::array<Eigen::Vector3d, 3> offsets = beamOffsets(pose.axis);
+    const std::array<Eigen::Vector3d, 3> offsets = beamOffsets(pose.axis, pose.roll);
     std::array<Eigen::Vector3d, 3> hits;
     for (int k = 0; k < 3; ++k) {
       const std::optional<double> s = cast(pose.origin + offsets[k], pose.axis);
@@ -62,11 +64,16 @@ class CreaseSensor final : public Sensor {
   bool onB(const Eigen::Vector3d& p) const { return (p - Eigen::Vector3d(0, p.y(), 0)).dot(dirB_) > 1.0; }
 
  private:
-  // 120 degrees apart on a circle of radius 5 about the axis.
-  static std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis) {
-    const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
+  // 120 degrees apart on a circle of radius 5 about the axis: without a roll from axis.unitOrthogonal(),
+  // with one turned by it from the axis's tangent frame, as the tri-laser turns them (tri_laser.h).
+  static std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis, double roll) {
+    const TangentFrame f = tangentFrame(axis);
+    const Eigen::Vector3d u = roll == 0.0 ? axis.unitOrthogonal() : f.x, v = axis.cross(u);
     std::array<Eigen::Vector3d, 3> o;
-    for (int k = 0; k < 3; ++k) o[k] = 5.0 * (std::cos(2 * kPi * k / 3) * u + std::sin(2 * kPi * k / 3) * v);
+    for (int k = 0; k < 3; ++k) {
+      const double t = roll + 2 * kPi * k / 3;
+      o[k] = 5.0 * (std::cos(t) * u + std::sin(t) * v);
+    }
     return o;
   }
   std::optional<double> cast(const Eigen::Vector3d& o, const Eigen::Vector3d& dir) const {
@@ -223,6 +230,8 @@ std::string bendName(const ::testing::TestParamInfo<double>& p) {
 INSTANTIATE_TEST_SUITE_P(Bends, AnalyticCrease, ::testing::Values(30.0, 150.0, -30.0), bendName);
 INSTANTIATE_TEST_SUITE_P(RightAngles, AnalyticCrease, ::testing::Values(90.0, -90.0), bendName);
 INSTANTIATE_TEST_SUITE_P(Bends, AnalyticCreaseLine, ::testing::Values(90.0, -90.0, 60.0, -60.0), bendName);
+// Sharp convex ridges: no straddling pose reads within d of the line; the faces' edges are walked.
+INSTANTIATE_TEST_SUITE_P(SharpRidges, AnalyticCreaseLine, ::testing::Values(120.0, 150.0), bendName);
 
 TEST(CreaseRetry, LadderRungsAreTheDocumentedOnes) {
   CreaseRetryOptions o;
@@ -306,6 +315,65 @@ TEST(CreaseRetry, CreaseLinePoseAimsAtTheLineAlongTheBisector) {
   EXPECT_FALSE(internal::creaseLinePose(o, 3.0, {-40, 7, 0}, nA, {0, 7, -40}, nB, along, line));
 }
 
+// A face-edge walk's first pose (sharp convex creases): square on to its face, a/2 + margin from the
+// line along `side`, and the beam triangle turned so that beams 1 and 2 lie `margin` from the line,
+// side by side along it (a sqrt(3) apart), and beam 0 across, a/2 + margin + a from it.
+TEST(CreaseRetry, FaceEdgePoseTurnsTwoBeamsAlongTheLine) {
+  const CreaseRetryOptions o;
+  const double a = o.aperture, margin = 0.25;
+  const Eigen::Vector3d onLine(3, 7, -2);
+  for (const double tiltDeg : {0.0, 35.0, 75.0, 140.0}) {
+    const Eigen::AngleAxisd turn(tiltDeg * kPi / 180, Eigen::Vector3d::UnitY());
+    const Eigen::Vector3d n = turn * Eigen::Vector3d::UnitZ(), side = turn * -Eigen::Vector3d::UnitX();
+    const Hypothesis h = internal::faceEdgePose(o, onLine, n, side, margin);
+    EXPECT_NEAR((h.point - (onLine + (0.5 * a + margin) * side)).norm(), 0.0, 1e-12) << tiltDeg;
+    EXPECT_NEAR((h.normal - n).norm(), 0.0, 1e-12) << tiltDeg;
+    const SensorPose pose = poseFor(h, 30.0);
+    EXPECT_EQ(pose.roll, h.roll);
+    const auto offsets = beamOffsets(pose.axis, a, pose.roll);
+    std::array<double, 3> across{}, along{};
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d foot = pose.origin + offsets[k] + 30.0 * pose.axis - onLine;
+      EXPECT_NEAR(foot.dot(n), 0.0, 1e-9) << tiltDeg;  // on the face's plane
+      across[k] = foot.dot(side);
+      along[k] = foot.y();
+    }
+    EXPECT_NEAR(across[0], 1.5 * a + margin, 1e-9) << tiltDeg;
+    EXPECT_NEAR(across[1], margin, 1e-9) << tiltDeg;
+    EXPECT_NEAR(across[2], margin, 1e-9) << tiltDeg;
+    EXPECT_NEAR(std::abs(along[1] - along[2]), a * std::sqrt(3.0), 1e-9) << tiltDeg;
+  }
+}
+
+// A crossing read before its faces have their votes: the fill reads face A (z = 0, normal +z), then
+// crosses onto face B (x = 0, normal +x) when B has no votes yet and goes on there far from the
+// crossing. The walk along the crease line starts when B's bin reaches its votes, not before.
+TEST(CreaseRetry, CrossingWaitsForItsFacesVotes) {
+  CreaseRetryOptions o;
+  o.enabled = true;
+  internal::CreaseRetries retries(o, 3.0,
+                                  Aabb{Eigen::Vector3d(-100, -100, -100), Eigen::Vector3d(100, 100, 100)});
+  std::vector<Eigen::Vector3d> points, normals;
+  const auto read = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n, std::int64_t parent) {
+    points.push_back(p);
+    normals.push_back(n);
+    retries.read(Hypothesis{p, n, parent}, std::nullopt, points, normals);
+  };
+  read({-30, 0, 0}, Eigen::Vector3d::UnitZ(), -1);
+  for (int k = 1; k < 12; ++k) read({-30 + 2.5 * k, 0, 0}, Eigen::Vector3d::UnitZ(), k - 1);  // to x = -2.5
+  // Onto face B from the last reading of A, then down B in a chain.
+  read({0, 0, -3}, Eigen::Vector3d::UnitX(), 11);
+  for (int k = 1; k < 9; ++k) read({0, 0, -3.0 - 3 * k}, Eigen::Vector3d::UnitX(), 11 + k);
+  EXPECT_TRUE(retries.empty()) << "B has nine votes: no face yet";
+  read({0, 3, -30}, Eigen::Vector3d::UnitX(), 19);  // B's tenth, far from A
+  ASSERT_FALSE(retries.empty());
+  const Hypothesis start = retries.pop();
+  // The straddling walk's first pose of a right-angle convex crease on the y axis.
+  EXPECT_NEAR(start.normal.dot((Eigen::Vector3d::UnitX() + Eigen::Vector3d::UnitZ()).normalized()), 1.0,
+              1e-9);
+  EXPECT_NEAR(std::hypot(start.point.x(), start.point.z()), 0.5 * o.aperture, 1e-9);
+}
+
 SimulatedScan scanPiece(const std::string& piece, bool online, ProbeOrder order = ProbeOrder::Lifo,
                         std::optional<MemoryBackend> memory = {}) {
   SimulatedScanOptions o;
@@ -362,13 +430,10 @@ TEST_P(NewPieceOnline, CoversAtLowOverSampling) {
   EXPECT_LE(s.coverage.overSampling, 1.5) << GetParam();
 }
 
+// `creases` holds the sharp convex ridges (120 and 150 degrees) that only the face-edge walks, with
+// the beam triangle turned, read within d of.
 INSTANTIATE_TEST_SUITE_P(CreasedPieces, NewPieceOnline,
-                         ::testing::Values("l_bracket", "filleted_box", "stiffened_panel"));
-// Missed so far (measured 98.22 %, over-sampling 1.03): what stays uncovered lies on the two sharpest
-// convex ridges (120 and 150 degrees), where no tri-laser reading lands within d of the ridge line:
-// the straddling poses leave the range window and the square-on ones stop 4.3-5 mm short of it (the
-// band table of experiments/creases). Run with --gtest_also_run_disabled_tests to see it fail.
-INSTANTIATE_TEST_SUITE_P(DISABLED_CreasedPiecesMissed, NewPieceOnline, ::testing::Values("creases"));
+                         ::testing::Values("l_bracket", "filleted_box", "stiffened_panel", "creases"));
 
 TEST(CreaseRetry, SmoothPieceKeepsItsFigures) {
   // No regression where there is no crease: the online mode's targets on a smooth piece with rims

@@ -1,6 +1,7 @@
 // The tri-laser's roll (SensorPose::roll): a pose without one places the beams exactly as before, a
 // roll turns the beam triangle about the axis, and at a sharp convex edge the turned triangle reads
-// the face nearer the edge than the frame's own turn can.
+// the face nearer the edge than the frame's own turn can, in both tri-lasers (TriLaser and the
+// plane-fit one the scans use, sensor_model.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -10,6 +11,7 @@
 
 #include "csfa/geometry/tangent_frame.h"
 #include "csfa/raycast/embree_scene.h"
+#include "csfa/sensor/plane_fit_sensor.h"
 #include "csfa/sensor/tri_laser.h"
 
 namespace csfa {
@@ -60,13 +62,13 @@ TriangleMesh convexEdge(double turnDeg) {
 // The nearest distance from the edge at which a pose square on to face A reads, stepping its axis
 // towards the edge by 0.05 mm, with the beam triangle turned so that beam 0 points from the axis
 // along `beam0` (unit, in the face).
-double nearestReading(const TriLaser& proto, const RayCaster& caster, const Eigen::Vector3d& beam0) {
+double nearestReading(Sensor& sensor, const Eigen::Vector3d& beam0) {
   const Eigen::Vector3d axis(0, 0, -1);
   const TangentFrame f = tangentFrame(axis);
   const double roll = std::atan2(beam0.dot(f.y), beam0.dot(f.x));
-  TriLaser sensor(caster, proto.options());
   double nearest = NAN;
-  for (double e = 8.0; e > 0.0; e -= 0.05) {
+  for (int k = 0; k < 160; ++k) {
+    const double e = 8.0 - 0.05 * k;
     const std::optional<Measurement> m = sensor.measure({Eigen::Vector3d(-e, 3.0, 30.0), axis, roll});
     if (!m) break;
     EXPECT_NEAR(m->point.x(), -e, 1e-6);
@@ -79,16 +81,48 @@ double nearestReading(const TriLaser& proto, const RayCaster& caster, const Eige
 TEST(TriLaserRoll, TurnedTriangleReadsNearerAConvexEdge) {
   TriLaserOptions o;
   o.noiseSigma = 0.0;
+  BeamModelOptions beams;
+  beams.noiseSigma = 0.0;
   for (const double turn : {120.0, 150.0}) {
     const TriangleMesh edge = convexEdge(turn);
     const EmbreeScene scene(edge);
-    const TriLaser proto(scene, o);
-    // Beam 0 away from the edge: beams 1 and 2 lie a/2 nearer the edge than the axis, side by side
-    // along it, so the axis gets within a/2 of the edge; beam 0 towards it: within a only.
-    const double pairNear = nearestReading(proto, scene, Eigen::Vector3d(-1, 0, 0));
-    const double oneNear = nearestReading(proto, scene, Eigen::Vector3d(1, 0, 0));
-    EXPECT_NEAR(pairNear, 0.5 * o.beamRadius, 0.051) << turn;
-    EXPECT_NEAR(oneNear, o.beamRadius, 0.051) << turn;
+    TriLaser tri(scene, o);
+    PlaneFitSensor fit(scene, beams, triLaserPattern());
+    for (Sensor* sensor : {static_cast<Sensor*>(&tri), static_cast<Sensor*>(&fit)}) {
+      // Beam 0 away from the edge: beams 1 and 2 lie a/2 nearer the edge than the axis, side by side
+      // along it, so the axis gets within a/2 of the edge; beam 0 towards it: within a only.
+      const double pairNear = nearestReading(*sensor, Eigen::Vector3d(-1, 0, 0));
+      const double oneNear = nearestReading(*sensor, Eigen::Vector3d(1, 0, 0));
+      EXPECT_NEAR(pairNear, 0.5 * o.beamRadius, 0.051) << turn;
+      EXPECT_NEAR(oneNear, o.beamRadius, 0.051) << turn;
+    }
+  }
+}
+
+TEST(TriLaserRoll, PlaneFitTriLaserTurnsAsTriLaserDoes) {
+  // A 60-degree convex edge read from over it, along the bisector of its faces: the beams straddle it,
+  // so the reading depends on how the triangle is turned; both tri-lasers read the same.
+  const TriangleMesh edge = convexEdge(60.0);
+  const EmbreeScene scene(edge);
+  TriLaserOptions o;
+  o.noiseSigma = 0.0;
+  BeamModelOptions beams;
+  beams.noiseSigma = 0.0;
+  TriLaser tri(scene, o);
+  PlaneFitSensor fit(scene, beams, triLaserPattern());
+  const double half = 30.0 * kPi / 180.0;
+  const Eigen::Vector3d axis(-std::sin(half), 0, -std::cos(half));  // minus the bisector of the normals
+  std::optional<Measurement> first;
+  for (const double roll : {0.0, 0.7, -2.1, 3.0}) {
+    const SensorPose pose{Eigen::Vector3d(0, 3, 0) - 30.0 * axis, axis, roll};
+    const auto a = tri.measure(pose), b = fit.measure(pose);
+    ASSERT_TRUE(a && b) << roll;
+    EXPECT_NEAR((a->point - b->point).norm(), 0.0, 1e-9) << roll;
+    EXPECT_NEAR((a->normal - b->normal).norm(), 0.0, 1e-9) << roll;
+    if (!first)
+      first = a;
+    else
+      EXPECT_GT((a->normal - first->normal).norm(), 1e-3) << roll << ": the roll changed nothing";
   }
 }
 
