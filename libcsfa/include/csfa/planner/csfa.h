@@ -49,8 +49,9 @@
 // 1.1-1.7 mm off 30-60 degree ones), so the planner walks such poses along the line at the fine step
 // s = d/2^N. Face normals are the normals many readings share (a plane's readings all read the
 // same; readings straddling a crease or on a curved surface scatter): a walk starts at a reading with
-// a face normal whose ancestor a few steps back has another face normal, turned by 20-150 degrees,
-// with the crease line where their tangent planes meet (within 2 (a + d) of both points). The first
+// a face normal whose ancestor a few steps back has another face normal, turned by 20-155 degrees
+// (a crossing read while either bin had too few votes waits until both have), with the crease line
+// where their tangent planes meet (within 2 (a + d) of both points) and not walked yet. The first
 // pose is on the line (the target moved by (a/2) tan(turn/2) into the part at a convex crease and out
 // of it at a concave one, so that the beams' ranges centre on the stand-off); then the walk goes one
 // way and the other by s, each step taken only if the last one read a point that straddles the crease
@@ -60,6 +61,12 @@
 // a finite number of probes, counted in occupiedLeaves: probes <= ScanResult::occupiedLeaves still
 // holds. They are RetryKind::Along records in ScanResult::retries (rung: the step's position on its
 // walk), outside the ladders' bound of K per primary probe.
+// At a convex crease where (a/2) tan(turn/2) exceeds a/2 + 0.25 mm (sharper than about 95 degrees) a
+// straddling pose's beams spread over more depth than the window holds, or read far from the line, so
+// each face's edge is walked instead: the sensor square on to the face, its axis a/2 + 0.25 mm from
+// the line, the beam triangle turned (Hypothesis::roll, SensorPose::roll) so that two beams lie 0.25
+// mm inside the face side by side along the line and the third across, away from it; the same steps
+// of s, each taken while the reading lies on that face and within d of the line.
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
