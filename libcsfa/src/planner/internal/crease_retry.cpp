@@ -103,9 +103,9 @@ constexpr double kLineReach = 1.0;          // ... or more than this many d from
 constexpr int kAncestors = 4;               // how far back a walk's start looks for the other face
 constexpr int kFaceVotes = 10;              // readings sharing a normal bin that make it a face's normal
 constexpr double kBinsPerUnit = 50.0;       // normal bins: components rounded to 1/50 (about 1 degree)
-// How far inside a face a face-edge walk keeps its two near beams, mm: five times the error of the
-// line's position that range noise of 0.01 mm puts there (about 0.002 rad of normal over up to
-// 2 (a + d) = 16 mm), so the beams stay on the face.
+// How far inside a face a face-edge walk keeps its two near beams, mm: several times the error of
+// the line's position that range noise of 0.01 mm puts there (about 0.002 rad of normal over up to
+// 2 (a + d) = 16 mm: 0.03 mm), so the beams stay on the face.
 constexpr double kEdgeMargin = 0.25;
 double cosDeg(double deg) { return std::cos(deg * std::numbers::pi / 180.0); }
 }  // namespace
