@@ -66,7 +66,9 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
                         {"skipped_targets", a.skippedTargets},
                         {"shifted_standoffs", a.shiftedStandoffs},
                         {"tilted_poses", a.tiltedPoses},
-                        {"guessed_points", a.guessedPoints}};
+                        {"guessed_points", a.guessedPoints},
+                        {"camera_views", a.cameraViews},
+                        {"camera_points", a.cameraPoints}};
   }
   return out;
 }

@@ -53,6 +53,11 @@ void validate(const MotionOptions& o) {
   if (!(o.dwell >= 0.0) || !std::isfinite(o.dwell)) throw ParameterError("dwell", "must be >= 0 s");
   if (!(o.refusedTilt >= 0.0 && o.refusedTilt <= 45.0))
     throw ParameterError("refused_tilt", "must be in [0, 45] deg, got " + formatNumber(o.refusedTilt));
+  if (o.tiltRings < 1 || o.tiltRings > 4) throw ParameterError("tilt_rings", "must be in [1, 4]");
+  if (!(static_cast<double>(o.tiltRings) * o.refusedTilt <= 60.0))
+    throw ParameterError("tilt_rings", "times refused_tilt must be at most 60 deg");
+  if (o.tiltDirections < 1 || o.tiltDirections > 16)
+    throw ParameterError("tilt_directions", "must be in [1, 16]");
   if (!(o.standoffShift >= 0.0 && o.standoffShift <= 10.0))
     throw ParameterError("standoff_shift", "must be in [0, 10] mm, got " + formatNumber(o.standoffShift));
   if (!o.home.allFinite()) throw ParameterError("home", "must be finite");
@@ -166,17 +171,24 @@ MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h) {
       }
     }
   }
-  // Then the axis tilted about the target point (it still passes through it).
+  // Then the axis tilted about the target point (it still passes through it): ring k at k x the tilt,
+  // towards the tilt directions evenly round the normal.
   if (m_.refusedTilt > 0.0) {
     const Eigen::Vector3d n = h.normal.normalized(), u = n.unitOrthogonal(), v = n.cross(u);
-    const double a = m_.refusedTilt * kDeg;
-    for (const Eigen::Vector3d& t : {u, v, Eigen::Vector3d(-u), Eigen::Vector3d(-v)}) {
-      Hypothesis tilted = h;
-      tilted.normal = std::cos(a) * n + std::sin(a) * t;
-      bool tiltedReachable = false;
-      if (std::optional<Candidate> c = admitted(h, poseFor(tilted, standoff_), tiltedReachable)) {
-        c->tilted = true;
-        return {std::move(c)};
+    for (std::size_t k = 1; k <= m_.tiltRings; ++k) {
+      const double a = static_cast<double>(k) * m_.refusedTilt * kDeg;
+      for (std::size_t i = 0; i < m_.tiltDirections; ++i) {
+        const double b = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(m_.tiltDirections);
+        // Four directions are u, v, -u, -v exactly (as before the directions were a parameter).
+        const Eigen::Vector3d t = m_.tiltDirections == 4 ? (i == 0 ? u : i == 1 ? v : i == 2 ? Eigen::Vector3d(-u) : Eigen::Vector3d(-v))
+                                                          : Eigen::Vector3d(std::cos(b) * u + std::sin(b) * v);
+        Hypothesis tilted = h;
+        tilted.normal = std::cos(a) * n + std::sin(a) * t;
+        bool tiltedReachable = false;
+        if (std::optional<Candidate> c = admitted(h, poseFor(tilted, standoff_), tiltedReachable)) {
+          c->tilted = true;
+          return {std::move(c)};
+        }
       }
     }
   }

@@ -10,6 +10,8 @@ namespace csfa {
 void validate(const RobotSetup& o) {
   if (o.avoidance.measureBlocked && !o.avoidCollisions)
     throw ParameterError("measure_blocked", "needs avoid_collisions");
+  if (!o.avoidCollisions && !(o.avoidance.camera == RangeCameraOptions{}))
+    throw ParameterError("avoid_views", "the range camera options need avoid_collisions");
   if (!o.enabled()) {
     if (o.base || o.motionLimit || o.geometry.floor || o.checkCollisions)
       throw ParameterError(o.base              ? "base"

@@ -196,6 +196,7 @@ void validate(const AvoidanceOptions& o) {
   if (!(o.range > 0.0 && o.range <= 6.3)) throw ParameterError("plan_range", "must be in (0, 6.3] rad");
   if (!(o.window > 0.0 && o.window <= 6.3)) throw ParameterError("plan_window", "must be in (0, 6.3] rad");
   if (o.frontierSteps > 10) throw ParameterError("avoid_frontier", "must be in [0, 10] steps");
+  validate(o.camera);
 }
 
 struct PointObstacle::Impl {
@@ -303,7 +304,8 @@ TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const Joint
 }
 
 AvoidingRobot::AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const MotionOptions& motion,
-                             std::function<const std::vector<Eigen::Vector3d>&()> discovered)
+                             std::function<const std::vector<Eigen::Vector3d>&()> discovered,
+                             const Aabb& workspace)
     : arm_(arm),
       setup_(setup),
       motion_(motion),
@@ -312,6 +314,15 @@ AvoidingRobot::AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const Moti
       initial_(arm.configuration()) {
   validate(setup.options);
   validate(setup.geometry);
+  const RangeCameraOptions& c = setup.options.camera;
+  if (!setup.scene || (c.views == 0 && c.every == 0)) return;
+  camera_.emplace(*setup.scene, c, setup.options.seed);
+  if (workspace.empty()) return;
+  for (const CameraView& v : cellViews(workspace, c.views, motion.retractHeight)) {
+    const std::vector<Eigen::Vector3d> pts = camera_->view(v);
+    obstacle_.add(pts);
+    report_.cameraPoints += pts.size();
+  }
 }
 
 void AvoidingRobot::run(const JointVector& to, MoveKind kind, std::int64_t probe) {
@@ -330,6 +341,19 @@ void AvoidingRobot::syncDiscovered() {
 }
 
 void AvoidingRobot::expect(std::span<const Hypothesis> pushed) {
+  ++expected_;
+  const std::size_t every = setup_.options.camera.every;
+  if (camera_ && every > 0 && expected_ % every == 0) {
+    // The wrist camera on the flange, looking along the tool axis from the measuring pose.
+    const Ur10e& k = arm_.kinematics();
+    const Eigen::Isometry3d tcp = k.toolPose(arm_.configuration());
+    const Eigen::Vector3d axis = tcp.linear().col(2);
+    const Eigen::Vector3d flange = tcp.translation() - k.options().tool.translation().norm() * axis;
+    syncDiscovered();
+    const std::vector<Eigen::Vector3d> pts = camera_->view({flange, axis});
+    obstacle_.add(pts);
+    report_.cameraPoints += pts.size();
+  }
   const std::size_t n = setup_.options.frontierSteps;
   if (n == 0 || pushed.empty()) return;
   const std::vector<Eigen::Vector3d>& pts = discovered_();
@@ -457,6 +481,7 @@ void AvoidingRobot::finish(RobotScanReport& report) {
     at = mv.q;
   }
   report.avoidance = report_;
+  report.avoidance->cameraViews = camera_ ? camera_->views() : 0;
   // The measuring poses the policy took from admit(): other IK branches, shifted stand-offs, skips.
   report.avoidance->branchChanges += report.otherConfigurations;
   report.avoidance->shiftedStandoffs = report.shiftedStandoffs;

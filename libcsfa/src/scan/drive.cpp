@@ -48,7 +48,8 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
   std::optional<AvoidingRobot> avoiding;
   if (robot && robot->avoid)
     avoiding.emplace(robot->robot, *robot->avoid, robot->motion,
-                     [&planner]() -> const std::vector<Eigen::Vector3d>& { return planner.result().points; });
+                     [&planner]() -> const std::vector<Eigen::Vector3d>& { return planner.result().points; },
+                     robot->workspace);
   std::optional<MotionPolicy> policy;
   if (robot)
     policy.emplace(avoiding ? *avoiding : robot->robot, robot->motion, robot->workspace, sensor.standoff());

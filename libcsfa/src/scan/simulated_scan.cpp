@@ -126,7 +126,7 @@ ResolvedPlanner withRobotRows(const ResolvedPlanner& resolved, const RobotSetup&
 }  // namespace
 
 SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedScanOptions& o,
-                       const ResolvedPlanner& resolved, Robot* robot) {
+                       const ResolvedPlanner& resolved, Robot* robot, const RayCaster* scene) {
   SimulatedScan out;
   out.leafWidth = resolved.cell;
   out.leafSource = resolved.cellSource;
@@ -148,7 +148,7 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
     loop.emplace(RobotInLoop{*robot,
                              motionOptions(o.robot, resolved.options.step, resolved.kappa, sensor.standoff()),
                              out.workspace, std::nullopt});
-    if (o.robot.avoidCollisions) loop->avoid = AvoidanceSetup{o.robot.geometry, o.robot.avoidance};
+    if (o.robot.avoidCollisions) loop->avoid = AvoidanceSetup{o.robot.geometry, o.robot.avoidance, scene};
   }
   const std::unique_ptr<Planner> planner = makePlanner(withRobotRows(resolved, o.robot, start));
   planner->streamProbes(o.stream);
@@ -182,7 +182,7 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
   checkSize(mesh, o, resolved.cell);
   const EmbreeScene scene(mesh);
   const std::unique_ptr<Sensor> sensor = makeSensor(scene, o.sensor);
-  SimulatedScan out = scanWith(*sensor, start, o, resolved);
+  SimulatedScan out = scanWith(*sensor, start, o, resolved, nullptr, &scene);
   if (o.evaluate && !out.cancelled) evaluateScan(mesh, o, out);
   return out;
 }

@@ -147,6 +147,8 @@ struct AvoidanceReport {
   std::size_t shiftedStandoffs = 0;  // targets measured at a shifted stand-off (MotionOptions::standoffShift)
   std::size_t tiltedPoses = 0;       // targets measured with a tilted axis (MotionOptions::refusedTilt)
   std::size_t guessedPoints = 0;     // guessed surface points beyond the frontier in the obstacle
+  std::size_t cameraViews = 0;       // range camera views taken (robot/range_camera.h)
+  std::size_t cameraPoints = 0;      // their points in the obstacle (after thinning)
   double planningSeconds = 0.0;      // wall time spent checking and planning, s
 };
 

@@ -75,6 +75,20 @@ void describeFields(RobotSetup& o, Fields&& f) {
     "A measuring pose the robot refuses is tried at the stand-off + and - this, mm; [0, 10], 0 = off");
   f("refused_tilt", o.motion.refusedTilt,
     "Then with the sensor axis tilted by this about the target (four directions), deg; [0, 45], 0 = off");
+  f("avoid_views", o.avoidance.camera.views,
+    "Range camera views of the cell before the scan, whose hits join the avoidance obstacle: one above "
+    "the workspace, the rest around it at 45 deg; [0, 64], 0 = none");
+  f("avoid_view_every", o.avoidance.camera.every,
+    "A wrist range camera view along the tool axis after every N-th measured probe; 0 = none");
+  f("view_rays", o.avoidance.camera.rays, "Range camera rays per side of its square grid; [2, 1024]");
+  f("view_fov", o.avoidance.camera.fov, "Range camera full view angle, deg; (0, 170]");
+  f("view_range", o.avoidance.camera.range, "Range camera's farthest hit, mm; (0, 1e5]");
+  f("view_noise", o.avoidance.camera.noise, "Range camera range noise sigma, mm (seeded by --plan-seed); [0, 20]");
+  f("view_cell", o.avoidance.camera.cell, "Range camera points kept one per cell of this size, mm; (0, 100]");
+  f("tilt_rings", o.motion.tiltRings,
+    "Refused poses are tilted by 1..N x --refused-tilt in turn; [1, 4], N x tilt <= 60 deg");
+  f("tilt_directions", o.motion.tiltDirections,
+    "Directions per tilt, evenly round the normal; [1, 16]");
   f("plan_seed", o.avoidance.seed, "RRT-Connect sampling seed (same seed, same joint path)");
   f("plan_iterations", o.avoidance.iterations, "RRT-Connect iterations before a plan fails; [1, 1e6]");
 }

@@ -46,6 +46,7 @@
 #include "csfa/planner/planner.h"
 #include "csfa/robot/collision_model.h"
 #include "csfa/robot/motion_policy.h"
+#include "csfa/robot/range_camera.h"
 #include "csfa/robot/robot.h"
 
 namespace csfa {
@@ -61,6 +62,7 @@ struct AvoidanceOptions {
                                   // its parent (1: the target itself); default 1; [0, 10], 0 = none
   bool measureBlocked = false;    // measure targets with no clear IK branch anyway (no skipping);
                                   // default off
+  RangeCameraOptions camera;      // environmental sensing: the range camera's views join the obstacle
 };
 void validate(const AvoidanceOptions& options);  // throws ParameterError naming the option
 
@@ -103,22 +105,26 @@ TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const Joint
 struct AvoidanceSetup {
   ArmGeometry geometry;
   AvoidanceOptions options;
+  const RayCaster* scene = nullptr;  // what the range camera images (simulation: the true mesh, which
+                                     // only the camera's rays see); none: no camera views
 };
 
 // The robot seen by the motion policy when avoiding: it checks every move against the discovered points
 // and executes it straight, as a planned path, or (a transit whose planning fails) through the safe point.
 class AvoidingRobot : public Robot {
  public:
-  // `discovered` returns the planner's discovered points (read at every move).
+  // `discovered` returns the planner's discovered points (read at every move). With a scene and
+  // AvoidanceOptions::camera.views, the cell views of `workspace` are taken here, before the scan.
   AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const MotionOptions& motion,
-                std::function<const std::vector<Eigen::Vector3d>&()> discovered);
+                std::function<const std::vector<Eigen::Vector3d>&()> discovered, const Aabb& workspace = {});
   const Ur10e& kinematics() const override { return arm_.kinematics(); }
   JointVector configuration() const override { return arm_.configuration(); }
   void execute(const RobotMove& move) override;
   // `q` when it is clear of the grown points, else the least-motion clear IK branch of its tool pose,
   // else nothing (or `q` with AvoidanceOptions::measureBlocked).
   std::optional<JointVector> admit(const JointVector& q) override;
-  // The targets the planner just put on the open list: their guessed surface joins the obstacle.
+  // After a measured probe: the targets the planner just put on the open list (their guessed surface
+  // joins the obstacle), and every AvoidanceOptions::camera.every-th call a wrist view from the pose.
   void expect(std::span<const Hypothesis> pushed);
   // The policy's report with the moves as executed (waypoints added, safe points taken out where the
   // transit was planned), their travel and time, and the avoidance figures.
@@ -139,6 +145,8 @@ class AvoidingRobot : public Robot {
   PointObstacle obstacle_;
   std::size_t discoveredTaken_ = 0;  // discovered points already in obstacle_
   std::vector<Eigen::Vector3d> guessed_;
+  std::optional<RangeCamera> camera_;
+  std::size_t expected_ = 0;  // calls of expect()
   JointVector initial_;
   std::optional<RobotMove> pendingSafePoint_;
   std::vector<RobotMove> executed_;

@@ -102,9 +102,10 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
 // `csfa serve` (a remote sensor): CSFA with `planner`, the robot from options.robot (or `robot` when
 // given, e.g. one that forwards moves to a controller), recording when options.record; no metrics
 // against a mesh (evaluateScan). The mesh-free fields of options are used (start, sensor and mesh
-// fields are ignored).
+// fields are ignored). `scene` is what the avoidance's range camera images (robot/range_camera.h; the
+// simulation's mesh); without one (replay, serve) the camera takes no views.
 SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedScanOptions& options,
-                       const ResolvedPlanner& planner, Robot* robot = nullptr);
+                       const ResolvedPlanner& planner, Robot* robot = nullptr, const RayCaster* scene = nullptr);
 
 // Coverage (and the robot's unreachable area) of `scan` against the mesh; fills scan.coverage.
 void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& options, SimulatedScan& scan);
