@@ -53,6 +53,7 @@ void validate(const MotionOptions& o) {
   if (!(o.dwell >= 0.0) || !std::isfinite(o.dwell)) throw ParameterError("dwell", "must be >= 0 s");
   if (!(o.refusedTilt >= 0.0 && o.refusedTilt <= 45.0))
     throw ParameterError("refused_tilt", "must be in [0, 45] deg, got " + formatNumber(o.refusedTilt));
+  if (o.refusedSeen > 64) throw ParameterError("refused_seen", "must be in [0, 64]");
   if (o.tiltRings < 1 || o.tiltRings > 4) throw ParameterError("tilt_rings", "must be in [1, 4]");
   if (!(static_cast<double>(o.tiltRings) * o.refusedTilt <= 60.0))
     throw ParameterError("tilt_rings", "times refused_tilt must be at most 60 deg");
@@ -113,8 +114,9 @@ std::string toString(MoveKind kind) {
   return "?";
 }
 
-MotionPolicy::MotionPolicy(Robot& robot, const MotionOptions& motion, const Aabb& workspace, double standoff)
-    : robot_(robot), m_(motion), standoff_(standoff) {
+MotionPolicy::MotionPolicy(Robot& robot, const MotionOptions& motion, const Aabb& workspace, double standoff,
+                           double step)
+    : robot_(robot), m_(motion), standoff_(standoff), step_(step), workspace_(workspace) {
   validate(motion);
   const Eigen::Vector3d c = 0.5 * (workspace.min + workspace.max);
   safeOrigin_ = Eigen::Vector3d(c.x(), c.y(), workspace.max.z() + motion.retractHeight);
@@ -124,11 +126,25 @@ bool MotionPolicy::start(const SensorPose& pose) {
   const std::vector<JointVector> sols = robot_.kinematics().solveAxis(pose.origin, pose.axis, m_.home);
   report_.startReachable = !sols.empty();
   if (!report_.startReachable) return false;
-  const RobotMove first{leastMotion(sols, m_.home, m_, robot_.kinematics().options()).first, MoveKind::Start,
-                        0.0, 0.0, -1};
+  const JointVector q = leastMotion(sols, m_.home, m_, robot_.kinematics().options()).first;
+  std::optional<JointVector> taken = robot_.admit(q);
+  SensorPose at = pose;
+  if (!taken) {
+    // Refused where the operator put it: the stand-offs and tilts of any refused target, from home.
+    const Hypothesis h{pose.origin + standoff_ * pose.axis.normalized(), -pose.axis.normalized(), -1};
+    const Evaluation e = evaluate(h);
+    if (!e.candidate) {
+      report_.startReachable = false;  // no pose there clear of what the arm knows: not taken
+      report_.startRefused = true;
+      return false;
+    }
+    taken = e.candidate->q;
+    at = e.candidate->pose;
+  }
+  const RobotMove first{*taken, MoveKind::Start, 0.0, 0.0, -1};
   robot_.execute(first);
   report_.moves.push_back(first);
-  at_ = pose;
+  at_ = at;
   return true;
 }
 
@@ -195,6 +211,15 @@ MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h) {
   return {std::nullopt, true};
 }
 
+void MotionPolicy::hypothesiseBeyond(Planner& planner, const Hypothesis& h) {
+  if (m_.refusedSeen == 0 || !(step_ > 0.0)) return;
+  std::vector<Hypothesis> out;
+  for (const Robot::SeenPoint& p : robot_.seenSurface(h.point, 3.0 * step_, step_, m_.refusedSeen))
+    if (workspace_.contains(p.point)) out.push_back({p.point, p.normal, -1});
+  report_.hypothesisedBeyond += out.size();
+  planner.putBack(out);
+}
+
 bool MotionPolicy::admissible(const Candidate& c) {
   if (c.cost > m_.motionLimit) return false;
   if (m_.convexRule && at_ && !convexRuleAdmits(*at_, c.pose, standoff_)) {
@@ -214,6 +239,7 @@ std::optional<MotionPolicy::Candidate> MotionPolicy::popCandidates(Planner& plan
       // Out of reach or refused: a probe with no data for the planner (it hypothesises nothing from here).
       (e.refused ? report_.refused : report_.unreachable).push_back(h->point);
       planner.report(*h, poseFor(*h, standoff_), std::nullopt);
+      if (e.refused) hypothesiseBeyond(planner, *h);
       continue;
     }
     std::optional<Candidate>& c = e.candidate;

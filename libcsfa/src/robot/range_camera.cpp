@@ -30,8 +30,9 @@ std::vector<CameraView> cellViews(const Aabb& box, std::size_t views, double ret
   const double r = 0.5 * (box.max - box.min).norm();
   const double dist = std::max(2.0 * r, r + retract);
   out.push_back({c + Eigen::Vector3d(0.0, 0.0, dist), -Eigen::Vector3d::UnitZ()});
-  const double e = std::numbers::pi / 4.0;
   for (std::size_t i = 1; i < views; ++i) {
+    // Evenly in azimuth, alternately 45 deg above and 30 deg below the box centre.
+    const double e = (i % 2 == 1 ? 45.0 : -30.0) * std::numbers::pi / 180.0;
     const double a = 2.0 * std::numbers::pi * static_cast<double>(i - 1) / static_cast<double>(views - 1);
     const Eigen::Vector3d dir(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
     out.push_back({c + dist * dir, -dir});
@@ -44,7 +45,7 @@ RangeCamera::RangeCamera(const RayCaster& scene, const RangeCameraOptions& optio
   validate(options);
 }
 
-std::vector<Eigen::Vector3d> RangeCamera::view(const CameraView& v) {
+std::vector<Eigen::Vector3d> RangeCamera::view(const CameraView& v, std::vector<Eigen::Vector3d>* normals) {
   ++views_;
   const Eigen::Vector3d w = v.look.normalized(), u = w.unitOrthogonal(), t = w.cross(u);
   const double half = std::tan(0.5 * o_.fov * std::numbers::pi / 180.0);
@@ -59,17 +60,43 @@ std::vector<Eigen::Vector3d> RangeCamera::view(const CameraView& v) {
     }
   std::vector<std::optional<RayHit>> hits(rays.size());
   scene_.intersectMany(rays, hits);
-  std::vector<Eigen::Vector3d> out;
+  std::vector<Eigen::Vector3d> at(rays.size());
   for (std::size_t k = 0; k < rays.size(); ++k) {
     if (!hits[k]) continue;
     const double e = o_.noise > 0.0 ? o_.noise * internal::boxMuller(rng_, haveSpare_, spare_) : 0.0;
-    const Eigen::Vector3d p = rays[k].origin + (hits[k]->distance + e) * rays[k].direction;
+    at[k] = rays[k].origin + (hits[k]->distance + e) * rays[k].direction;
+  }
+  const double spacing = 2.0 * half / static_cast<double>(n);  // ray spacing per mm of depth
+  // The step from hit k to the hit of its neighbour (i + di, j + dj), when that one hits near in depth.
+  const auto stepTo = [&](std::size_t i, std::size_t j, int di, int dj, Eigen::Vector3d& d) {
+    const auto ni = static_cast<std::ptrdiff_t>(i) + di, nj = static_cast<std::ptrdiff_t>(j) + dj;
+    if (ni < 0 || nj < 0 || ni >= static_cast<std::ptrdiff_t>(n) || nj >= static_cast<std::ptrdiff_t>(n))
+      return false;
+    const std::size_t k = i * n + j, m = static_cast<std::size_t>(ni) * n + static_cast<std::size_t>(nj);
+    if (!hits[m]) return false;
+    d = (at[m] - at[k]) * static_cast<double>(di + dj);  // signed so that the pair stays right-handed
+    return d.norm() <= 4.0 * spacing * hits[k]->distance + 4.0 * o_.noise;
+  };
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    if (!hits[k]) continue;
+    const Eigen::Vector3d& p = at[k];
     const auto cellOf = [&](double x) {
       return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / o_.cell)) + (1 << 20)) &
              0x1fffffULL;
     };
     const std::uint64_t key = cellOf(p.x()) | cellOf(p.y()) << 21 | cellOf(p.z()) << 42;
-    if (taken_.insert(key).second) out.push_back(p);
+    if (!taken_.insert(key).second) continue;
+    out.push_back(p);
+    if (!normals) continue;
+    const std::size_t i = k / n, j = k % n;
+    Eigen::Vector3d a, b, normal = -rays[k].direction;
+    if ((stepTo(i, j, 1, 0, a) || stepTo(i, j, -1, 0, a)) && (stepTo(i, j, 0, 1, b) || stepTo(i, j, 0, -1, b))) {
+      const Eigen::Vector3d c = a.cross(b);
+      if (c.norm() > 0.0) normal = c.normalized();
+    }
+    if (normal.dot(-rays[k].direction) < 0.0) normal = -normal;
+    normals->push_back(normal);
   }
   return out;
 }

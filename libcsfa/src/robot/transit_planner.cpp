@@ -318,11 +318,37 @@ AvoidingRobot::AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const Moti
   if (!setup.scene || (c.views == 0 && c.every == 0)) return;
   camera_.emplace(*setup.scene, c, setup.options.seed);
   if (workspace.empty()) return;
-  for (const CameraView& v : cellViews(workspace, c.views, motion.retractHeight)) {
-    const std::vector<Eigen::Vector3d> pts = camera_->view(v);
-    obstacle_.add(pts);
-    report_.cameraPoints += pts.size();
+  for (const CameraView& v : cellViews(workspace, c.views, motion.retractHeight)) addView(v);
+}
+
+void AvoidingRobot::addView(const CameraView& v) {
+  std::vector<Eigen::Vector3d> normals;
+  const std::vector<Eigen::Vector3d> pts = camera_->view(v, &normals);
+  obstacle_.add(pts);
+  report_.cameraPoints += pts.size();
+  seen_.insert(seen_.end(), pts.begin(), pts.end());
+  seenNormals_.insert(seenNormals_.end(), normals.begin(), normals.end());
+  seenUsed_.resize(seen_.size(), false);
+}
+
+std::vector<Robot::SeenPoint> AvoidingRobot::seenSurface(const Eigen::Vector3d& near, double radius,
+                                                         double apart, std::size_t most) {
+  std::vector<std::pair<double, std::size_t>> within;
+  for (std::size_t i = 0; i < seen_.size(); ++i) {
+    const double d = (seen_[i] - near).norm();
+    if (!seenUsed_[i] && d <= radius) within.push_back({d, i});
   }
+  std::sort(within.begin(), within.end());
+  const std::vector<Eigen::Vector3d>& known = discovered_();
+  std::vector<SeenPoint> out;
+  for (const auto& [d, i] : within) {
+    if (out.size() >= most) break;
+    seenUsed_[i] = true;
+    bool discovered = false;
+    for (const Eigen::Vector3d& p : known) discovered = discovered || (p - seen_[i]).norm() <= apart;
+    if (!discovered) out.push_back({seen_[i], seenNormals_[i]});
+  }
+  return out;
 }
 
 void AvoidingRobot::run(const JointVector& to, MoveKind kind, std::int64_t probe) {
@@ -350,9 +376,7 @@ void AvoidingRobot::expect(std::span<const Hypothesis> pushed) {
     const Eigen::Vector3d axis = tcp.linear().col(2);
     const Eigen::Vector3d flange = tcp.translation() - k.options().tool.translation().norm() * axis;
     syncDiscovered();
-    const std::vector<Eigen::Vector3d> pts = camera_->view({flange, axis});
-    obstacle_.add(pts);
-    report_.cameraPoints += pts.size();
+    addView({flange, axis});
   }
   const std::size_t n = setup_.options.frontierSteps;
   if (n == 0 || pushed.empty()) return;

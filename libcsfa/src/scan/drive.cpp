@@ -6,8 +6,8 @@ namespace csfa {
 
 namespace {
 
-Hypothesis firstTarget(Sensor& sensor, const Hypothesis& start) {
-  const std::optional<Measurement> first = sensor.measure(poseFor(start, sensor.standoff()));
+Hypothesis firstTarget(Sensor& sensor, const SensorPose& start) {
+  const std::optional<Measurement> first = sensor.measure(start);
   if (!first)
     throw ParameterError(
         "start",
@@ -52,10 +52,12 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
                      robot->workspace);
   std::optional<MotionPolicy> policy;
   if (robot)
-    policy.emplace(avoiding ? *avoiding : robot->robot, robot->motion, robot->workspace, sensor.standoff());
+    policy.emplace(avoiding ? *avoiding : robot->robot, robot->motion, robot->workspace, sensor.standoff(),
+                   robot->step);
 
-  const bool reachable = !policy || policy->start(poseFor(start, sensor.standoff()));
-  planner.begin(reachable ? firstTarget(sensor, start) : start);
+  const SensorPose startPose = poseFor(start, sensor.standoff());
+  const bool reachable = !policy || policy->start(startPose);
+  planner.begin(reachable ? firstTarget(sensor, policy ? *policy->startPose() : startPose) : start);
 
   DriveResult out;
   std::size_t count = 0;

@@ -149,6 +149,7 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
                              motionOptions(o.robot, resolved.options.step, resolved.kappa, sensor.standoff()),
                              out.workspace, std::nullopt});
     if (o.robot.avoidCollisions) loop->avoid = AvoidanceSetup{o.robot.geometry, o.robot.avoidance, scene};
+    loop->step = resolved.options.step;
   }
   const std::unique_ptr<Planner> planner = makePlanner(withRobotRows(resolved, o.robot, start));
   planner->streamProbes(o.stream);

@@ -86,6 +86,10 @@ struct MotionOptions {
   std::size_t tiltRings = 1;       // tilts tried: 1..rings x refusedTilt; default 1; [1, 4], rings x
                                    // refusedTilt <= 60 deg
   std::size_t tiltDirections = 4;  // directions per tilt, evenly round the normal; default 4; [1, 16]
+  std::size_t refusedSeen = 4;     // a skipped target hands the planner up to this many points the
+                                   // robot's environmental sensing saw within 3 steps of it and the
+                                   // scan has not discovered (Robot::seenSurface); default 4; [0, 64],
+                                   // 0 = off
   JointVector home = (JointVector() << 0.0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966,
                       -1.5707963267948966, 0.0)
                          .finished();  // configuration the start pose's branch is chosen nearest to, rad
@@ -124,6 +128,9 @@ struct RobotScanReport {
   std::size_t unwinds = 0;                   // moves in which a joint turns by more than pi (a joint
                                              // at its limit unwinding, or an IK branch change)
   std::size_t convexRejections = 0;          // candidates set aside by the convex-part rule
+  std::size_t hypothesisedBeyond = 0;        // targets put on the open list from seen surface near
+                                             // skipped ones (MotionOptions::refusedSeen)
+  bool startRefused = false;                 // the robot refused every pose at the start
   double motionLimit = 0.0;                  // the push-back threshold the scan ran with, rad (inf: none)
   bool startReachable = false;
   JointVector travel = JointVector::Zero();  // total |dq| per joint, rad
@@ -142,10 +149,15 @@ class MotionPolicy {
     Hypothesis target;
     SensorPose pose;
   };
-  // `workspace` places the safe point; `standoff` is the sensor's.
-  MotionPolicy(Robot& robot, const MotionOptions& motion, const Aabb& workspace, double standoff);
-  // Moves to the start pose when it is reachable (from MotionOptions::home's branch); returns whether.
+  // `workspace` places the safe point and bounds the targets hypothesised beyond skipped ones; `standoff`
+  // is the sensor's; `step` the planner's (the distance of those targets; 0: none are hypothesised).
+  MotionPolicy(Robot& robot, const MotionOptions& motion, const Aabb& workspace, double standoff,
+               double step = 0.0);
+  // Moves to the start pose when it is reachable (from MotionOptions::home's branch) and the robot
+  // admits it (else the stand-offs and tilts of a refused target); returns whether.
   bool start(const SensorPose& pose);
+  // The pose the start took (the one given, or the shifted or tilted one the robot admitted).
+  std::optional<SensorPose> startPose() const { return at_; }
   // The next target to measure, with the robot already moved there; unreachable targets on the way
   // are reported to the planner as no-data probes. Nothing when the planner has nothing left.
   std::optional<Pick> next(Planner& planner);
@@ -171,6 +183,8 @@ class MotionPolicy {
   // refused (`reachable` says which).
   std::optional<Candidate> admitted(const Hypothesis& h, const SensorPose& pose, bool& reachable);
   bool admissible(const Candidate& c);
+  // The neighbours of a skipped target (MotionOptions::refusedSteps), put back on the open list.
+  void hypothesiseBeyond(Planner& planner, const Hypothesis& h);
   void move(const JointVector& to, MoveKind kind, std::int64_t probe);
   // Pops up to K candidates: the first within the limit, or nothing with `aside` holding the rest.
   std::optional<Candidate> popCandidates(Planner& planner, std::vector<Candidate>& aside);
@@ -179,6 +193,8 @@ class MotionPolicy {
   Robot& robot_;
   MotionOptions m_;
   double standoff_;
+  double step_;
+  Aabb workspace_;
   Eigen::Vector3d safeOrigin_;
   std::optional<SensorPose> at_;  // the pose of the last target (or the start): the convex rule's "from"
   RobotScanReport report_;

@@ -4,8 +4,8 @@
 // caster); the planner and the avoidance see only the points it returns, never the mesh.
 //
 //   * Cell views, taken once before the scan: one camera above the workspace box looking down (over
-//     the safe point), and RangeCameraOptions::views - 1 more around it at 45 deg elevation, evenly in
-//     azimuth, each looking at the box centre from twice the box's half-diagonal (at least the
+//     the safe point), and RangeCameraOptions::views - 1 more around it evenly in azimuth, alternately
+//     at 45 deg above and 30 deg below the box centre (the underside of a part held up), each looking at the box centre from twice the box's half-diagonal (at least the
 //     half-diagonal plus the retract height), so the whole box is in view.
 //   * Wrist views: with RangeCameraOptions::every = N, a camera on the flange looking along the tool
 //     axis takes a view after every N-th measured probe, from the measuring pose (the arm is there
@@ -14,6 +14,9 @@
 //     returns eye + (t + e) dir with e ~ N(0, noise^2) from a stream seeded by the avoidance seed, so
 //     the same seed gives the same points. Surface the views do not see (occluded, out of range) is
 //     still unknown, as before: the discovered points and the guesses just beyond them.
+//   * Each point's normal is estimated from the view's own neighbouring hits, as a depth image's; the
+//     avoidance uses the points as obstacle and, where the scan skips a target, as places to go on
+//     from (robot/transit_planner.h).
 //   * The points are thinned to one per cell of RangeCameraOptions::cell mm (the first in ray order
 //     kept), so that a wrist view that sees the same surface again adds little.
 #include <Eigen/Core>
@@ -29,7 +32,7 @@
 namespace csfa {
 
 struct RangeCameraOptions {
-  std::size_t views = 5;   // cell views before the scan: above the box, then around it; default 5;
+  std::size_t views = 9;   // cell views before the scan: above the box, then around it; default 9;
                            // [0, 64], 0 = none
   std::size_t every = 0;   // wrist view after every N-th measured probe; default 0 = none; [0, 1e6]
   std::size_t rays = 64;   // rays per side of a view's square grid; default 64; [2, 1024]
@@ -54,8 +57,11 @@ std::vector<CameraView> cellViews(const Aabb& workspace, std::size_t views, doub
 class RangeCamera {
  public:
   RangeCamera(const RayCaster& scene, const RangeCameraOptions& options, std::uint64_t seed);
-  // The new hit points of one view (thinned against every point this camera returned before).
-  std::vector<Eigen::Vector3d> view(const CameraView& v);
+  // The new hit points of one view (thinned against every point this camera returned before), and in
+  // `normals` (when given) each one's normal from the view itself: the cross product of the steps to
+  // the neighbouring rays' hits (right or left, down or up, each within 4 ray spacings of depth),
+  // turned towards the eye; the ray reversed when no neighbour hits.
+  std::vector<Eigen::Vector3d> view(const CameraView& v, std::vector<Eigen::Vector3d>* normals = nullptr);
   std::size_t views() const { return views_; }
 
  private:

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "csfa/robot/ur10e.h"
 
@@ -45,6 +46,17 @@ class Robot {
   // the arm refuses the pose (MotionPolicy then tries another stand-off or skips the target). Default:
   // `q`, every reachable pose is taken.
   virtual std::optional<JointVector> admit(const JointVector& q) { return q; }
+  // Surface the arm's own environmental sensing has seen within `radius` of `near` and the scan has not
+  // discovered (no discovered point within `apart`), nearest first, at most `most`, each point handed
+  // out once: where a scan can go on from a target it skipped. Default: none (no such sensing).
+  struct SeenPoint {
+    Eigen::Vector3d point, normal;  // mm; unit, towards the side it was seen from
+  };
+  virtual std::vector<SeenPoint> seenSurface(const Eigen::Vector3d& near, double radius, double apart,
+                                             std::size_t most) {
+    (void)near, (void)radius, (void)apart, (void)most;
+    return {};
+  }
 };
 
 // A simulated UR10e: it is where it was last told to go.

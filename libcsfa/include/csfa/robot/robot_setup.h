@@ -77,7 +77,7 @@ void describeFields(RobotSetup& o, Fields&& f) {
     "Then with the sensor axis tilted by this about the target (four directions), deg; [0, 45], 0 = off");
   f("avoid_views", o.avoidance.camera.views,
     "Range camera views of the cell before the scan, whose hits join the avoidance obstacle: one above "
-    "the workspace, the rest around it at 45 deg; [0, 64], 0 = none");
+    "the workspace, the rest around it alternately 45 deg above and 30 deg below; [0, 64], 0 = none");
   f("avoid_view_every", o.avoidance.camera.every,
     "A wrist range camera view along the tool axis after every N-th measured probe; 0 = none");
   f("view_rays", o.avoidance.camera.rays, "Range camera rays per side of its square grid; [2, 1024]");
@@ -89,6 +89,10 @@ void describeFields(RobotSetup& o, Fields&& f) {
     "Refused poses are tilted by 1..N x --refused-tilt in turn; [1, 4], N x tilt <= 60 deg");
   f("tilt_directions", o.motion.tiltDirections,
     "Directions per tilt, evenly round the normal; [1, 16]");
+  f("refused_seen", o.motion.refusedSeen,
+    "A skipped target hands the planner up to N points the range camera saw within 3 steps of it that "
+    "the scan has not reached, so the surface past where the wrist does not fit is still scanned; "
+    "[0, 64], 0 = off");
   f("plan_seed", o.avoidance.seed, "RRT-Connect sampling seed (same seed, same joint path)");
   f("plan_iterations", o.avoidance.iterations, "RRT-Connect iterations before a plan fails; [1, 1e6]");
 }

@@ -15,6 +15,13 @@
 //     line (the target itself, then 2d, 3d, ... out) join the obstacle as points like the discovered
 //     ones (expect()), so that the arm keeps the margin from the surface it is about to discover too.
 //     They stay when the real surface turns away (a guess beyond an edge): conservative.
+//   * Environmental sensing (AvoidanceOptions::camera, robot/range_camera.h): the surface the scan has
+//     not reached yet is what the arm touched at measuring poses clear of everything discovered (the
+//     bowl's far wall and rim, the wall beyond an inner corner). A coarse range camera's points join
+//     the obstacle like the discovered ones: views of the cell taken once before the scan, and
+//     optionally wrist views every N measured probes. Its rays are cast at the scene (in simulation
+//     the true mesh, as every sensor's); the avoidance sees only the points they return. What no view
+//     sees (occluded, beyond the range) is unknown as before.
 //   * The measuring pose (Robot::admit, asked by the motion policy before a target is taken): a
 //     configuration inside the grown points is replaced by the least-motion IK branch of the same tool
 //     pose that is clear of them (branch_changes); when no branch is clear the pose is refused, and the
@@ -123,6 +130,9 @@ class AvoidingRobot : public Robot {
   // `q` when it is clear of the grown points, else the least-motion clear IK branch of its tool pose,
   // else nothing (or `q` with AvoidanceOptions::measureBlocked).
   std::optional<JointVector> admit(const JointVector& q) override;
+  // The camera's points near `near` the scan has not discovered (Robot::seenSurface).
+  std::vector<SeenPoint> seenSurface(const Eigen::Vector3d& near, double radius, double apart,
+                                     std::size_t most) override;
   // After a measured probe: the targets the planner just put on the open list (their guessed surface
   // joins the obstacle), and every AvoidanceOptions::camera.every-th call a wrist view from the pose.
   void expect(std::span<const Hypothesis> pushed);
@@ -146,6 +156,9 @@ class AvoidingRobot : public Robot {
   std::size_t discoveredTaken_ = 0;  // discovered points already in obstacle_
   std::vector<Eigen::Vector3d> guessed_;
   std::optional<RangeCamera> camera_;
+  void addView(const CameraView& v);
+  std::vector<Eigen::Vector3d> seen_, seenNormals_;  // the camera's points and their normals
+  std::vector<bool> seenUsed_;                       // handed out by seenSurface (or found discovered)
   std::size_t expected_ = 0;  // calls of expect()
   JointVector initial_;
   std::optional<RobotMove> pendingSafePoint_;

@@ -25,6 +25,7 @@ struct RobotInLoop {
   MotionOptions motion;
   Aabb workspace;                       // the planner's reach: the safe point lies above its centre
   std::optional<AvoidanceSetup> avoid;  // plan moves against the discovered points (AvoidingRobot)
+  double step = 0.0;                    // the planner's step, mm (targets beyond skipped ones)
 };
 
 struct DriveOptions {
