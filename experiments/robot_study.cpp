@@ -9,8 +9,10 @@
 //   plain          no motion limit: every target reached by a straight joint move, no transit
 //   motion-limit   --motion-limit L: targets beyond L go through the fixed safe point (the paper's)
 //   avoid          --motion-limit L --avoid-collisions: moves planned against the discovered points
-//                  (robot/transit_planner.h), the safe point only when planning fails, and targets with
-//                  no IK branch clear of them tried at the stand-off +- 4 mm and otherwise skipped
+//                  and the range camera's (robot/transit_planner.h, robot/range_camera.h), the safe
+//                  point only when planning fails, targets with no IK branch clear of them tried at the
+//                  stand-off +- 4 mm and tilted, and otherwise skipped, the camera's unreached points
+//                  near a skipped target handed to the planner
 // Creased pieces scan with the crease retries (as `csfa pieces` does). The true collisions come from
 // the collision check against the mesh (robot/collision_model.h), which the planner and the avoidance
 // never see.
@@ -87,8 +89,8 @@ std::string baseName(const Eigen::Vector3d& b) {
 const char* const kHeader =
     "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
     "planned_transits,planned_moves,via_safe_point,branch_changes,blocked_targets,scan_wall_s,check_wall_s,"
-    "skipped_targets,shifted_standoffs,measuring_contacts,tilted_poses";
-constexpr std::size_t kColumns = 21;
+    "skipped_targets,shifted_standoffs,measuring_contacts,tilted_poses,camera_points,seen_targets";
+constexpr std::size_t kColumns = 23;
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -122,11 +124,11 @@ std::vector<std::string> csvFields(const Row& r) {
   const csfa::AvoidanceReport a = rr.avoidance.value_or(csfa::AvoidanceReport{});
   char line[512];
   std::snprintf(line, sizeof line,
-                "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu,%zu", t.collisions,
+                "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu,%zu,%zu,%zu", t.collisions,
                 rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(), rr.transits,
                 rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint, a.branchChanges,
                 a.blockedTargets, r.scan.scanSeconds, t.seconds, a.skippedTargets, a.shiftedStandoffs,
-                r.measuringContacts, a.tiltedPoses);
+                r.measuringContacts, a.tiltedPoses, a.cameraPoints, a.seenTargets);
   for (const std::string& v : split(line)) f.push_back(v);
   return f;
 }
@@ -143,7 +145,8 @@ std::string mdLine(std::vector<std::string> f) {
   std::snprintf(mclr, sizeof mclr, "%.1f", std::stod(f[5]));
   const std::string avoid = f[2] == "avoid"
                                 ? f[10] + " / " + f[11] + " / " + f[12] + " / " + f[13] + " / " + f[14] +
-                                      " / " + or_(f[17]) + " / " + or_(f[18]) + " / " + or_(f[20])
+                                      " / " + or_(f[17]) + " / " + or_(f[18]) + " / " + or_(f[20]) + " / " + or_(f[21]) +
+                                      " / " + or_(f[22])
                                 : "-";
   return "| " + f[0] + " | " + f[1] + " | " + f[2] + " | " + f[3] + " | " + or_(f[19]) + " | " + f[4] +
          " | " + mclr + " | " + cov + " | " + time + " | " + f[8] + " | " + f[9] + " | " + avoid + " | " +
@@ -177,7 +180,7 @@ void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir,
   csv << kHeader << '\n';
   md << "| piece | base mm | policy | collisions | at measuring poses | moves | min clear. mm | coverage | "
         "scan time s | transits | unwinds | planned tr. / steps / via safe / branch / blocked / skipped / "
-        "shifted / tilted | scan wall s | check wall s |\n"
+        "shifted / tilted / camera points / seen targets | scan wall s | check wall s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::vector<std::string>& f : table) {
     f.resize(kColumns);

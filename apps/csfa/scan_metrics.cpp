@@ -68,7 +68,9 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
                         {"tilted_poses", a.tiltedPoses},
                         {"guessed_points", a.guessedPoints},
                         {"camera_views", a.cameraViews},
-                        {"camera_points", a.cameraPoints}};
+                        {"camera_points", a.cameraPoints},
+                        {"seen_targets", a.seenTargets},
+                        {"start_refused", a.startRefused}};
   }
   return out;
 }

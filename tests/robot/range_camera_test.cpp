@@ -126,6 +126,109 @@ TEST(RangeCamera, APoseAgainstSurfaceOnlyTheCameraHasSeenIsRefused) {
   EXPECT_GT(report.avoidance->cameraPoints, 0u);
 }
 
+// Hands out a fixed list of targets (put-back ones first) and records what it is told.
+class ListPlanner : public Planner {
+ public:
+  explicit ListPlanner(std::vector<Hypothesis> targets) : open_(std::move(targets)) {}
+  void begin(const Hypothesis&) override {}
+  std::optional<Hypothesis> next() override {
+    if (open_.empty()) return std::nullopt;
+    Hypothesis h = open_.front();
+    open_.erase(open_.begin());
+    return h;
+  }
+  void putBack(const std::vector<Hypothesis>& aside) override {
+    open_.insert(open_.begin(), aside.begin(), aside.end());
+  }
+  void report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) override {
+    reported.push_back({h.point, reading.has_value()});
+    result_.addProbe({h.point, pose, reading ? ProbeOutcome::Surface : ProbeOutcome::Boundary}, -1);
+  }
+  std::size_t openTargets() const override { return open_.size(); }
+  const ScanResult& result() const override { return result_; }
+  ScanResult takeResult() override { return std::move(result_); }
+  void streamProbes(const ProbeStreamOptions&) override {}
+  std::vector<std::pair<Eigen::Vector3d, bool>> reported;
+
+ private:
+  std::vector<Hypothesis> open_;
+  ScanResult result_;
+};
+
+TEST(RangeCamera, SeenSurfaceIsHandedOutOnceNearestFirstAwayFromWhatIsDiscovered) {
+  const ArmGeometry geometry;
+  SimulatedUr10e arm{Ur10eOptions{}, down(0.6)};
+  const Eigen::Vector3d centre = arm.kinematics().toolPose(down(0.0)).translation() - Eigen::Vector3d(0, 0, 30);
+  const TriangleMesh plate = plateAt(centre, 160.0);
+  const EmbreeScene scene(plate);
+  const Aabb workspace{centre - Eigen::Vector3d(100, 100, 40), centre + Eigen::Vector3d(100, 100, 40)};
+  const std::vector<Eigen::Vector3d> discovered{centre};
+  AvoidingRobot robot(arm, {geometry, AvoidanceOptions{}, &scene}, MotionOptions{},
+                      [&]() -> const std::vector<Eigen::Vector3d>& { return discovered; }, workspace);
+  std::vector<Robot::SeenPoint> all;
+  double last = 0.0;
+  for (int round = 0; round < 3; ++round) {
+    const std::vector<Robot::SeenPoint> got = robot.seenSurface(centre, 40.0, 10.0, 5);
+    ASSERT_EQ(got.size(), 5u);
+    for (const Robot::SeenPoint& p : got) {
+      const double d = (p.point - centre).norm();
+      EXPECT_LE(d, 40.0);
+      EXPECT_GT(d, 10.0);          // not within `apart` of the discovered point
+      EXPECT_GE(d, last - 1e-12);  // nearest first, across calls too
+      last = d;
+      EXPECT_NEAR(p.point.z(), centre.z(), 3.0);           // on the plate, within the range noise
+      EXPECT_GT(p.normal.dot(Eigen::Vector3d::UnitZ()), std::cos(10.0 * 3.141592653589793 / 180.0));
+      for (const Robot::SeenPoint& q : all) EXPECT_GT((q.point - p.point).norm(), 0.0);  // each once
+      all.push_back(p);
+    }
+  }
+}
+
+TEST(RangeCamera, ASkippedTargetIsFollowedBySeenSurfaceBeyondIt) {
+  const ArmGeometry geometry;
+  SimulatedUr10e arm{Ur10eOptions{}, down(0.6)};
+  const Ur10e& k = arm.kinematics();
+  // The blocked target: a discovered point at its TCP (every pose there has the head on it), on a plate
+  // the camera sees.
+  const Eigen::Isometry3d tcp = k.toolPose(down(0.0));
+  const Eigen::Vector3d axis = tcp.linear().col(2);
+  const Hypothesis blocked{tcp.translation() + kStandoff * axis, -axis, -1};
+  const TriangleMesh plate = plateAt(blocked.point, 200.0);
+  const EmbreeScene scene(plate);
+  const Aabb workspace{blocked.point - Eigen::Vector3d(120, 120, 40), blocked.point + Eigen::Vector3d(120, 120, 40)};
+  const std::vector<Eigen::Vector3d> discovered{tcp.translation()};
+  MotionOptions motion;
+  for (const std::size_t seen : {std::size_t{0}, std::size_t{4}}) {
+    motion.refusedSeen = seen;
+    SimulatedUr10e at{Ur10eOptions{}, down(0.6)};
+    AvoidingRobot robot(at, {geometry, AvoidanceOptions{}, &scene}, motion,
+                        [&]() -> const std::vector<Eigen::Vector3d>& { return discovered; }, workspace);
+    MotionPolicy policy(robot, motion, workspace, kStandoff, 10.0);
+    ASSERT_TRUE(policy.start(poseFor(Hypothesis{k.toolPose(down(0.6)).translation() + kStandoff * axis, -axis, -1},
+                                     kStandoff)));
+    ListPlanner planner({blocked});
+    const std::optional<MotionPolicy::Pick> pick = policy.next(planner);
+    ASSERT_FALSE(planner.reported.empty());
+    EXPECT_EQ((planner.reported[0].first - blocked.point).norm(), 0.0);  // skipped: no data
+    EXPECT_FALSE(planner.reported[0].second);
+    const RobotScanReport report = policy.finish();
+    if (seen == 0) {
+      EXPECT_FALSE(pick);  // nothing beyond it: the scan would end here
+      EXPECT_EQ(report.hypothesisedBeyond, 0u);
+      continue;
+    }
+    // The camera's points near it go on: one of them is measured, on the plate with its normal up.
+    ASSERT_TRUE(pick);
+    EXPECT_GT(report.hypothesisedBeyond, 0u);
+    EXPECT_NEAR(pick->target.point.z(), blocked.point.z(), 3.0);
+    EXPECT_GT((pick->target.point - blocked.point).norm(), 10.0);
+    EXPECT_GT(pick->target.normal.dot(-axis), std::cos(10.0 * 3.141592653589793 / 180.0));
+    PointObstacle obstacle(AvoidanceOptions{}.margin);
+    obstacle.add(discovered);
+    EXPECT_GE(obstacle.clearance(k, robot.configuration(), geometry), geometry.contactTolerance);
+  }
+}
+
 std::size_t measuringContacts(const TriangleMesh& mesh, const SimulatedScan& s, const RobotSetup& setup) {
   const ArmObstacle truth = ArmObstacle::fromMesh(mesh);
   const Ur10e arm(ur10eOptions(setup));

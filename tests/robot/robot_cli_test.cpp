@@ -109,6 +109,10 @@ TEST_F(RobotCli, AvoidingScanIsCheckedAgainstTheMeshAndRepeatsByteForByte) {
   EXPECT_EQ(avoid.at("skipped_targets").get<std::size_t>(), 0u);
   EXPECT_EQ(avoid.at("shifted_standoffs").get<std::size_t>(), 0u);
   EXPECT_GT(avoid.at("guessed_points").get<std::size_t>(), 0u);
+  EXPECT_EQ(avoid.at("camera_views").get<std::size_t>(), 9u);  // the cell views before the scan
+  EXPECT_GT(avoid.at("camera_points").get<std::size_t>(), 0u);
+  EXPECT_EQ(avoid.at("seen_targets").get<std::size_t>(), 0u);  // nothing skipped
+  EXPECT_FALSE(avoid.at("start_refused").get<bool>());
   EXPECT_EQ(lineCount(a / "joints.csv"), 2 + robot.at("reachable").get<std::size_t>() +
                                              avoid.at("via_safe_point").get<std::size_t>() +
                                              avoid.at("waypoints").get<std::size_t>());
@@ -134,7 +138,18 @@ TEST_F(RobotCli, BadRobotOptionsAreOneLineErrors) {
                                  "--measure-blocked",
                                  "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-frontier 11",
                                  "--robot ur10e --base 0,-700,-300 --standoff-shift 12",
-                                 "--robot ur10e --base 0,-700,-300 --standoff-shift nan"}) {
+                                 "--robot ur10e --base 0,-700,-300 --standoff-shift nan",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-views 3",
+                                 "--robot ur10e --base 0,-700,-300 --view-fov 60",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --avoid-views 65",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --view-rays 1",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --view-fov 0",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --view-noise nan",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --view-range -5",
+                                 "--robot ur10e --base 0,-700,-300 --avoid-collisions --view-cell 0",
+                                 "--robot ur10e --base 0,-700,-300 --refused-seen 65",
+                                 "--robot ur10e --base 0,-700,-300 --tilt-rings 4",
+                                 "--robot ur10e --base 0,-700,-300 --tilt-directions 0"}) {
     const CliResult r = csfa(kPlate + args + " --out " + (dir_ / "bad").string(), dir_);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

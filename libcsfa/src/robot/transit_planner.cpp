@@ -506,6 +506,8 @@ void AvoidingRobot::finish(RobotScanReport& report) {
   }
   report.avoidance = report_;
   report.avoidance->cameraViews = camera_ ? camera_->views() : 0;
+  report.avoidance->seenTargets = report.hypothesisedBeyond;
+  report.avoidance->startRefused = report.startRefused;
   // The measuring poses the policy took from admit(): other IK branches, shifted stand-offs, skips.
   report.avoidance->branchChanges += report.otherConfigurations;
   report.avoidance->shiftedStandoffs = report.shiftedStandoffs;

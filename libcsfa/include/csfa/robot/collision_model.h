@@ -149,6 +149,9 @@ struct AvoidanceReport {
   std::size_t guessedPoints = 0;     // guessed surface points beyond the frontier in the obstacle
   std::size_t cameraViews = 0;       // range camera views taken (robot/range_camera.h)
   std::size_t cameraPoints = 0;      // their points in the obstacle (after thinning)
+  std::size_t seenTargets = 0;       // targets handed to the planner from camera points near skipped
+                                     // ones (MotionOptions::refusedSeen)
+  bool startRefused = false;         // no pose at the start was clear: the scan began from a skip
   double planningSeconds = 0.0;      // wall time spent checking and planning, s
 };
 

@@ -40,7 +40,6 @@ struct RangeCameraOptions {
   double range = 3000.0;   // farthest hit returned, mm; default 3000; (0, 1e5]
   double noise = 0.5;      // range noise sigma, mm; default 0.5; [0, 20]
   double cell = 4.0;       // thinning cell, mm; default 4; (0, 100]
-  bool operator==(const RangeCameraOptions&) const = default;
 };
 void validate(const RangeCameraOptions& options);  // throws ParameterError naming the option
 
