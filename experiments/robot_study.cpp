@@ -124,9 +124,9 @@ std::vector<std::string> csvFields(const Row& r) {
   const csfa::AvoidanceReport a = rr.avoidance.value_or(csfa::AvoidanceReport{});
   char line[512];
   std::snprintf(line, sizeof line,
-                "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu,%zu,%zu,%zu", t.collisions,
-                rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(), rr.transits,
-                rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint, a.branchChanges,
+                "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu,%zu,%zu,%zu",
+                t.collisions, rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(),
+                rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint, a.branchChanges,
                 a.blockedTargets, r.scan.scanSeconds, t.seconds, a.skippedTargets, a.shiftedStandoffs,
                 r.measuringContacts, a.tiltedPoses, a.cameraPoints, a.seenTargets);
   for (const std::string& v : split(line)) f.push_back(v);
@@ -143,11 +143,10 @@ std::string mdLine(std::vector<std::string> f) {
   std::snprintf(cov, sizeof cov, "%.2f%%", 100.0 * std::stod(f[6]));
   std::snprintf(time, sizeof time, "%.0f", std::stod(f[7]));
   std::snprintf(mclr, sizeof mclr, "%.1f", std::stod(f[5]));
-  const std::string avoid = f[2] == "avoid"
-                                ? f[10] + " / " + f[11] + " / " + f[12] + " / " + f[13] + " / " + f[14] +
-                                      " / " + or_(f[17]) + " / " + or_(f[18]) + " / " + or_(f[20]) + " / " + or_(f[21]) +
-                                      " / " + or_(f[22])
-                                : "-";
+  const std::string avoid = f[2] == "avoid" ? f[10] + " / " + f[11] + " / " + f[12] + " / " + f[13] + " / " +
+                                                  f[14] + " / " + or_(f[17]) + " / " + or_(f[18]) + " / " +
+                                                  or_(f[20]) + " / " + or_(f[21]) + " / " + or_(f[22])
+                                            : "-";
   return "| " + f[0] + " | " + f[1] + " | " + f[2] + " | " + f[3] + " | " + or_(f[19]) + " | " + f[4] +
          " | " + mclr + " | " + cov + " | " + time + " | " + f[8] + " | " + f[9] + " | " + avoid + " | " +
          f[15] + " | " + f[16] + " |";

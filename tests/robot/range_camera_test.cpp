@@ -2,6 +2,8 @@
 // surface it images, thinned and repeatable for a seed; a measuring pose against surface that only the
 // camera has seen is refused; on a small bowl where the avoidance without it still measures from poses
 // that touch the part, with it no measuring pose touches.
+#include "csfa/robot/range_camera.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +15,6 @@
 #include "csfa/raycast/embree_scene.h"
 #include "csfa/robot/collision_model.h"
 #include "csfa/robot/motion_policy.h"
-#include "csfa/robot/range_camera.h"
 #include "csfa/robot/robot_setup.h"
 #include "csfa/robot/transit_planner.h"
 #include "csfa/scan/simulated_scan.h"
@@ -52,10 +53,11 @@ TEST(RangeCamera, ViewsReturnThinnedPointsOnTheSurfaceAndRepeatForASeed) {
   ASSERT_GT(all.size(), 500u);
   std::set<std::tuple<long, long, long>> cells;
   for (const Eigen::Vector3d& p : all) {
-    EXPECT_NEAR(p.z(), 0.0, 1e-6);  // on the plate (no noise)
-    EXPECT_LE(p.head<2>().cwiseAbs().maxCoeff(), 100.0 + 1e-6);
-    EXPECT_TRUE(cells.insert({std::lround(std::floor(p.x() / o.cell)), std::lround(std::floor(p.y() / o.cell)),
-                              std::lround(std::floor(p.z() / o.cell))})
+    EXPECT_NEAR(p.z(), 0.0, 1e-3);  // on the plate (no noise; the ray caster is single precision)
+    EXPECT_LE(p.head<2>().cwiseAbs().maxCoeff(), 100.0 + 1e-3);
+    EXPECT_TRUE(cells
+                    .insert({std::lround(std::floor(p.x() / o.cell)), std::lround(std::floor(p.y() / o.cell)),
+                             std::lround(std::floor(p.z() / o.cell))})
                     .second);  // one point per cell
   }
   // The whole plate is in view: every 10 mm square of it holds a point.
@@ -140,7 +142,8 @@ class ListPlanner : public Planner {
   void putBack(const std::vector<Hypothesis>& aside) override {
     open_.insert(open_.begin(), aside.begin(), aside.end());
   }
-  void report(const Hypothesis& h, const SensorPose& pose, const std::optional<Measurement>& reading) override {
+  void report(const Hypothesis& h, const SensorPose& pose,
+              const std::optional<Measurement>& reading) override {
     reported.push_back({h.point, reading.has_value()});
     result_.addProbe({h.point, pose, reading ? ProbeOutcome::Surface : ProbeOutcome::Boundary}, -1);
   }
@@ -158,13 +161,17 @@ class ListPlanner : public Planner {
 TEST(RangeCamera, SeenSurfaceIsHandedOutOnceNearestFirstAwayFromWhatIsDiscovered) {
   const ArmGeometry geometry;
   SimulatedUr10e arm{Ur10eOptions{}, down(0.6)};
-  const Eigen::Vector3d centre = arm.kinematics().toolPose(down(0.0)).translation() - Eigen::Vector3d(0, 0, 30);
+  const Eigen::Vector3d centre =
+      arm.kinematics().toolPose(down(0.0)).translation() - Eigen::Vector3d(0, 0, 30);
   const TriangleMesh plate = plateAt(centre, 160.0);
   const EmbreeScene scene(plate);
   const Aabb workspace{centre - Eigen::Vector3d(100, 100, 40), centre + Eigen::Vector3d(100, 100, 40)};
   const std::vector<Eigen::Vector3d> discovered{centre};
-  AvoidingRobot robot(arm, {geometry, AvoidanceOptions{}, &scene}, MotionOptions{},
-                      [&]() -> const std::vector<Eigen::Vector3d>& { return discovered; }, workspace);
+  AvoidanceOptions above;  // the one view from above: every normal seen points up
+  above.camera.views = 1;
+  AvoidingRobot robot(
+      arm, {geometry, above, &scene}, MotionOptions{},
+      [&]() -> const std::vector<Eigen::Vector3d>& { return discovered; }, workspace);
   std::vector<Robot::SeenPoint> all;
   double last = 0.0;
   for (int round = 0; round < 3; ++round) {
@@ -176,7 +183,7 @@ TEST(RangeCamera, SeenSurfaceIsHandedOutOnceNearestFirstAwayFromWhatIsDiscovered
       EXPECT_GT(d, 10.0);          // not within `apart` of the discovered point
       EXPECT_GE(d, last - 1e-12);  // nearest first, across calls too
       last = d;
-      EXPECT_NEAR(p.point.z(), centre.z(), 3.0);           // on the plate, within the range noise
+      EXPECT_NEAR(p.point.z(), centre.z(), 3.0);  // on the plate, within the range noise
       EXPECT_GT(p.normal.dot(Eigen::Vector3d::UnitZ()), std::cos(10.0 * 3.141592653589793 / 180.0));
       for (const Robot::SeenPoint& q : all) EXPECT_GT((q.point - p.point).norm(), 0.0);  // each once
       all.push_back(p);
@@ -195,17 +202,21 @@ TEST(RangeCamera, ASkippedTargetIsFollowedBySeenSurfaceBeyondIt) {
   const Hypothesis blocked{tcp.translation() + kStandoff * axis, -axis, -1};
   const TriangleMesh plate = plateAt(blocked.point, 200.0);
   const EmbreeScene scene(plate);
-  const Aabb workspace{blocked.point - Eigen::Vector3d(120, 120, 40), blocked.point + Eigen::Vector3d(120, 120, 40)};
+  const Aabb workspace{blocked.point - Eigen::Vector3d(120, 120, 40),
+                       blocked.point + Eigen::Vector3d(120, 120, 40)};
   const std::vector<Eigen::Vector3d> discovered{tcp.translation()};
   MotionOptions motion;
   for (const std::size_t seen : {std::size_t{0}, std::size_t{4}}) {
     motion.refusedSeen = seen;
     SimulatedUr10e at{Ur10eOptions{}, down(0.6)};
-    AvoidingRobot robot(at, {geometry, AvoidanceOptions{}, &scene}, motion,
-                        [&]() -> const std::vector<Eigen::Vector3d>& { return discovered; }, workspace);
+    AvoidanceOptions above;  // the one view from above (the plate's underside is not offered)
+    above.camera.views = 1;
+    AvoidingRobot robot(
+        at, {geometry, above, &scene}, motion,
+        [&]() -> const std::vector<Eigen::Vector3d>& { return discovered; }, workspace);
     MotionPolicy policy(robot, motion, workspace, kStandoff, 10.0);
-    ASSERT_TRUE(policy.start(poseFor(Hypothesis{k.toolPose(down(0.6)).translation() + kStandoff * axis, -axis, -1},
-                                     kStandoff)));
+    ASSERT_TRUE(policy.start(
+        poseFor(Hypothesis{k.toolPose(down(0.6)).translation() + kStandoff * axis, -axis, -1}, kStandoff)));
     ListPlanner planner({blocked});
     const std::optional<MotionPolicy::Pick> pick = policy.next(planner);
     ASSERT_FALSE(planner.reported.empty());

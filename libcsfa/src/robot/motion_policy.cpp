@@ -194,10 +194,14 @@ MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h) {
     for (std::size_t k = 1; k <= m_.tiltRings; ++k) {
       const double a = static_cast<double>(k) * m_.refusedTilt * kDeg;
       for (std::size_t i = 0; i < m_.tiltDirections; ++i) {
-        const double b = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(m_.tiltDirections);
+        const double b =
+            2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(m_.tiltDirections);
         // Four directions are u, v, -u, -v exactly (as before the directions were a parameter).
-        const Eigen::Vector3d t = m_.tiltDirections == 4 ? (i == 0 ? u : i == 1 ? v : i == 2 ? Eigen::Vector3d(-u) : Eigen::Vector3d(-v))
-                                                          : Eigen::Vector3d(std::cos(b) * u + std::sin(b) * v);
+        const Eigen::Vector3d t = m_.tiltDirections == 4 ? (i == 0   ? u
+                                                            : i == 1 ? v
+                                                            : i == 2 ? Eigen::Vector3d(-u)
+                                                                     : Eigen::Vector3d(-v))
+                                                         : Eigen::Vector3d(std::cos(b) * u + std::sin(b) * v);
         Hypothesis tilted = h;
         tilted.normal = std::cos(a) * n + std::sin(a) * t;
         bool tiltedReachable = false;

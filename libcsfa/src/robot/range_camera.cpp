@@ -91,7 +91,8 @@ std::vector<Eigen::Vector3d> RangeCamera::view(const CameraView& v, std::vector<
     if (!normals) continue;
     const std::size_t i = k / n, j = k % n;
     Eigen::Vector3d a, b, normal = -rays[k].direction;
-    if ((stepTo(i, j, 1, 0, a) || stepTo(i, j, -1, 0, a)) && (stepTo(i, j, 0, 1, b) || stepTo(i, j, 0, -1, b))) {
+    if ((stepTo(i, j, 1, 0, a) || stepTo(i, j, -1, 0, a)) &&
+        (stepTo(i, j, 0, 1, b) || stepTo(i, j, 0, -1, b))) {
       const Eigen::Vector3d c = a.cross(b);
       if (c.norm() > 0.0) normal = c.normalized();
     }

@@ -13,14 +13,14 @@ void validate(const RobotSetup& o) {
   if (!o.avoidCollisions) {
     const RangeCameraOptions& c = o.avoidance.camera;
     const RangeCameraOptions d;
-    const char* given = c.views != d.views     ? "avoid_views"
-                        : c.every != d.every   ? "avoid_view_every"
-                        : c.rays != d.rays     ? "view_rays"
-                        : c.fov != d.fov       ? "view_fov"
-                        : c.range != d.range   ? "view_range"
-                        : c.noise != d.noise   ? "view_noise"
-                        : c.cell != d.cell     ? "view_cell"
-                                               : nullptr;
+    const char* given = c.views != d.views   ? "avoid_views"
+                        : c.every != d.every ? "avoid_view_every"
+                        : c.rays != d.rays   ? "view_rays"
+                        : c.fov != d.fov     ? "view_fov"
+                        : c.range != d.range ? "view_range"
+                        : c.noise != d.noise ? "view_noise"
+                        : c.cell != d.cell   ? "view_cell"
+                                             : nullptr;
     if (given) throw ParameterError(given, "needs avoid_collisions");
   }
   if (!o.enabled()) {

@@ -47,9 +47,10 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
   const std::size_t every = options.progressEvery == 0 ? 1 : options.progressEvery;
   std::optional<AvoidingRobot> avoiding;
   if (robot && robot->avoid)
-    avoiding.emplace(robot->robot, *robot->avoid, robot->motion,
-                     [&planner]() -> const std::vector<Eigen::Vector3d>& { return planner.result().points; },
-                     robot->workspace);
+    avoiding.emplace(
+        robot->robot, *robot->avoid, robot->motion,
+        [&planner]() -> const std::vector<Eigen::Vector3d>& { return planner.result().points; },
+        robot->workspace);
   std::optional<MotionPolicy> policy;
   if (robot)
     policy.emplace(avoiding ? *avoiding : robot->robot, robot->motion, robot->workspace, sensor.standoff(),

@@ -78,11 +78,11 @@ struct MotionOptions {
   double retractHeight = 100.0;  // safe point height above the workspace box top, mm; default 100; >= 0
   JointVector speed = ur10eSpeedLimits();                 // per-joint speed limit, rad/s; > 0
   JointVector acceleration = JointVector::Constant(4.0);  // per-joint acceleration, rad/s^2; default 4; > 0
-  double dwell = 0.05;         // time per measurement (settle + read), s; default 0.05; >= 0
-  double standoffShift = 4.0;  // a pose the robot refuses is tried again at the stand-off + and - this,
-                               // mm; default 4 (the tri-laser's window is 30 +- 5 mm); [0, 10], 0 = off
-  double refusedTilt = 20.0;   // then the sensor axis tilted by this about the target, deg; default 20;
-                               // [0, 45], 0 = off
+  double dwell = 0.05;             // time per measurement (settle + read), s; default 0.05; >= 0
+  double standoffShift = 4.0;      // a pose the robot refuses is tried again at the stand-off + and - this,
+                                   // mm; default 4 (the tri-laser's window is 30 +- 5 mm); [0, 10], 0 = off
+  double refusedTilt = 20.0;       // then the sensor axis tilted by this about the target, deg; default 20;
+                                   // [0, 45], 0 = off
   std::size_t tiltRings = 1;       // tilts tried: 1..rings x refusedTilt; default 1; [1, 4], rings x
                                    // refusedTilt <= 60 deg
   std::size_t tiltDirections = 4;  // directions per tilt, evenly round the normal; default 4; [1, 16]

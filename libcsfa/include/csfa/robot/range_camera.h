@@ -5,8 +5,9 @@
 //
 //   * Cell views, taken once before the scan: one camera above the workspace box looking down (over
 //     the safe point), and RangeCameraOptions::views - 1 more around it evenly in azimuth, alternately
-//     at 45 deg above and 30 deg below the box centre (the underside of a part held up), each looking at the box centre from twice the box's half-diagonal (at least the
-//     half-diagonal plus the retract height), so the whole box is in view.
+//     at 45 deg above and 30 deg below the box centre (the underside of a part held up), each looking at the
+//     box centre from twice the box's half-diagonal (at least the half-diagonal plus the retract height), so
+//     the whole box is in view.
 //   * Wrist views: with RangeCameraOptions::every = N, a camera on the flange looking along the tool
 //     axis takes a view after every N-th measured probe, from the measuring pose (the arm is there
 //     anyway: no motion added).
@@ -32,14 +33,14 @@
 namespace csfa {
 
 struct RangeCameraOptions {
-  std::size_t views = 9;   // cell views before the scan: above the box, then around it; default 9;
-                           // [0, 64], 0 = none
-  std::size_t every = 0;   // wrist view after every N-th measured probe; default 0 = none; [0, 1e6]
-  std::size_t rays = 64;   // rays per side of a view's square grid; default 64; [2, 1024]
-  double fov = 90.0;       // full angle of a view, deg; default 90; (0, 170]
-  double range = 3000.0;   // farthest hit returned, mm; default 3000; (0, 1e5]
-  double noise = 0.5;      // range noise sigma, mm; default 0.5; [0, 20]
-  double cell = 4.0;       // thinning cell, mm; default 4; (0, 100]
+  std::size_t views = 9;  // cell views before the scan: above the box, then around it; default 9;
+                          // [0, 64], 0 = none
+  std::size_t every = 0;  // wrist view after every N-th measured probe; default 0 = none; [0, 1e6]
+  std::size_t rays = 64;  // rays per side of a view's square grid; default 64; [2, 1024]
+  double fov = 90.0;      // full angle of a view, deg; default 90; (0, 170]
+  double range = 3000.0;  // farthest hit returned, mm; default 3000; (0, 1e5]
+  double noise = 0.5;     // range noise sigma, mm; default 0.5; [0, 20]
+  double cell = 4.0;      // thinning cell, mm; default 4; (0, 100]
 };
 void validate(const RangeCameraOptions& options);  // throws ParameterError naming the option
 

@@ -83,12 +83,12 @@ void describeFields(RobotSetup& o, Fields&& f) {
   f("view_rays", o.avoidance.camera.rays, "Range camera rays per side of its square grid; [2, 1024]");
   f("view_fov", o.avoidance.camera.fov, "Range camera full view angle, deg; (0, 170]");
   f("view_range", o.avoidance.camera.range, "Range camera's farthest hit, mm; (0, 1e5]");
-  f("view_noise", o.avoidance.camera.noise, "Range camera range noise sigma, mm (seeded by --plan-seed); [0, 20]");
+  f("view_noise", o.avoidance.camera.noise,
+    "Range camera range noise sigma, mm (seeded by --plan-seed); [0, 20]");
   f("view_cell", o.avoidance.camera.cell, "Range camera points kept one per cell of this size, mm; (0, 100]");
   f("tilt_rings", o.motion.tiltRings,
     "Refused poses are tilted by 1..N x --refused-tilt in turn; [1, 4], N x tilt <= 60 deg");
-  f("tilt_directions", o.motion.tiltDirections,
-    "Directions per tilt, evenly round the normal; [1, 16]");
+  f("tilt_directions", o.motion.tiltDirections, "Directions per tilt, evenly round the normal; [1, 16]");
   f("refused_seen", o.motion.refusedSeen,
     "A skipped target hands the planner up to N points the range camera saw within 3 steps of it that "
     "the scan has not reached, so the surface past where the wrist does not fit is still scanned; "

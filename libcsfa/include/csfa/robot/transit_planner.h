@@ -159,7 +159,7 @@ class AvoidingRobot : public Robot {
   void addView(const CameraView& v);
   std::vector<Eigen::Vector3d> seen_, seenNormals_;  // the camera's points and their normals
   std::vector<bool> seenUsed_;                       // handed out by seenSurface (or found discovered)
-  std::size_t expected_ = 0;  // calls of expect()
+  std::size_t expected_ = 0;                         // calls of expect()
   JointVector initial_;
   std::optional<RobotMove> pendingSafePoint_;
   std::vector<RobotMove> executed_;

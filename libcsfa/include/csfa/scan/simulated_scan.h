@@ -105,7 +105,8 @@ SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions&
 // fields are ignored). `scene` is what the avoidance's range camera images (robot/range_camera.h; the
 // simulation's mesh); without one (replay, serve) the camera takes no views.
 SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedScanOptions& options,
-                       const ResolvedPlanner& planner, Robot* robot = nullptr, const RayCaster* scene = nullptr);
+                       const ResolvedPlanner& planner, Robot* robot = nullptr,
+                       const RayCaster* scene = nullptr);
 
 // Coverage (and the robot's unreachable area) of `scan` against the mesh; fills scan.coverage.
 void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& options, SimulatedScan& scan);
