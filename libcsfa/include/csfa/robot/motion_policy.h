@@ -9,14 +9,19 @@
 //     clear of the discovered points, robot/transit_planner.h): the same tool axis at the stand-off
 //     +MotionOptions::standoffShift, then -standoffShift, is asked for (counted in shiftedStandoffs);
 //     the sensor then measures from the pose the robot takes, so a reading outside the sensor's range
-//     window is no data, as anywhere else. Then the sensor axis tilted by MotionOptions::refusedTilt
-//     about the target point, towards the four tangent directions in turn (n.unitOrthogonal(), n x that,
-//     and their negatives; counted in tiltedPoses): the axis still passes through the target, and the
-//     reading is the sensor's at that pose (the point where the axis meets the surface, its normal
-//     from the beams). When the robot refuses all of them the target is skipped:
-//     recorded in RobotScanReport::refused and reported to the planner as a probe with no data, like an
-//     unreachable one (consumed, so the termination bound below holds). A configuration the robot
-//     answers with instead (another IK branch) is the one moved to, and its motion is the cost.
+//     window is no data, as anywhere else. Then the sensor axis tilted by k x MotionOptions::refusedTilt
+//     (k = 1..tiltRings) about the target point, towards tiltDirections tangent directions evenly
+//     round the normal (four: n.unitOrthogonal(), n x that, and their negatives; counted in
+//     tiltedPoses): the axis still passes through the target, and the reading is the sensor's at that
+//     pose (the point where the axis meets the surface, its normal from the beams). When the robot
+//     refuses all of them the target is skipped: recorded in RobotScanReport::refused and reported to
+//     the planner as a probe with no data, like an unreachable one (consumed, so the termination bound
+//     below holds). The robot's seen surface near it (Robot::seenSurface: up to refusedSeen points
+//     within 3 steps that no discovered point is within a step of, each handed out once) then goes on
+//     the open list as targets (hypothesisedBeyond), so that the surface beyond is reached from another
+//     side. A configuration the robot answers with instead (another IK branch) is the one moved to,
+//     and its motion is the cost. The start pose is asked for like a target (startRefused when no pose
+//     there is clear).
 //   * Least motion: of all configurations (8 IK branches x the 2 pi turns within the limits, the free
 //     roll about the tool axis solved through q6 for the axial tool), the one minimising the weighted
 //     joint motion  cost = sum_j w_j |q_j - q_j(current)|  (MotionOptions::weights) plus the joint
@@ -43,9 +48,10 @@
 //     of the workspace box, MotionOptions::retractHeight above its top. If the safe point itself is out
 //     of reach the transit goes direct (counted in transitsWithoutSafePoint).
 // Each loop iteration probes exactly one hypothesis (or consumes one unreachable or refused), so the
-// planner's termination bound (probes <= workspace leaves, consuming rule) is kept; IK runs at most K
-// times per probe plus once per unreachable hypothesis (seven times per refused target: three
-// stand-offs, four tilts).
+// planner's termination bound (probes <= workspace leaves, consuming rule) is kept (the targets from
+// seen surface are popped like the planner's own, and each seen point is handed out at most once); IK runs at
+// most K times per probe plus once per unreachable hypothesis (3 + tiltRings x tiltDirections times per
+// refused target).
 //
 // Scan time: every move is a synchronous joint move; each joint follows a trapezoidal velocity profile
 // with its own speed and acceleration limit, and the move takes the longest joint time. Each probe adds

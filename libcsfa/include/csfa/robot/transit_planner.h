@@ -28,7 +28,8 @@
 //     policy tries the stand-off +- MotionOptions::standoffShift, then the axis tilted by
 //     MotionOptions::refusedTilt about the target, and then skips the target: it is
 //     reported to the planner as a probe with no data and counted in skippedTargets (the surface there
-//     is what the arm cannot measure without touching what it has seen). With
+//     is what the arm cannot measure without touching what it has seen), and the camera's points near
+//     it that the scan has not discovered go on as targets (seenSurface, MotionOptions::refusedSeen). With
 //     AvoidanceOptions::measureBlocked such a target is measured anyway, as decided (blockedTargets),
 //     which keeps coverage and leaves the collisions at the measuring pose.
 //   * Every move the motion policy decides is checked as a straight line in joint space. A clear one is
