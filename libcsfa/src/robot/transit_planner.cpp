@@ -196,6 +196,7 @@ void validate(const AvoidanceOptions& o) {
   if (!(o.range > 0.0 && o.range <= 6.3)) throw ParameterError("plan_range", "must be in (0, 6.3] rad");
   if (!(o.window > 0.0 && o.window <= 6.3)) throw ParameterError("plan_window", "must be in (0, 6.3] rad");
   if (o.frontierSteps > 10) throw ParameterError("avoid_frontier", "must be in [0, 10] steps");
+  validate(o.camera);
 }
 
 struct PointObstacle::Impl {
@@ -303,7 +304,8 @@ TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const Joint
 }
 
 AvoidingRobot::AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const MotionOptions& motion,
-                             std::function<const std::vector<Eigen::Vector3d>&()> discovered)
+                             std::function<const std::vector<Eigen::Vector3d>&()> discovered,
+                             const Aabb& workspace)
     : arm_(arm),
       setup_(setup),
       motion_(motion),
@@ -312,6 +314,41 @@ AvoidingRobot::AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const Moti
       initial_(arm.configuration()) {
   validate(setup.options);
   validate(setup.geometry);
+  const RangeCameraOptions& c = setup.options.camera;
+  if (!setup.scene || (c.views == 0 && c.every == 0)) return;
+  camera_.emplace(*setup.scene, c, setup.options.seed);
+  if (workspace.empty()) return;
+  for (const CameraView& v : cellViews(workspace, c.views, motion.retractHeight)) addView(v);
+}
+
+void AvoidingRobot::addView(const CameraView& v) {
+  std::vector<Eigen::Vector3d> normals;
+  const std::vector<Eigen::Vector3d> pts = camera_->view(v, &normals);
+  obstacle_.add(pts);
+  report_.cameraPoints += pts.size();
+  seen_.insert(seen_.end(), pts.begin(), pts.end());
+  seenNormals_.insert(seenNormals_.end(), normals.begin(), normals.end());
+  seenUsed_.resize(seen_.size(), false);
+}
+
+std::vector<Robot::SeenPoint> AvoidingRobot::seenSurface(const Eigen::Vector3d& near, double radius,
+                                                         double apart, std::size_t most) {
+  std::vector<std::pair<double, std::size_t>> within;
+  for (std::size_t i = 0; i < seen_.size(); ++i) {
+    const double d = (seen_[i] - near).norm();
+    if (!seenUsed_[i] && d <= radius) within.push_back({d, i});
+  }
+  std::sort(within.begin(), within.end());
+  const std::vector<Eigen::Vector3d>& known = discovered_();
+  std::vector<SeenPoint> out;
+  for (const auto& [d, i] : within) {
+    if (out.size() >= most) break;
+    seenUsed_[i] = true;
+    bool discovered = false;
+    for (const Eigen::Vector3d& p : known) discovered = discovered || (p - seen_[i]).norm() <= apart;
+    if (!discovered) out.push_back({seen_[i], seenNormals_[i]});
+  }
+  return out;
 }
 
 void AvoidingRobot::run(const JointVector& to, MoveKind kind, std::int64_t probe) {
@@ -330,6 +367,17 @@ void AvoidingRobot::syncDiscovered() {
 }
 
 void AvoidingRobot::expect(std::span<const Hypothesis> pushed) {
+  ++expected_;
+  const std::size_t every = setup_.options.camera.every;
+  if (camera_ && every > 0 && expected_ % every == 0) {
+    // The wrist camera on the flange, looking along the tool axis from the measuring pose.
+    const Ur10e& k = arm_.kinematics();
+    const Eigen::Isometry3d tcp = k.toolPose(arm_.configuration());
+    const Eigen::Vector3d axis = tcp.linear().col(2);
+    const Eigen::Vector3d flange = tcp.translation() - k.options().tool.translation().norm() * axis;
+    syncDiscovered();
+    addView({flange, axis});
+  }
   const std::size_t n = setup_.options.frontierSteps;
   if (n == 0 || pushed.empty()) return;
   const std::vector<Eigen::Vector3d>& pts = discovered_();
@@ -457,6 +505,9 @@ void AvoidingRobot::finish(RobotScanReport& report) {
     at = mv.q;
   }
   report.avoidance = report_;
+  report.avoidance->cameraViews = camera_ ? camera_->views() : 0;
+  report.avoidance->seenTargets = report.hypothesisedBeyond;
+  report.avoidance->startRefused = report.startRefused;
   // The measuring poses the policy took from admit(): other IK branches, shifted stand-offs, skips.
   report.avoidance->branchChanges += report.otherConfigurations;
   report.avoidance->shiftedStandoffs = report.shiftedStandoffs;

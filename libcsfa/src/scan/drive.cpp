@@ -6,8 +6,8 @@ namespace csfa {
 
 namespace {
 
-Hypothesis firstTarget(Sensor& sensor, const Hypothesis& start) {
-  const std::optional<Measurement> first = sensor.measure(poseFor(start, sensor.standoff()));
+Hypothesis firstTarget(Sensor& sensor, const SensorPose& start) {
+  const std::optional<Measurement> first = sensor.measure(start);
   if (!first)
     throw ParameterError(
         "start",
@@ -47,14 +47,18 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
   const std::size_t every = options.progressEvery == 0 ? 1 : options.progressEvery;
   std::optional<AvoidingRobot> avoiding;
   if (robot && robot->avoid)
-    avoiding.emplace(robot->robot, *robot->avoid, robot->motion,
-                     [&planner]() -> const std::vector<Eigen::Vector3d>& { return planner.result().points; });
+    avoiding.emplace(
+        robot->robot, *robot->avoid, robot->motion,
+        [&planner]() -> const std::vector<Eigen::Vector3d>& { return planner.result().points; },
+        robot->workspace);
   std::optional<MotionPolicy> policy;
   if (robot)
-    policy.emplace(avoiding ? *avoiding : robot->robot, robot->motion, robot->workspace, sensor.standoff());
+    policy.emplace(avoiding ? *avoiding : robot->robot, robot->motion, robot->workspace, sensor.standoff(),
+                   robot->step);
 
-  const bool reachable = !policy || policy->start(poseFor(start, sensor.standoff()));
-  planner.begin(reachable ? firstTarget(sensor, start) : start);
+  const SensorPose startPose = poseFor(start, sensor.standoff());
+  const bool reachable = !policy || policy->start(startPose);
+  planner.begin(reachable ? firstTarget(sensor, policy ? *policy->startPose() : startPose) : start);
 
   DriveResult out;
   std::size_t count = 0;

@@ -9,14 +9,19 @@
 //     clear of the discovered points, robot/transit_planner.h): the same tool axis at the stand-off
 //     +MotionOptions::standoffShift, then -standoffShift, is asked for (counted in shiftedStandoffs);
 //     the sensor then measures from the pose the robot takes, so a reading outside the sensor's range
-//     window is no data, as anywhere else. Then the sensor axis tilted by MotionOptions::refusedTilt
-//     about the target point, towards the four tangent directions in turn (n.unitOrthogonal(), n x that,
-//     and their negatives; counted in tiltedPoses): the axis still passes through the target, and the
-//     reading is the sensor's at that pose (the point where the axis meets the surface, its normal
-//     from the beams). When the robot refuses all of them the target is skipped:
-//     recorded in RobotScanReport::refused and reported to the planner as a probe with no data, like an
-//     unreachable one (consumed, so the termination bound below holds). A configuration the robot
-//     answers with instead (another IK branch) is the one moved to, and its motion is the cost.
+//     window is no data, as anywhere else. Then the sensor axis tilted by k x MotionOptions::refusedTilt
+//     (k = 1..tiltRings) about the target point, towards tiltDirections tangent directions evenly
+//     round the normal (four: n.unitOrthogonal(), n x that, and their negatives; counted in
+//     tiltedPoses): the axis still passes through the target, and the reading is the sensor's at that
+//     pose (the point where the axis meets the surface, its normal from the beams). When the robot
+//     refuses all of them the target is skipped: recorded in RobotScanReport::refused and reported to
+//     the planner as a probe with no data, like an unreachable one (consumed, so the termination bound
+//     below holds). The robot's seen surface near it (Robot::seenSurface: up to refusedSeen points
+//     within 3 steps that no discovered point is within a step of, each handed out once) then goes on
+//     the open list as targets (hypothesisedBeyond), so that the surface beyond is reached from another
+//     side. A configuration the robot answers with instead (another IK branch) is the one moved to,
+//     and its motion is the cost. The start pose is asked for like a target (startRefused when no pose
+//     there is clear).
 //   * Least motion: of all configurations (8 IK branches x the 2 pi turns within the limits, the free
 //     roll about the tool axis solved through q6 for the axial tool), the one minimising the weighted
 //     joint motion  cost = sum_j w_j |q_j - q_j(current)|  (MotionOptions::weights) plus the joint
@@ -43,9 +48,10 @@
 //     of the workspace box, MotionOptions::retractHeight above its top. If the safe point itself is out
 //     of reach the transit goes direct (counted in transitsWithoutSafePoint).
 // Each loop iteration probes exactly one hypothesis (or consumes one unreachable or refused), so the
-// planner's termination bound (probes <= workspace leaves, consuming rule) is kept; IK runs at most K
-// times per probe plus once per unreachable hypothesis (seven times per refused target: three
-// stand-offs, four tilts).
+// planner's termination bound (probes <= workspace leaves, consuming rule) is kept (the targets from
+// seen surface are popped like the planner's own, and each seen point is handed out at most once); IK runs at
+// most K times per probe plus once per unreachable hypothesis (3 + tiltRings x tiltDirections times per
+// refused target).
 //
 // Scan time: every move is a synchronous joint move; each joint follows a trapezoidal velocity profile
 // with its own speed and acceleration limit, and the move takes the longest joint time. Each probe adds
@@ -78,11 +84,18 @@ struct MotionOptions {
   double retractHeight = 100.0;  // safe point height above the workspace box top, mm; default 100; >= 0
   JointVector speed = ur10eSpeedLimits();                 // per-joint speed limit, rad/s; > 0
   JointVector acceleration = JointVector::Constant(4.0);  // per-joint acceleration, rad/s^2; default 4; > 0
-  double dwell = 0.05;         // time per measurement (settle + read), s; default 0.05; >= 0
-  double standoffShift = 4.0;  // a pose the robot refuses is tried again at the stand-off + and - this,
-                               // mm; default 4 (the tri-laser's window is 30 +- 5 mm); [0, 10], 0 = off
-  double refusedTilt = 20.0;   // then the sensor axis tilted by this about the target, deg; default 20;
-                               // [0, 45], 0 = off
+  double dwell = 0.05;             // time per measurement (settle + read), s; default 0.05; >= 0
+  double standoffShift = 4.0;      // a pose the robot refuses is tried again at the stand-off + and - this,
+                                   // mm; default 4 (the tri-laser's window is 30 +- 5 mm); [0, 10], 0 = off
+  double refusedTilt = 20.0;       // then the sensor axis tilted by this about the target, deg; default 20;
+                                   // [0, 45], 0 = off
+  std::size_t tiltRings = 1;       // tilts tried: 1..rings x refusedTilt; default 1; [1, 4], rings x
+                                   // refusedTilt <= 60 deg
+  std::size_t tiltDirections = 4;  // directions per tilt, evenly round the normal; default 4; [1, 16]
+  std::size_t refusedSeen = 4;     // a skipped target hands the planner up to this many points the
+                                   // robot's environmental sensing saw within 3 steps of it and the
+                                   // scan has not discovered (Robot::seenSurface); default 4; [0, 64],
+                                   // 0 = off
   JointVector home = (JointVector() << 0.0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966,
                       -1.5707963267948966, 0.0)
                          .finished();  // configuration the start pose's branch is chosen nearest to, rad
@@ -121,6 +134,9 @@ struct RobotScanReport {
   std::size_t unwinds = 0;                   // moves in which a joint turns by more than pi (a joint
                                              // at its limit unwinding, or an IK branch change)
   std::size_t convexRejections = 0;          // candidates set aside by the convex-part rule
+  std::size_t hypothesisedBeyond = 0;        // targets put on the open list from seen surface near
+                                             // skipped ones (MotionOptions::refusedSeen)
+  bool startRefused = false;                 // the robot refused every pose at the start
   double motionLimit = 0.0;                  // the push-back threshold the scan ran with, rad (inf: none)
   bool startReachable = false;
   JointVector travel = JointVector::Zero();  // total |dq| per joint, rad
@@ -139,10 +155,15 @@ class MotionPolicy {
     Hypothesis target;
     SensorPose pose;
   };
-  // `workspace` places the safe point; `standoff` is the sensor's.
-  MotionPolicy(Robot& robot, const MotionOptions& motion, const Aabb& workspace, double standoff);
-  // Moves to the start pose when it is reachable (from MotionOptions::home's branch); returns whether.
+  // `workspace` places the safe point and bounds the targets hypothesised beyond skipped ones; `standoff`
+  // is the sensor's; `step` the planner's (the distance of those targets; 0: none are hypothesised).
+  MotionPolicy(Robot& robot, const MotionOptions& motion, const Aabb& workspace, double standoff,
+               double step = 0.0);
+  // Moves to the start pose when it is reachable (from MotionOptions::home's branch) and the robot
+  // admits it (else the stand-offs and tilts of a refused target); returns whether.
   bool start(const SensorPose& pose);
+  // The pose the start took (the one given, or the shifted or tilted one the robot admitted).
+  std::optional<SensorPose> startPose() const { return at_; }
   // The next target to measure, with the robot already moved there; unreachable targets on the way
   // are reported to the planner as no-data probes. Nothing when the planner has nothing left.
   std::optional<Pick> next(Planner& planner);
@@ -168,6 +189,8 @@ class MotionPolicy {
   // refused (`reachable` says which).
   std::optional<Candidate> admitted(const Hypothesis& h, const SensorPose& pose, bool& reachable);
   bool admissible(const Candidate& c);
+  // The neighbours of a skipped target (MotionOptions::refusedSteps), put back on the open list.
+  void hypothesiseBeyond(Planner& planner, const Hypothesis& h);
   void move(const JointVector& to, MoveKind kind, std::int64_t probe);
   // Pops up to K candidates: the first within the limit, or nothing with `aside` holding the rest.
   std::optional<Candidate> popCandidates(Planner& planner, std::vector<Candidate>& aside);
@@ -176,6 +199,8 @@ class MotionPolicy {
   Robot& robot_;
   MotionOptions m_;
   double standoff_;
+  double step_;
+  Aabb workspace_;
   Eigen::Vector3d safeOrigin_;
   std::optional<SensorPose> at_;  // the pose of the last target (or the start): the convex rule's "from"
   RobotScanReport report_;

@@ -15,13 +15,21 @@
 //     line (the target itself, then 2d, 3d, ... out) join the obstacle as points like the discovered
 //     ones (expect()), so that the arm keeps the margin from the surface it is about to discover too.
 //     They stay when the real surface turns away (a guess beyond an edge): conservative.
+//   * Environmental sensing (AvoidanceOptions::camera, robot/range_camera.h): the surface the scan has
+//     not reached yet is what the arm touched at measuring poses clear of everything discovered (the
+//     bowl's far wall and rim, the wall beyond an inner corner). A coarse range camera's points join
+//     the obstacle like the discovered ones: views of the cell taken once before the scan, and
+//     optionally wrist views every N measured probes. Its rays are cast at the scene (in simulation
+//     the true mesh, as every sensor's); the avoidance sees only the points they return. What no view
+//     sees (occluded, beyond the range) is unknown as before.
 //   * The measuring pose (Robot::admit, asked by the motion policy before a target is taken): a
 //     configuration inside the grown points is replaced by the least-motion IK branch of the same tool
 //     pose that is clear of them (branch_changes); when no branch is clear the pose is refused, and the
 //     policy tries the stand-off +- MotionOptions::standoffShift, then the axis tilted by
 //     MotionOptions::refusedTilt about the target, and then skips the target: it is
 //     reported to the planner as a probe with no data and counted in skippedTargets (the surface there
-//     is what the arm cannot measure without touching what it has seen). With
+//     is what the arm cannot measure without touching what it has seen), and the camera's points near
+//     it that the scan has not discovered go on as targets (seenSurface, MotionOptions::refusedSeen). With
 //     AvoidanceOptions::measureBlocked such a target is measured anyway, as decided (blockedTargets),
 //     which keeps coverage and leaves the collisions at the measuring pose.
 //   * Every move the motion policy decides is checked as a straight line in joint space. A clear one is
@@ -46,6 +54,7 @@
 #include "csfa/planner/planner.h"
 #include "csfa/robot/collision_model.h"
 #include "csfa/robot/motion_policy.h"
+#include "csfa/robot/range_camera.h"
 #include "csfa/robot/robot.h"
 
 namespace csfa {
@@ -61,6 +70,7 @@ struct AvoidanceOptions {
                                   // its parent (1: the target itself); default 1; [0, 10], 0 = none
   bool measureBlocked = false;    // measure targets with no clear IK branch anyway (no skipping);
                                   // default off
+  RangeCameraOptions camera;      // environmental sensing: the range camera's views join the obstacle
 };
 void validate(const AvoidanceOptions& options);  // throws ParameterError naming the option
 
@@ -103,22 +113,29 @@ TransitPlan planTransit(const Ur10e& robot, const JointVector& from, const Joint
 struct AvoidanceSetup {
   ArmGeometry geometry;
   AvoidanceOptions options;
+  const RayCaster* scene = nullptr;  // what the range camera images (simulation: the true mesh, which
+                                     // only the camera's rays see); none: no camera views
 };
 
 // The robot seen by the motion policy when avoiding: it checks every move against the discovered points
 // and executes it straight, as a planned path, or (a transit whose planning fails) through the safe point.
 class AvoidingRobot : public Robot {
  public:
-  // `discovered` returns the planner's discovered points (read at every move).
+  // `discovered` returns the planner's discovered points (read at every move). With a scene and
+  // AvoidanceOptions::camera.views, the cell views of `workspace` are taken here, before the scan.
   AvoidingRobot(Robot& arm, const AvoidanceSetup& setup, const MotionOptions& motion,
-                std::function<const std::vector<Eigen::Vector3d>&()> discovered);
+                std::function<const std::vector<Eigen::Vector3d>&()> discovered, const Aabb& workspace = {});
   const Ur10e& kinematics() const override { return arm_.kinematics(); }
   JointVector configuration() const override { return arm_.configuration(); }
   void execute(const RobotMove& move) override;
   // `q` when it is clear of the grown points, else the least-motion clear IK branch of its tool pose,
   // else nothing (or `q` with AvoidanceOptions::measureBlocked).
   std::optional<JointVector> admit(const JointVector& q) override;
-  // The targets the planner just put on the open list: their guessed surface joins the obstacle.
+  // The camera's points near `near` the scan has not discovered (Robot::seenSurface).
+  std::vector<SeenPoint> seenSurface(const Eigen::Vector3d& near, double radius, double apart,
+                                     std::size_t most) override;
+  // After a measured probe: the targets the planner just put on the open list (their guessed surface
+  // joins the obstacle), and every AvoidanceOptions::camera.every-th call a wrist view from the pose.
   void expect(std::span<const Hypothesis> pushed);
   // The policy's report with the moves as executed (waypoints added, safe points taken out where the
   // transit was planned), their travel and time, and the avoidance figures.
@@ -139,6 +156,11 @@ class AvoidingRobot : public Robot {
   PointObstacle obstacle_;
   std::size_t discoveredTaken_ = 0;  // discovered points already in obstacle_
   std::vector<Eigen::Vector3d> guessed_;
+  std::optional<RangeCamera> camera_;
+  void addView(const CameraView& v);
+  std::vector<Eigen::Vector3d> seen_, seenNormals_;  // the camera's points and their normals
+  std::vector<bool> seenUsed_;                       // handed out by seenSurface (or found discovered)
+  std::size_t expected_ = 0;                         // calls of expect()
   JointVector initial_;
   std::optional<RobotMove> pendingSafePoint_;
   std::vector<RobotMove> executed_;
