@@ -33,6 +33,7 @@ void countVisits(const Sensor& sensor, const SensorPose& pose, DriveResult& out)
 
 // The poses of the targets the last report pushed, as a hint to the sensor (Sensor::prefetch).
 void prefetchPushed(const Planner& planner, Sensor& sensor, std::vector<SensorPose>& poses) {
+  if (!sensor.usesPrefetch()) return;
   const std::span<const Hypothesis> pushed = planner.lastPushed();
   if (pushed.empty()) return;
   poses.clear();

@@ -42,6 +42,8 @@ class Sensor {
   // hint (default); what measure() returns must not depend on it. The simulated tri-laser casts their
   // beams ahead as ray packets and keeps the hits until the pose is measured (tri_laser.h).
   virtual void prefetch(std::span<const SensorPose> poses) { (void)poses; }
+  // Whether prefetch() does anything: the scan loop computes the hinted poses only when it does.
+  virtual bool usesPrefetch() const { return false; }
 
   // The optional rest of the interface has defaults that describe a sensor reading once, from the
   // requested pose, with nothing to report. The scan loop queries it after every measure().

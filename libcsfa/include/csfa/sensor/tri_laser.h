@@ -52,6 +52,7 @@ class TriLaser final : public Sensor {
   // until measure() is asked for that exact pose; the noise is still drawn in measure(). No-op when
   // options().speculative is false.
   void prefetch(std::span<const SensorPose> poses) override;
+  bool usesPrefetch() const override { return options_.speculative; }
   const SpeculationStats& speculation() const { return stats_; }
   double standoff() const override { return options_.standoff; }
   const TriLaserOptions& options() const { return options_; }
