@@ -22,47 +22,14 @@
 #include "csfa/robot/transit_planner.h"
 #include "csfa/scan/simulated_scan.h"
 #include "support/brute_clearance.h"
+#include "support/list_planner.h"
 
 namespace csfa {
 namespace {
 
 constexpr double kStandoff = 30.0;
 
-// Hands out a fixed list of targets and records what it is told.
-class ListPlanner : public Planner {
- public:
-  explicit ListPlanner(std::vector<Hypothesis> targets) : open_(std::move(targets)) {}
-  void begin(const Hypothesis&) override {}
-  std::optional<Hypothesis> next() override {
-    if (open_.empty()) return std::nullopt;
-    Hypothesis h = open_.front();
-    open_.erase(open_.begin());
-    return h;
-  }
-  void putBack(const std::vector<Hypothesis>& aside) override {
-    open_.insert(open_.begin(), aside.begin(), aside.end());
-  }
-  void report(const Hypothesis& h, const SensorPose& pose,
-              const std::optional<Measurement>& reading) override {
-    reported.push_back({h.point, pose, reading.has_value()});
-    result_.addProbe({h.point, pose, reading ? ProbeOutcome::Surface : ProbeOutcome::Boundary}, -1);
-  }
-  std::size_t openTargets() const override { return open_.size(); }
-  const ScanResult& result() const override { return result_; }
-  ScanResult takeResult() override { return std::move(result_); }
-  void streamProbes(const ProbeStreamOptions&) override {}
-
-  struct Report {
-    Eigen::Vector3d target;
-    SensorPose pose;
-    bool data = false;
-  };
-  std::vector<Report> reported;
-
- private:
-  std::vector<Hypothesis> open_;
-  ScanResult result_;
-};
+using testing::ListPlanner;
 
 // A configuration with the tool pointing down at a comfortable reach, turned about the base by q1.
 JointVector down(double q1) {

@@ -18,6 +18,7 @@
 #include "csfa/robot/robot_setup.h"
 #include "csfa/robot/transit_planner.h"
 #include "csfa/scan/simulated_scan.h"
+#include "support/list_planner.h"
 
 namespace csfa {
 namespace {
@@ -128,35 +129,7 @@ TEST(RangeCamera, APoseAgainstSurfaceOnlyTheCameraHasSeenIsRefused) {
   EXPECT_GT(report.avoidance->cameraPoints, 0u);
 }
 
-// Hands out a fixed list of targets (put-back ones first) and records what it is told.
-class ListPlanner : public Planner {
- public:
-  explicit ListPlanner(std::vector<Hypothesis> targets) : open_(std::move(targets)) {}
-  void begin(const Hypothesis&) override {}
-  std::optional<Hypothesis> next() override {
-    if (open_.empty()) return std::nullopt;
-    Hypothesis h = open_.front();
-    open_.erase(open_.begin());
-    return h;
-  }
-  void putBack(const std::vector<Hypothesis>& aside) override {
-    open_.insert(open_.begin(), aside.begin(), aside.end());
-  }
-  void report(const Hypothesis& h, const SensorPose& pose,
-              const std::optional<Measurement>& reading) override {
-    reported.push_back({h.point, reading.has_value()});
-    result_.addProbe({h.point, pose, reading ? ProbeOutcome::Surface : ProbeOutcome::Boundary}, -1);
-  }
-  std::size_t openTargets() const override { return open_.size(); }
-  const ScanResult& result() const override { return result_; }
-  ScanResult takeResult() override { return std::move(result_); }
-  void streamProbes(const ProbeStreamOptions&) override {}
-  std::vector<std::pair<Eigen::Vector3d, bool>> reported;
-
- private:
-  std::vector<Hypothesis> open_;
-  ScanResult result_;
-};
+using testing::ListPlanner;
 
 TEST(RangeCamera, SeenSurfaceIsHandedOutOnceNearestFirstAwayFromWhatIsDiscovered) {
   const ArmGeometry geometry;
@@ -220,8 +193,8 @@ TEST(RangeCamera, ASkippedTargetIsFollowedBySeenSurfaceBeyondIt) {
     ListPlanner planner({blocked});
     const std::optional<MotionPolicy::Pick> pick = policy.next(planner);
     ASSERT_FALSE(planner.reported.empty());
-    EXPECT_EQ((planner.reported[0].first - blocked.point).norm(), 0.0);  // skipped: no data
-    EXPECT_FALSE(planner.reported[0].second);
+    EXPECT_EQ((planner.reported[0].target - blocked.point).norm(), 0.0);  // skipped: no data
+    EXPECT_FALSE(planner.reported[0].data);
     const RobotScanReport report = policy.finish();
     if (seen == 0) {
       EXPECT_FALSE(pick);  // nothing beyond it: the scan would end here
