@@ -23,6 +23,7 @@
 #include "csfa/scan/simulated_scan.h"
 #include "support/brute_clearance.h"
 #include "support/list_planner.h"
+#include "support/small_bowl_scan.h"
 
 namespace csfa {
 namespace {
@@ -210,13 +211,7 @@ MeasuringPoses measuringPoses(const TriangleMesh& mesh, const SimulatedScan& out
 TEST(BlockedTarget, AvoidingBowlScanNeverMeasuresInsideWhatItHasSeenAndRepeats) {
   // A small bowl scanned from inside: near its wall the wrist does not fit.
   const TriangleMesh mesh = meshes::bowl(80.0);
-  SimulatedScanOptions o;
-  o.step = 10.0;
-  o.online = true;
-  o.robot.model = "ur10e";
-  o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650.0, 0.0, -300.0));
-  o.robot.motionLimit = 0.5;
-  o.robot.avoidCollisions = true;
+  const SimulatedScanOptions o = testing::smallBowlAvoidingScan();
   SimulatedScanOptions measured = o;
   measured.robot.avoidance.measureBlocked = true;
   const SimulatedScan skip = simulateScan(mesh, o), keep = simulateScan(mesh, measured);

@@ -19,6 +19,7 @@
 #include "csfa/robot/transit_planner.h"
 #include "csfa/scan/simulated_scan.h"
 #include "support/list_planner.h"
+#include "support/small_bowl_scan.h"
 
 namespace csfa {
 namespace {
@@ -224,13 +225,7 @@ std::size_t measuringContacts(const TriangleMesh& mesh, const SimulatedScan& s, 
 
 TEST(RangeCamera, SmallBowlScanMeasuresFromNoPoseThatTouchesThePart) {
   const TriangleMesh mesh = meshes::bowl(80.0);
-  SimulatedScanOptions o;
-  o.step = 10.0;
-  o.online = true;
-  o.robot.model = "ur10e";
-  o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650.0, 0.0, -300.0));
-  o.robot.motionLimit = 0.5;
-  o.robot.avoidCollisions = true;
+  const SimulatedScanOptions o = testing::smallBowlAvoidingScan();
   SimulatedScanOptions blind = o;
   blind.robot.avoidance.camera.views = 0;
   const SimulatedScan seen = simulateScan(mesh, o), unseen = simulateScan(mesh, blind);
