@@ -9,7 +9,7 @@ namespace csfa {
 
 void validate(const RobotSetup& o) {
   if (o.avoidance.measureBlocked && !o.avoidCollisions)
-    throw ParameterError("measure_blocked", "needs avoid_collisions");
+    throw ParameterError("measure_blocked", "needs --avoid-collisions");
   if (!o.avoidCollisions) {
     const RangeCameraOptions& c = o.avoidance.camera;
     const RangeCameraOptions d;
@@ -21,7 +21,7 @@ void validate(const RobotSetup& o) {
                         : c.noise != d.noise ? "view_noise"
                         : c.cell != d.cell   ? "view_cell"
                                              : nullptr;
-    if (given) throw ParameterError(given, "needs avoid_collisions");
+    if (given) throw ParameterError(given, "needs --avoid-collisions");
   }
   if (!o.enabled()) {
     if (o.base || o.motionLimit || o.geometry.floor || o.checkCollisions)
