@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "csfa/error.h"
+#include "io/internal/positioned_io.h"
 
 namespace csfa::internal {
 
@@ -69,18 +70,9 @@ class ExactPoints {
     if (chunk < kept_.size()) return kept_[chunk][offset];
     if (chunk == kept_.size() + spilled_) return filling_[offset];
     Eigen::Vector3d p;
-    char* out = reinterpret_cast<char*>(p.data());
-    std::size_t left = sizeof(double) * 3;
-    off_t at = static_cast<off_t>(((chunk - kept_.size()) * kChunk + offset) * sizeof(double) * 3);
-    while (left > 0) {
-      const ssize_t n = ::pread(fd_, out, left, at);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0)
-        throw InputError(folder_ + ": reading the visited points back failed (" + std::strerror(errno) + ")");
-      out += n;
-      left -= static_cast<std::size_t>(n);
-      at += n;
-    }
+    readAllAt(fd_, p.data(), sizeof(double) * 3,
+              static_cast<off_t>(((chunk - kept_.size()) * kChunk + offset) * sizeof(double) * 3),
+              folder_ + ": reading the visited points back");
     return p;
   }
   std::size_t bytes() const {
@@ -97,18 +89,9 @@ class ExactPoints {
       filling_.reserve(kChunk);
       return;
     }
-    const char* p = reinterpret_cast<const char*>(filling_.data());
-    std::size_t left = kChunk * sizeof(Eigen::Vector3d);
-    off_t at = static_cast<off_t>(spilled_ * kChunk * sizeof(Eigen::Vector3d));
-    while (left > 0) {
-      const ssize_t n = ::pwrite(fd_, p, left, at);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0)
-        throw InputError(folder_ + ": writing the visited points failed (" + std::strerror(errno) + ")");
-      p += n;
-      left -= static_cast<std::size_t>(n);
-      at += n;
-    }
+    writeAllAt(fd_, filling_.data(), kChunk * sizeof(Eigen::Vector3d),
+               static_cast<off_t>(spilled_ * kChunk * sizeof(Eigen::Vector3d)),
+               folder_ + ": writing the visited points");
     ++spilled_;
     filling_.clear();
   }

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "csfa/error.h"
+#include "io/internal/positioned_io.h"
 #include "memory/internal/address_space.h"
 
 namespace csfa {
@@ -129,18 +130,9 @@ void ProbeList::push(const ProbeRecord& r, std::int64_t parent, std::size_t poin
 void ProbeList::spill() {
   if (spill_.use_count() > 1)
     throw std::logic_error("ProbeList: a streamed list shared by copies cannot grow");
-  const char* p = reinterpret_cast<const char*>(tail_.data());
-  std::size_t left = tail_.size() * sizeof(CompactProbe);
-  off_t at = static_cast<off_t>(spilled_ * sizeof(CompactProbe));
-  while (left > 0) {
-    const ssize_t n = ::pwrite(spill_->fd, p, left, at);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      throw InputError(spill_->where + ": writing the probe records failed (" + std::strerror(errno) + ")");
-    p += n;
-    left -= static_cast<std::size_t>(n);
-    at += n;
-  }
+  internal::writeAllAt(spill_->fd, tail_.data(), tail_.size() * sizeof(CompactProbe),
+                       static_cast<off_t>(spilled_ * sizeof(CompactProbe)),
+                       spill_->where + ": writing the probe records");
   spilled_ += tail_.size();
   tail_.clear();
 }
@@ -149,19 +141,9 @@ void ProbeList::read(std::size_t first, std::size_t count, CompactProbe* out) co
   if (first + count > size()) throw std::out_of_range("ProbeList::read beyond the end");
   if (first < spilled_) {
     const std::size_t fromFile = std::min(count, spilled_ - first);
-    char* p = reinterpret_cast<char*>(out);
-    std::size_t left = fromFile * sizeof(CompactProbe);
-    off_t at = static_cast<off_t>(first * sizeof(CompactProbe));
-    while (left > 0) {
-      const ssize_t n = ::pread(spill_->fd, p, left, at);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0)
-        throw InputError(spill_->where + ": reading the probe records back failed (" + std::strerror(errno) +
-                         ")");
-      p += n;
-      left -= static_cast<std::size_t>(n);
-      at += n;
-    }
+    internal::readAllAt(spill_->fd, out, fromFile * sizeof(CompactProbe),
+                        static_cast<off_t>(first * sizeof(CompactProbe)),
+                        spill_->where + ": reading the probe records back");
     out += fromFile;
     count -= fromFile;
     first += fromFile;
