@@ -416,8 +416,9 @@ bool sameResults(const std::vector<SimulatedScan>& a, const std::vector<Simulate
   return same;
 }
 
-// Meshes x steps x leaf widths, serial, then on two threads (what `csfa sweep` gets on a 2-core machine)
-// and on all cores; identical results are required.
+// Meshes x steps x leaf widths on one core (every pool limited to one thread), in turn on two cores
+// (each case's evaluation and scene build free to use both), at once on two threads (what `csfa sweep`
+// gets on a 2-core machine) and on all cores; identical results are required.
 nlohmann::json sweepSection(bool quick) {
   std::vector<TriangleMesh> meshes = {meshes::saddle(), meshes::torus()};
   if (quick) meshes.resize(1);
@@ -431,8 +432,23 @@ nlohmann::json sweepSection(bool quick) {
         c.options.coverage.samples = 100000;
         cases.push_back(c);
       }
-  std::vector<SimulatedScan> serial, two, parallel;
-  const double serialSeconds = best(1, [&] { serial = sweep(cases, {false}); });
+  std::vector<SimulatedScan> serial, caseSerial, two, parallel;
+  // One untimed pass first: the process's first large allocations fault their pages in (about 1.5 s
+  // of this sweep), and whichever phase ran first paid for them.
+  sweep(cases, {true});
+  // The one-core baseline: the cases one after another with every pool (TBB's, and Embree's BVH
+  // build, which runs on TBB) limited to one thread. The cases one after another with each case free
+  // to use both cores inside (its evaluation and scene build) is reported beside it.
+  double serialSeconds = 0.0;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    serialSeconds = best(1, [&] { serial = sweep(cases, {false}); });
+  }
+  double caseSerialSeconds = 0.0;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    caseSerialSeconds = best(1, [&] { caseSerial = sweep(cases, {false}); });
+  }
   double twoSeconds = 0.0;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
@@ -448,11 +464,14 @@ nlohmann::json sweepSection(bool quick) {
   return {{"runs", cases.size()},
           {"probes", probes},
           {"serial_s", serialSeconds},
+          {"cases_in_turn_2_cores_s", caseSerialSeconds},
           {"two_cores_s", twoSeconds},
           {"parallel_s", parallelSeconds},
           {"speedup", serialSeconds / parallelSeconds},
           {"local_speedup_2_cores", serialSeconds / twoSeconds},
-          {"identical", sameResults(serial, parallel) && sameResults(serial, two)}};
+          {"cases_at_once_over_in_turn_2_cores", caseSerialSeconds / twoSeconds},
+          {"identical",
+           sameResults(serial, parallel) && sameResults(serial, two) && sameResults(serial, caseSerial)}};
 }
 
 // The scale target (`scale`): a 3.2 m x 3.2 m plate (50 mm mesh spacing) scanned at a 1 mm step with
