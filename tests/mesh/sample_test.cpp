@@ -34,6 +34,14 @@ TEST(SampleSurface, SameSeedGivesIdenticalSamples) {
   EXPECT_NE(a.points, c.points);
 }
 
+TEST(SampleSurface, WithoutNormalsGivesTheSamePoints) {
+  const TriangleMesh mesh = areasOneAndThree();
+  const SurfaceSamples a = sampleSurface(mesh, {.count = 500, .seed = 7});
+  const SurfaceSamples b = sampleSurface(mesh, {.count = 500, .seed = 7, .normals = false});
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_TRUE(b.normals.empty());
+}
+
 TEST(SampleSurface, FirstSamplesAreFixedAcrossPlatforms) {
   // mt19937_64's sequence is fixed by the C++ standard and the mapping to doubles is csfa's own, so
   // these values must not change with the compiler or standard library.

@@ -37,7 +37,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& mesh, const SampleOptions& opti
   std::mt19937_64 rng(options.seed);
   SurfaceSamples samples;
   samples.points.reserve(options.count);
-  samples.normals.reserve(options.count);
+  if (options.normals) samples.normals.reserve(options.count);
   for (std::size_t i = 0; i < options.count; ++i) {
     const double target = uniform01(rng) * total;
     const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), target);
@@ -50,7 +50,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& mesh, const SampleOptions& opti
     const auto& t = mesh.faces[f];
     samples.points.push_back((1.0 - s) * mesh.vertices[t[0]] + s * (1.0 - r2) * mesh.vertices[t[1]] +
                              s * r2 * mesh.vertices[t[2]]);
-    samples.normals.push_back(faceNormal(mesh, f));
+    if (options.normals) samples.normals.push_back(faceNormal(mesh, f));
   }
   return samples;
 }

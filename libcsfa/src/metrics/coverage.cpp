@@ -2,11 +2,13 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "csfa/error.h"
@@ -153,12 +155,12 @@ std::vector<double> nearestNeighbourDistances(const std::vector<Eigen::Vector3d>
   return out;
 }
 
-std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
+namespace {
+// nearestDistances() with the tree over `points` already built.
+std::vector<double> nearestDistances(const Tree& t, const std::vector<Eigen::Vector3d>& points,
                                      const std::vector<Eigen::Vector3d>& queries) {
   std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());
   if (points.empty() || queries.empty()) return out;
-  const PointsAdaptor adaptor{points};
-  const Tree t(adaptor);
   const KdTree& tree = t.index;
   if (queries.size() >= (std::size_t{1} << 32)) throw InputError("more than 2^32 queries");
   const std::vector<std::uint32_t> order = spatialOrder(queries);
@@ -178,6 +180,16 @@ std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
                       }
                     });
   return out;
+}
+}  // namespace
+
+std::vector<double> nearestDistances(const std::vector<Eigen::Vector3d>& points,
+                                     const std::vector<Eigen::Vector3d>& queries) {
+  if (points.empty() || queries.empty())
+    return std::vector<double>(queries.size(), std::numeric_limits<double>::infinity());
+  const PointsAdaptor adaptor{points};
+  const Tree t(adaptor);
+  return nearestDistances(t, points, queries);
 }
 
 std::vector<double> distancesToBoundary(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& queries,
@@ -231,14 +243,17 @@ GroundTruth makeGroundTruth(const TriangleMesh& mesh, const CoverageOptions& opt
   if (count == 0)
     count = std::clamp<std::size_t>(static_cast<std::size_t>(4.0 * t.area / (options.step * options.step)),
                                     20'000, 4'000'000);
-  t.samples = sampleSurface(mesh, {count, options.seed}).points;
+  t.samples = sampleSurface(mesh, {.count = count, .seed = options.seed, .normals = false}).points;
   const std::vector<double> rim = distancesToBoundary(mesh, t.samples, options.rimBand);
   t.rim.resize(rim.size());
   for (std::size_t i = 0; i < rim.size(); ++i) t.rim[i] = rim[i] < options.rimBand;
   return t;
 }
 
-CoverageReport evaluateCoverage(const GroundTruth& truth, const std::vector<Eigen::Vector3d>& points) {
+namespace {
+// The coverage figures from each sample's distance to the nearest point.
+CoverageReport summarise(const GroundTruth& truth, const std::vector<Eigen::Vector3d>& points,
+                         const std::vector<double>& gap) {
   const double d = truth.options.step;
   const double raster = d / std::sqrt(2.0);
   CoverageReport r;
@@ -246,7 +261,6 @@ CoverageReport evaluateCoverage(const GroundTruth& truth, const std::vector<Eige
   r.points = points.size();
   r.overSampling = double(points.size()) * d * d / truth.area;
   r.samples = truth.samples.size();
-  const std::vector<double> gap = nearestDistances(points, truth.samples);
   std::size_t covered = 0, coveredInner = 0, rasterInner = 0;
   for (std::size_t i = 0; i < truth.samples.size(); ++i) {
     const bool isCovered = gap[i] <= d;
@@ -266,10 +280,24 @@ CoverageReport evaluateCoverage(const GroundTruth& truth, const std::vector<Eige
   r.rasterCoverage = inner > 0 ? double(rasterInner) / double(inner) : 0.0;
   return r;
 }
+}  // namespace
+
+CoverageReport evaluateCoverage(const GroundTruth& truth, const std::vector<Eigen::Vector3d>& points) {
+  return summarise(truth, points, nearestDistances(points, truth.samples));
+}
 
 CoverageReport evaluateCoverage(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points,
                                 const CoverageOptions& options) {
-  return evaluateCoverage(makeGroundTruth(mesh, options), points);
+  validate(options);
+  if (points.empty()) return evaluateCoverage(makeGroundTruth(mesh, options), points);
+  // The samples are drawn in one sequence and nanoflann builds its tree on one thread: the two run
+  // side by side (the rim distances of the samples use the other threads meanwhile). The answers are
+  // those of evaluateCoverage(makeGroundTruth(mesh, options), points).
+  const PointsAdaptor adaptor{points};
+  std::optional<Tree> tree;
+  GroundTruth truth;
+  tbb::parallel_invoke([&] { truth = makeGroundTruth(mesh, options); }, [&] { tree.emplace(adaptor); });
+  return summarise(truth, points, nearestDistances(*tree, points, truth.samples));
 }
 
 }  // namespace csfa

@@ -56,7 +56,8 @@ void checkSize(const TriangleMesh& mesh, const SimulatedScanOptions& o, double c
 // Ground-truth samples lost to the robot's reach (SimulatedScan::unreachableSamples).
 std::size_t unreachableSamples(const TriangleMesh& mesh, const SimulatedScanOptions& o,
                                const SimulatedScan& s) {
-  const SurfaceSamples truth = sampleSurface(mesh, {s.coverage.samples, o.coverage.seed});
+  const SurfaceSamples truth =
+      sampleSurface(mesh, {.count = s.coverage.samples, .seed = o.coverage.seed, .normals = false});
   std::vector<Eigen::Vector3d> reached;
   for (const RobotMove& m : s.robot->moves)
     if (m.probe >= 0) reached.push_back(s.scan.probe(static_cast<std::size_t>(m.probe)).target);

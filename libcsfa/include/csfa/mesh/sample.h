@@ -12,6 +12,7 @@ namespace csfa {
 struct SampleOptions {
   std::size_t count = 100000;  // number of samples; default 1e5; must be >= 1
   std::uint64_t seed = 1;      // RNG seed; same seed and mesh give identical samples
+  bool normals = true;  // also the face normals; false: `normals` stays empty (the points are the same)
 };
 
 struct SurfaceSamples {
