@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -62,6 +63,23 @@ TEST(OnlineCurvature, SummaryIgnoresNaN) {
   EXPECT_EQ(s.steps, 3u);
   EXPECT_DOUBLE_EQ(s.maxAbs, 0.5);
   EXPECT_DOUBLE_EQ(s.medianAbs, 0.2);
+}
+
+TEST(OnlineCurvature, SummaryQuantilesAreThoseOfTheSortedValues) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 0.01);
+  for (std::size_t n : {1u, 2u, 7u, 100u, 1001u}) {
+    std::vector<double> k(n);
+    for (double& v : k) v = g(rng);
+    std::vector<double> sorted;
+    for (double v : k) sorted.push_back(std::abs(v));
+    std::sort(sorted.begin(), sorted.end());
+    auto at = [&](double q) { return sorted[static_cast<std::size_t>(q * double(n - 1) + 0.5)]; };
+    const OnlineCurvatureSummary s = summarize(k);
+    EXPECT_EQ(s.maxAbs, sorted.back()) << n;
+    EXPECT_EQ(s.q99Abs, at(0.99)) << n;
+    EXPECT_EQ(s.medianAbs, at(0.5)) << n;
+  }
 }
 
 }  // namespace

@@ -21,13 +21,18 @@ OnlineCurvatureSummary summarize(const std::vector<double>& k) {
   OnlineCurvatureSummary s;
   s.steps = a.size();
   if (a.empty()) return s;
-  std::sort(a.begin(), a.end());
-  auto quantile = [&](double q) {
-    return a[std::min(a.size() - 1, static_cast<std::size_t>(q * (a.size() - 1) + 0.5))];
+  // The order statistics a sort would give, by selection (O(n): a scale scan has 10^7 steps). The
+  // median's rank is at most the 0.99 quantile's, so it is selected among the values before that one.
+  auto rank = [&](double q) {
+    return std::min(a.size() - 1, static_cast<std::size_t>(q * (a.size() - 1) + 0.5));
   };
-  s.maxAbs = a.back();
-  s.q99Abs = quantile(0.99);
-  s.medianAbs = quantile(0.5);
+  const auto at = [&](std::size_t i) { return a.begin() + static_cast<std::ptrdiff_t>(i); };
+  const std::size_t q99 = rank(0.99), median = rank(0.5);
+  s.maxAbs = *std::max_element(a.begin(), a.end());
+  std::nth_element(a.begin(), at(q99), a.end());
+  s.q99Abs = a[q99];
+  std::nth_element(a.begin(), at(median), at(q99));
+  s.medianAbs = a[median];
   return s;
 }
 
