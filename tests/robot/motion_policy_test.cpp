@@ -35,6 +35,37 @@ TEST(MoveSeconds, TrapezoidAndTriangleProfiles) {
   EXPECT_DOUBLE_EQ(moveSeconds(to, to, v, a), 0.0);
 }
 
+// A move counts as an unwind when one joint travels more than pi along it, the waypoints of a planned
+// path counting with the move they lead to: two waypoint legs of 2 rad in joint 4 are one unwind though
+// neither leg is, a single 3.5 rad step is one, steps of 1 rad and a path of 0.5 + 2.5 rad are none.
+TEST(CountUnwinds, WaypointsCountWithTheMoveTheyLeadTo) {
+  const auto q4 = [](double v) {
+    JointVector q = JointVector::Zero();
+    q[3] = v;
+    return q;
+  };
+  const std::vector<RobotMove> moves = {
+      {q4(5.0), MoveKind::Start, 0.0, 0.0, -1},     // no motion counted to the start
+      {q4(3.0), MoveKind::Transit, 0.0, 0.0, -1},   // waypoint: -2
+      {q4(1.0), MoveKind::Transit, 0.0, 0.0, 0},    // -2: the path travels 4 > pi
+      {q4(2.0), MoveKind::Step, 0.0, 0.0, 1},       // 1
+      {q4(-1.5), MoveKind::Step, 0.0, 0.0, 2},      // 3.5 > pi
+      {q4(-1.0), MoveKind::Transit, 0.0, 0.0, -1},  // waypoint: 0.5
+      {q4(1.5), MoveKind::Transit, 0.0, 0.0, 3},    // 2.5: the path travels 3 < pi
+      {q4(2.5), MoveKind::Step, 0.0, 0.0, 4},
+  };
+  EXPECT_EQ(countUnwinds(q4(0.0), moves), 2u);
+  // Each move alone is below pi except the 3.5 rad step: counted one by one, one unwind.
+  std::size_t single = 0;
+  for (std::size_t i = 1; i < moves.size(); ++i)
+    single += (moves[i].q - moves[i - 1].q).cwiseAbs().maxCoeff() > kPi ? 1u : 0u;
+  EXPECT_EQ(single, 1u);
+  // A path that turns out and back (net 0) still travels 4 rad.
+  const std::vector<RobotMove> outAndBack = {{q4(2.0), MoveKind::Transit, 0.0, 0.0, -1},
+                                             {q4(0.0), MoveKind::Transit, 0.0, 0.0, 0}};
+  EXPECT_EQ(countUnwinds(q4(0.0), outAndBack), 1u);
+}
+
 TEST(MotionCost, WeightedL1) {
   const JointVector w = (JointVector() << 1, 2, 0, 0, 0, 0.5).finished();
   const JointVector from = JointVector::Zero();

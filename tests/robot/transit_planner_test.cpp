@@ -160,6 +160,32 @@ TEST(AvoidingRobot, TransitGoesDirectWhenPlannedAndThroughTheSafePointOtherwise)
   }
 }
 
+// The unwinds reported with avoidance are those of the moves executed: a safe point the policy moved to
+// (a 3.5 rad turn of joint 4 away) that the planned transit leaves out is no unwind; taken when
+// planning fails, it is one.
+TEST(AvoidingRobot, UnwindsAreCountedOnTheExecutedMoves) {
+  const ArmGeometry g;
+  const std::vector<Eigen::Vector3d> pts = panelPoints(kPanelCentre, 120.0, 10.0);
+  const MotionOptions motion;
+  JointVector safe = sweepEnd(0.0);
+  safe[1] = -1.2;
+  safe[3] = 3.5;
+  for (const bool blocked : {false, true}) {
+    SimulatedUr10e arm(Ur10eOptions{}, sweepEnd(-0.8));
+    std::vector<Eigen::Vector3d> seen = pts;
+    if (blocked) seen.push_back(arm.kinematics().toolPose(sweepEnd(0.0)).translation());
+    AvoidingRobot avoid(arm, {g, {}}, motion, [&]() -> const std::vector<Eigen::Vector3d>& { return seen; });
+    avoid.execute({sweepEnd(-0.8), MoveKind::Start, 0.0, 0.0, -1});
+    avoid.execute({safe, MoveKind::SafePoint, 0.0, 0.0, -1});
+    avoid.execute({blocked ? sweepEnd(0.0) : sweepEnd(0.8), MoveKind::Transit, 0.0, 0.0, 0});
+    RobotScanReport report;
+    report.unwinds = 2;  // the policy's count of its own moves: to the safe point and back from it
+    avoid.finish(report);
+    EXPECT_EQ(report.avoidance->viaSafePoint, blocked ? 1u : 0u);
+    EXPECT_EQ(report.unwinds, blocked ? 2u : 0u) << blocked;
+  }
+}
+
 TEST(AvoidanceOptions, BadValuesNameTheOption) {
   AvoidanceOptions o;
   o.margin = -1;

@@ -86,6 +86,19 @@ bool convexRuleAdmits(const SensorPose& from, const SensorPose& to, double stand
   return std::abs(convexRuleMotion(from, to)) <= standoff;
 }
 
+std::size_t countUnwinds(const JointVector& initial, std::span<const RobotMove> moves) {
+  std::size_t n = 0;
+  JointVector at = initial, travel = JointVector::Zero();
+  for (const RobotMove& mv : moves) {
+    if (mv.kind != MoveKind::Start) travel += (mv.q - at).cwiseAbs();
+    at = mv.q;
+    if (mv.kind == MoveKind::Transit && mv.probe < 0) continue;  // a waypoint: the move goes on
+    if (travel.maxCoeff() > std::numbers::pi) ++n;
+    travel.setZero();
+  }
+  return n;
+}
+
 double moveSeconds(const JointVector& from, const JointVector& to, const JointVector& speed,
                    const JointVector& acceleration) {
   double t = 0.0;

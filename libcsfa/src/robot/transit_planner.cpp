@@ -399,10 +399,15 @@ std::optional<JointVector> AvoidingRobot::clearConfiguration(const JointVector& 
   // The pose itself is reached inside the grown points: another IK branch of the same tool pose may not be.
   const JointVector q = arm_.configuration();
   const Eigen::Isometry3d tcp = k.toolPose(target);
+  // Chosen as the motion policy chooses (motion plus the joint-centring term), so that a branch change
+  // does not wind a joint up towards its limit.
   std::optional<JointVector> best;
   double bestCost = std::numeric_limits<double>::infinity();
+  const JointVector& lo = k.options().lower;
+  const JointVector& hi = k.options().upper;
   for (const JointVector& c : k.solveAxis(tcp.translation(), tcp.linear().col(2), q)) {
-    const double cost = motionCost(q, c, motion_.weights);
+    const double cost =
+        motionCost(q, c, motion_.weights) + motion_.centring * centringCost(c, motion_.weights, lo, hi);
     if (cost < bestCost && obstacle_.clearance(k, c, setup_.geometry) >= setup_.geometry.contactTolerance) {
       best = c;
       bestCost = cost;
@@ -504,6 +509,7 @@ void AvoidingRobot::finish(RobotScanReport& report) {
     }
     at = mv.q;
   }
+  report.unwinds = countUnwinds(initial_, executed_);  // of the path executed, not the policy's moves
   report.avoidance = report_;
   report.avoidance->cameraViews = camera_ ? camera_->views() : 0;
   report.avoidance->seenTargets = report.hypothesisedBeyond;

@@ -59,6 +59,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "csfa/geometry/aabb.h"
@@ -113,6 +114,11 @@ double centringCost(const JointVector& q, const JointVector& weights, const Join
 double convexRuleMotion(const SensorPose& from, const SensorPose& to);
 // The rule itself: |convexRuleMotion(from, to)| <= standoff.
 bool convexRuleAdmits(const SensorPose& from, const SensorPose& to, double standoff);
+// Unwinds along executed moves from `initial` (RobotScanReport::unwinds): a planned path's waypoints
+// (MoveKind::Transit with no probe) count with the move they lead to, and a move counts when one
+// joint's travel along it, waypoints included, exceeds pi. Without waypoints: the moves in which a joint
+// turns by more than pi.
+std::size_t countUnwinds(const JointVector& initial, std::span<const RobotMove> moves);
 // Duration of one synchronous move with trapezoidal per-joint profiles, s.
 double moveSeconds(const JointVector& from, const JointVector& to, const JointVector& speed,
                    const JointVector& acceleration);
@@ -132,7 +138,8 @@ struct RobotScanReport {
   std::size_t transits = 0;                  // moves through the safe point (or direct when unreachable)
   std::size_t transitsWithoutSafePoint = 0;  // transits that went direct: the safe point is out of reach
   std::size_t unwinds = 0;                   // moves in which a joint turns by more than pi (a joint
-                                             // at its limit unwinding, or an IK branch change)
+                                             // at its limit unwinding, or an IK branch change);
+                                             // with avoidance, of the moves executed (countUnwinds)
   std::size_t convexRejections = 0;          // candidates set aside by the convex-part rule
   std::size_t hypothesisedBeyond = 0;        // targets put on the open list from seen surface near
                                              // skipped ones (MotionOptions::refusedSeen)
