@@ -170,6 +170,57 @@ TEST(BlockedTarget, ClearFartherOutIsMeasuredFromTheShiftedStandoff) {
   EXPECT_EQ(policy2.finish().refused.size(), 1u);
 }
 
+// A discovered point on the target's normal, between the target and the sensor: a tilt by theta about
+// the target keeps it a cos(theta) along the new axis from the target, so it is clear of the head when
+// the stand-off less that exceeds the distance ahead of the TCP at which a point on the axis is clear.
+// Placed where it blocks the 20 deg tilts but not 40 deg ones, the default second ring (2 x 20 deg)
+// measures the target; with one ring it is skipped.
+TEST(BlockedTarget, TheSecondTiltRingMeasuresWhatTheFirstDoesNot) {
+  const double ringsDeg[] = {20.0, 40.0};
+  Rig probe;
+  const Ur10e& k = probe.arm.kinematics();
+  const JointVector q = down(0.0);
+  const Eigen::Isometry3d tcp = k.toolPose(q);
+  const Eigen::Vector3d axis = tcp.linear().col(2);
+  double ahead = 0.0;  // the smallest distance ahead of the TCP at which a point on the axis is clear
+  for (; ahead < 30.0; ahead += 0.25) {
+    PointObstacle o(probe.avoid.margin);
+    const std::vector<Eigen::Vector3d> one{tcp.translation() + ahead * axis};
+    o.add(one);
+    if (o.clearance(k, q, probe.geometry) >= probe.geometry.contactTolerance) break;
+  }
+  ASSERT_GT(ahead, 1.0);
+  ASSERT_LT(ahead, 29.0);
+  const Hypothesis h = targetAt(k, q);
+  const double a = (kStandoff - ahead) / std::cos(30.0 * 3.141592653589793 / 180.0);  // between the rings
+  for (const std::size_t rings : {std::size_t{1}, MotionOptions{}.tiltRings}) {
+    Rig rig;
+    ASSERT_EQ(rig.motion.refusedTilt, ringsDeg[0]);
+    rig.motion.standoffShift = 0.0;
+    rig.motion.tiltRings = rings;
+    rig.discovered.push_back(h.point + a * h.normal);
+    AvoidingRobot avoid(rig.arm, {rig.geometry, rig.avoid}, rig.motion,
+                        [&]() -> const std::vector<Eigen::Vector3d>& { return rig.discovered; });
+    MotionPolicy policy(avoid, rig.motion, rig.workspace, kStandoff);
+    ASSERT_TRUE(policy.start(poseFor(targetAt(k, down(0.6)), kStandoff)));
+    ListPlanner planner({h});
+    const std::optional<MotionPolicy::Pick> pick = policy.next(planner);
+    const RobotScanReport report = policy.finish();
+    if (rings == 1) {
+      EXPECT_FALSE(pick);
+      EXPECT_EQ(report.refused.size(), 1u);
+      continue;
+    }
+    ASSERT_EQ(rings, 2u);  // the default
+    ASSERT_TRUE(pick);
+    EXPECT_NEAR(std::acos(std::clamp(pick->pose.axis.dot(-h.normal), -1.0, 1.0)) * 180.0 / 3.141592653589793,
+                ringsDeg[1], 1e-9);
+    EXPECT_NEAR((pick->pose.origin + kStandoff * pick->pose.axis - h.point).norm(), 0.0, 1e-9);  // through it
+    EXPECT_EQ(report.tiltedPoses, 1u);
+    EXPECT_TRUE(report.refused.empty());
+  }
+}
+
 std::string jointsCsv(const RobotScanReport& report, const std::string& name) {
   const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / name;
   writeJointsCsv(p, report);

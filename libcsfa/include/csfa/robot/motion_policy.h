@@ -90,8 +90,8 @@ struct MotionOptions {
                                    // mm; default 4 (the tri-laser's window is 30 +- 5 mm); [0, 10], 0 = off
   double refusedTilt = 20.0;       // then the sensor axis tilted by this about the target, deg; default 20;
                                    // [0, 45], 0 = off
-  std::size_t tiltRings = 1;       // tilts tried: 1..rings x refusedTilt; default 1; [1, 4], rings x
-                                   // refusedTilt <= 60 deg
+  std::size_t tiltRings = 2;       // tilts tried: 1..rings x refusedTilt; default 2 (20 then 40 deg);
+                                   // [1, 4], rings x refusedTilt <= 60 deg
   std::size_t tiltDirections = 4;  // directions per tilt, evenly round the normal; default 4; [1, 16]
   std::size_t refusedSeen = 4;     // a skipped target hands the planner up to this many points the
                                    // robot's environmental sensing saw within 3 steps of it and the

@@ -74,7 +74,8 @@ void describeFields(RobotSetup& o, Fields&& f) {
   f("standoff_shift", o.motion.standoffShift,
     "A measuring pose the robot refuses is tried at the stand-off + and - this, mm; [0, 10], 0 = off");
   f("refused_tilt", o.motion.refusedTilt,
-    "Then with the sensor axis tilted by this about the target (four directions), deg; [0, 45], 0 = off");
+    "Then with the sensor axis tilted by 1..--tilt-rings times this about the target (--tilt-directions "
+    "directions), deg; [0, 45], 0 = off");
   f("avoid_views", o.avoidance.camera.views,
     "Range camera views of the cell before the scan, whose hits join the avoidance obstacle: one above "
     "the workspace, the rest around it alternately 45 deg above and 30 deg below; [0, 64], 0 = none");

@@ -26,8 +26,8 @@
 //     configuration inside the grown points is replaced by the least-motion IK branch of the same tool
 //     pose that is clear of them (branch_changes); when no branch is clear the pose is refused, and the
 //     policy tries the stand-off +- MotionOptions::standoffShift, then the axis tilted by
-//     MotionOptions::refusedTilt about the target, and then skips the target: it is
-//     reported to the planner as a probe with no data and counted in skippedTargets (the surface there
+//     1..MotionOptions::tiltRings x MotionOptions::refusedTilt about the target, and then skips the target:
+//     it is reported to the planner as a probe with no data and counted in skippedTargets (the surface there
 //     is what the arm cannot measure without touching what it has seen), and the camera's points near
 //     it that the scan has not discovered go on as targets (seenSurface, MotionOptions::refusedSeen). With
 //     AvoidanceOptions::measureBlocked such a target is measured anyway, as decided (blockedTargets),
