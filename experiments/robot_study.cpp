@@ -11,8 +11,8 @@
 //   avoid          --motion-limit L --avoid-collisions: moves planned against the discovered points
 //                  and the range camera's (robot/transit_planner.h, robot/range_camera.h), the safe
 //                  point only when planning fails, targets with no IK branch clear of them tried at the
-//                  stand-off +- 4 mm and tilted, and otherwise skipped, the camera's unreached points
-//                  near a skipped target handed to the planner
+//                  stand-off +- 4 mm and tilted (20, then 40 deg), and otherwise skipped, the camera's
+//                  unreached points near a skipped target handed to the planner
 // Creased pieces scan with the crease retries (as `csfa pieces` does). The true collisions come from
 // the collision check against the mesh (robot/collision_model.h), which the planner and the avoidance
 // never see.

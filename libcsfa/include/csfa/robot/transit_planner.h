@@ -23,8 +23,9 @@
 //     the true mesh, as every sensor's); the avoidance sees only the points they return. What no view
 //     sees (occluded, beyond the range) is unknown as before.
 //   * The measuring pose (Robot::admit, asked by the motion policy before a target is taken): a
-//     configuration inside the grown points is replaced by the least-motion IK branch of the same tool
-//     pose that is clear of them (branch_changes); when no branch is clear the pose is refused, and the
+//     configuration inside the grown points is replaced by the IK branch of the same tool pose that is
+//     clear of them with the least motion plus the joint-centring term (MotionOptions::centring, as the
+//     policy chooses; branch_changes); when no branch is clear the pose is refused, and the
 //     policy tries the stand-off +- MotionOptions::standoffShift, then the axis tilted by
 //     1..MotionOptions::tiltRings x MotionOptions::refusedTilt about the target, and then skips the target:
 //     it is reported to the planner as a probe with no data and counted in skippedTargets (the surface there
@@ -128,8 +129,8 @@ class AvoidingRobot : public Robot {
   const Ur10e& kinematics() const override { return arm_.kinematics(); }
   JointVector configuration() const override { return arm_.configuration(); }
   void execute(const RobotMove& move) override;
-  // `q` when it is clear of the grown points, else the least-motion clear IK branch of its tool pose,
-  // else nothing (or `q` with AvoidanceOptions::measureBlocked).
+  // `q` when it is clear of the grown points, else the clear IK branch of its tool pose with the least
+  // motion plus centring term, else nothing (or `q` with AvoidanceOptions::measureBlocked).
   std::optional<JointVector> admit(const JointVector& q) override;
   // The camera's points near `near` the scan has not discovered (Robot::seenSurface).
   std::vector<SeenPoint> seenSurface(const Eigen::Vector3d& near, double radius, double apart,
@@ -138,13 +139,13 @@ class AvoidingRobot : public Robot {
   // joins the obstacle), and every AvoidanceOptions::camera.every-th call a wrist view from the pose.
   void expect(std::span<const Hypothesis> pushed);
   // The policy's report with the moves as executed (waypoints added, safe points taken out where the
-  // transit was planned), their travel and time, and the avoidance figures.
+  // transit was planned), their travel, time and unwinds (countUnwinds), and the avoidance figures.
   void finish(RobotScanReport& report);
 
  private:
   void run(const JointVector& to, MoveKind kind, std::int64_t probe);
   void plannedOrStraight(const RobotMove& move);
-  // `target`, or the least-motion IK branch of its tool pose that is clear of the grown points.
+  // `target`, or the IK branch of its tool pose clear of the grown points that admit() would take.
   JointVector clearBranch(const JointVector& target);
   std::optional<JointVector> clearConfiguration(const JointVector& target) const;
   void syncDiscovered();  // adds the discovered points not yet in the obstacle
