@@ -45,49 +45,34 @@ inline std::uint64_t mix(std::uint64_t h) {
   return h;
 }
 
+// A brick's leaves: one cache line.
+struct alignas(64) Mask {
+  std::uint64_t w[8] = {};  // w[x] bit (y * 8 + z): leaf (x, y, z) of the brick
+};
+// The leaves of every brick the table does not hold: none. Read through hints, never written.
+Mask noLeaves;
+
 class BrickSet {
  public:
   BrickSet() { rebuild(64); }
   bool contains(const PclKey& k) const {
     const std::uint64_t brick = brickOf(k);
-    std::uint32_t& hint = hints_[hintOf(k)];
-    if (keys_[hint] == brick) return (masks_[hint].w[wordOf(k)] & bitOf(k)) != 0;
-    for (std::size_t i = slot(brick);; i = next(i)) {
-      if (keys_[i] == brick) {
-        hint = static_cast<std::uint32_t>(i);
-        return (masks_[i].w[wordOf(k)] & bitOf(k)) != 0;
-      }
-      if (keys_[i] == kEmpty) return false;
-    }
-  }
-  // Starts loading the key contains(k) will read first, unless the hint already names its brick.
-  void prefetch(const PclKey& k) const {
-    const std::uint64_t brick = brickOf(k);
-    if (keys_[hints_[hintOf(k)]] != brick) __builtin_prefetch(&keys_[slot(brick)]);
+    const Hint& hint = hints_[hintOf(k)];
+    const Mask* mask = hint.brick == brick ? hint.mask : find(brick).mask;
+    return (mask->w[wordOf(k)] & bitOf(k)) != 0;
   }
   // Returns true if `k` was not there.
   bool insert(const PclKey& k) {
     const std::uint64_t brick = brickOf(k), bit = bitOf(k);
-    const unsigned word = wordOf(k);
-    std::uint32_t& hint = hints_[hintOf(k)];
-    std::size_t i = keys_[hint] == brick ? hint : slot(brick);
-    for (;; i = next(i)) {
-      if (keys_[i] == brick) {
-        std::uint64_t& w = masks_[i].w[word];
-        if (w & bit) return false;
-        w |= bit;
-        ++leaves_;
-        hint = static_cast<std::uint32_t>(i);
-        return true;
-      }
-      if (keys_[i] == kEmpty) break;
-    }
-    keys_[i] = brick;
-    masks_[i].w[word] = bit;
-    hint = static_cast<std::uint32_t>(i);
-    ++leaves_;
-    if (++bricks_ > limit_) rebuild(keys_.size() + keys_.size() / 2);
-    return true;
+    const Hint& hint = hints_[hintOf(k)];
+    Mask* mask = hint.brick == brick ? hint.mask : find(brick).mask;
+    if (mask == &noLeaves) [[unlikely]]
+      return insertBrick(k);
+    std::uint64_t& w = mask->w[wordOf(k)];
+    const bool fresh = (w & bit) == 0;
+    w |= bit;
+    leaves_ += fresh;
+    return fresh;
   }
   std::size_t size() const { return leaves_; }
   std::size_t bytes() const {
@@ -115,9 +100,40 @@ class BrickSet {
   }
 
  private:
-  struct alignas(64) Mask {
-    std::uint64_t w[8] = {};  // w[x] bit (y * 8 + z): leaf (x, y, z) of the brick
+  // A recently touched brick: its key and its mask in masks_, or noLeaves for a brick the table does
+  // not hold. The hint of brick b lives at hints_[hintOf(b)] and nowhere else, so adding b (which
+  // rewrites that hint) is all it takes to keep "absent" true.
+  struct Hint {
+    std::uint64_t brick = kEmpty;  // never a brick key
+    Mask* mask = &noLeaves;
   };
+
+  // The table's answer for `brick`, remembered as its hint.
+  [[gnu::noinline]] const Hint& find(std::uint64_t brick) const {
+    Hint& hint = hints_[hintOf(brick)];
+    for (std::size_t i = slot(brick);; i = next(i)) {
+      if (keys_[i] == brick) {
+        hint = {brick, &masks_[i]};
+        return hint;
+      }
+      if (keys_[i] == kEmpty) {
+        hint = {brick, &noLeaves};
+        return hint;
+      }
+    }
+  }
+  // Adds the brick of `k` (absent) holding only `k`.
+  [[gnu::noinline]] bool insertBrick(const PclKey& k) {
+    const std::uint64_t brick = brickOf(k);
+    std::size_t i = slot(brick);
+    while (keys_[i] != kEmpty) i = next(i);
+    keys_[i] = brick;
+    masks_[i].w[wordOf(k)] = bitOf(k);
+    hints_[hintOf(brick)] = {brick, &masks_[i]};
+    ++leaves_;
+    if (++bricks_ > limit_) rebuild(keys_.size() + keys_.size() / 2);
+    return true;
+  }
   // Multiply-shift range reduction: capacities need not be powers of two, so growth by 1.5x keeps the
   // table between 50% and 80% full.
   std::size_t slot(std::uint64_t brick) const {
@@ -131,7 +147,7 @@ class BrickSet {
     oldMasks.swap(masks_);
     keys_.assign(capacity, kEmpty);
     masks_.assign(capacity, Mask{});
-    hints_.fill(0);
+    hints_.fill(Hint{});
     limit_ = capacity / 5 * 4;
     for (std::size_t j = 0; j < oldKeys.size(); ++j) {
       if (oldKeys[j] == kEmpty) continue;
@@ -142,84 +158,73 @@ class BrickSet {
     }
   }
   std::vector<std::uint64_t> keys_;  // brick key or kEmpty, by slot
-  std::vector<Mask> masks_;          // the brick's leaves, by slot
+  mutable std::vector<Mask> masks_;  // the brick's leaves, by slot (hints hand out writable pointers)
   std::size_t leaves_ = 0, bricks_ = 0, limit_ = 0;
-  // Slots of recently touched bricks, direct-mapped on the brick's low coordinate bits: a scan's
-  // consecutive calls stay among a few neighbouring bricks. Only hints, checked against the key.
-  static constexpr unsigned kHintBits = 3;
+  // Hints of recently touched bricks, direct-mapped on the brick's low coordinate bits: a scan's
+  // consecutive calls stay among a few neighbouring bricks. Checked against the key before use.
+  static constexpr unsigned kHintBits = 4;
   static constexpr std::uint32_t kHintMask = (1u << kHintBits) - 1;
   static std::size_t hintOf(const PclKey& k) {
     return ((k.x >> 3) & kHintMask) << (2 * kHintBits) | ((k.y >> 3) & kHintMask) << kHintBits |
            ((k.z >> 3) & kHintMask);
   }
-  mutable std::array<std::uint32_t, std::size_t{1} << (3 * kHintBits)> hints_{};
+  static std::size_t hintOf(std::uint64_t brick) {
+    return ((brick >> (2 * kBrickBits)) & kHintMask) << (2 * kHintBits) |
+           ((brick >> kBrickBits) & kHintMask) << kHintBits | (brick & kHintMask);
+  }
+  mutable std::array<Hint, std::size_t{1} << (3 * kHintBits)> hints_{};
 };
 
 class HashMemory final : public VisitedMemory {
  public:
   explicit HashMemory(const MemoryOptions& options)
       : VisitedMemory(options), grid_(options.leafWidth, options.workspace.min, options.workspace.max) {
-    for (int a = 0; a < 3; ++a) {
-      lo_[a] = options.workspace.min[a];
-      hi_[a] = options.workspace.max[a];
-    }
     checkDepth();
   }
   bool occupied(const Eigen::Vector3d& p) const override {
-    if (!PclKeyGrid::within(p, lo_, hi_)) return true;
-    const auto q = PclKeyGrid::toFloat(p);
-    return grid_.inBox(q) && set_.contains(grid_.key(q));
+    const Located at = grid_.locate(p);
+    if (at.place == Place::Inside) [[likely]]
+      return set_.contains(at.key);
+    return at.place == Place::OutsideWorkspace;
   }
-  // Keys first, with a prefetch of each slot, then the look-ups: the misses overlap.
+  // The keys first, then the look-ups.
   void occupiedMany(std::span<const Eigen::Vector3d> points, std::span<bool> answers) const override {
     constexpr std::size_t kChunk = 8;
     for (std::size_t first = 0; first < points.size(); first += kChunk) {
       const std::size_t n = std::min(kChunk, points.size() - first);
-      PclKey keys[kChunk];
-      bool look[kChunk];
-      for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d& p = points[first + i];
-        look[i] = false;
-        if (!PclKeyGrid::within(p, lo_, hi_)) {
-          answers[first + i] = true;
-          continue;
-        }
-        const auto q = PclKeyGrid::toFloat(p);
-        if (!grid_.inBox(q)) {
-          answers[first + i] = false;
-          continue;
-        }
-        keys[i] = grid_.key(q);
-        look[i] = true;
-        set_.prefetch(keys[i]);
-      }
+      Located at[kChunk];
+      for (std::size_t i = 0; i < n; ++i) at[i] = grid_.locate(points[first + i]);
       for (std::size_t i = 0; i < n; ++i)
-        if (look[i]) answers[first + i] = set_.contains(keys[i]);
+        answers[first + i] =
+            at[i].place == Place::Inside ? set_.contains(at[i].key) : at[i].place == Place::OutsideWorkspace;
     }
   }
   bool occupy(const Eigen::Vector3d& p) override {
-    if (!PclKeyGrid::within(p, lo_, hi_)) return false;
-    const auto q = PclKeyGrid::toFloat(p);
-    if (!grid_.inBox(q)) {
-      // The octree grows a level; existing keys move up by the old side on the shifted axes.
-      std::vector<PclKey> keys = set_.drain();
-      grid_.adopt(q, keys.empty(), [&](int axis, std::uint32_t cells) {
-        for (PclKey& k : keys) (axis == 0 ? k.x : axis == 1 ? k.y : k.z) += cells;
-      });
-      checkDepth();
-      for (const PclKey& k : keys) set_.insert(k);
-    }
-    return set_.insert(grid_.key(q));
+    const Located at = grid_.locate(p);
+    if (at.place == Place::Inside) [[likely]]
+      return set_.insert(at.key);
+    return at.place == Place::OutsideWorkspace ? false : grow(p);
   }
   std::size_t occupiedLeaves() const override { return set_.size(); }
   std::size_t bytes() const override { return set_.bytes(); }
 
  private:
+  // occupy() of a point outside the tree's box: the octree grows a level; existing keys move up by the
+  // old side on the shifted axes.
+  [[gnu::noinline]] bool grow(const Eigen::Vector3d& p) {
+    const auto q = PclKeyGrid::toFloat(p);
+    std::vector<PclKey> keys = set_.drain();
+    grid_.adopt(q, keys.empty(), [&](int axis, std::uint32_t cells) {
+      for (PclKey& k : keys) (axis == 0 ? k.x : axis == 1 ? k.y : k.z) += cells;
+    });
+    checkDepth();
+    for (const PclKey& k : keys) set_.insert(k);
+    return set_.insert(grid_.key(q));
+  }
   void checkDepth() const {
     if (grid_.depth() > kBits)
       throw ParameterError("hash memory: more than 2^21 leaves per axis (use a wider --leaf)");
   }
-  double lo_[3], hi_[3];  // the workspace box (inWorkspace)
   PclKeyGrid grid_;
   BrickSet set_;
 };

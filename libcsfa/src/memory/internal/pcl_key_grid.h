@@ -14,6 +14,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace csfa::internal {
 
@@ -21,15 +24,26 @@ struct PclKey {
   std::uint32_t x = 0, y = 0, z = 0;
 };
 
+// Where a point falls: outside the workspace box, inside it but outside the tree's (float-compared) box,
+// or inside both, with its key.
+enum class Place { OutsideWorkspace, OutsideBox, Inside };
+struct Located {
+  Place place = Place::OutsideWorkspace;
+  PclKey key;  // set when place == Inside
+};
+
 class PclKeyGrid {
  public:
   PclKeyGrid(double resolution, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
       : resolution_(resolution), inverse_(1.0 / resolution) {
     for (int a = 0; a < 3; ++a) {
+      workspaceLo_[a] = lo[a];
+      workspaceHi_[a] = hi[a];
       min_[a] = std::min(lo[a], hi[a]);
       max_[a] = std::max(lo[a], hi[a]);
     }
     keyBitSize(/*empty=*/true);
+    setFastBox();
   }
 
   // Float coordinates as PCL stores them.
@@ -75,6 +89,43 @@ class PclKeyGrid {
     return static_cast<std::uint32_t>(d / resolution_);
   }
 
+  // Where p falls, as within(p, workspace) then inBox(toFloat(p)) then key(toFloat(p)) answer it. The
+  // fast way, with the axes side by side in SSE2 lanes (x, y in one register, z twice in another):
+  // q = (p - min) * (1/w), and k = trunc(q + near) is the key when trunc(q - near) is the same integer
+  // and under < k < over on every axis. That range keeps p inside the fast box (setFastBox), so
+  // p is in the workspace and in the tree's box, and the float rounding of p moves PCL's quotient by at
+  // most U / w; with < 1e-9 from either's arithmetic below 2^22, PCL's quotient is within near of q
+  // and truncates to k too. Anything else (near the box's faces, a quotient near an integer, NaN: rare)
+  // takes those three tests themselves.
+  Located locate(const Eigen::Vector3d& p) const {
+#if defined(__SSE2__)
+    const __m128d inverse = _mm_load_pd(lanes_.inverse), near = _mm_load_pd(lanes_.near);
+    const __m128d qxy = _mm_mul_pd(_mm_sub_pd(_mm_loadu_pd(p.data()), _mm_load_pd(lanes_.min)), inverse);
+    const __m128d qzz = _mm_mul_pd(_mm_sub_pd(_mm_set1_pd(p.z()), _mm_load_pd(lanes_.min + 2)), inverse);
+    // Lanes x, y, z, z of trunc(q - near) and trunc(q + near) (out of range or NaN: INT32_MIN).
+    const __m128i below =
+        _mm_unpacklo_epi64(_mm_cvttpd_epi32(_mm_sub_pd(qxy, near)), _mm_cvttpd_epi32(_mm_sub_pd(qzz, near)));
+    const __m128i k =
+        _mm_unpacklo_epi64(_mm_cvttpd_epi32(_mm_add_pd(qxy, near)), _mm_cvttpd_epi32(_mm_add_pd(qzz, near)));
+    const __m128i fast = _mm_and_si128(
+        _mm_cmpeq_epi32(below, k),
+        _mm_and_si128(_mm_cmpgt_epi32(k, _mm_load_si128(reinterpret_cast<const __m128i*>(lanes_.under))),
+                      _mm_cmpgt_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(lanes_.over)), k)));
+    if (_mm_movemask_epi8(fast) == 0xFFFF) [[likely]]
+      return {Place::Inside,
+              {static_cast<std::uint32_t>(_mm_cvtsi128_si32(k)),
+               static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1))),
+               static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 2)))}};
+#endif
+    return locateByTests(p);
+  }
+  [[gnu::noinline]] Located locateByTests(const Eigen::Vector3d& p) const {
+    if (!within(p, workspaceLo_, workspaceHi_)) return {Place::OutsideWorkspace, {}};
+    const FloatPoint q = toFloat(p);
+    if (!inBox(q)) return {Place::OutsideBox, {}};
+    return {Place::Inside, key(q)};
+  }
+
   // adoptBoundingBoxToPoint for a non-empty tree. Calls shift(axis, cells) for every level added on
   // every axis whose minimum moved down by `cells` leaves (existing keys grow by that much).
   template <class Shift>
@@ -88,7 +139,10 @@ class PclKeyGrid {
         upper[a] = p.v[a] >= max_[a];
         violated = violated || lower[a] || upper[a];
       }
-      if (!violated) return;
+      if (!violated) {
+        setFastBox();
+        return;
+      }
       if (defined_) {
         const double side = static_cast<double>(1u << depth_) * resolution_;
         const std::uint32_t cells = 1u << depth_;
@@ -145,10 +199,54 @@ class PclKeyGrid {
     }
   }
 
+  static constexpr double kNear = 1e-7;  // the arithmetic's share of locate()'s near
+
+  // The fast box: the workspace cut to [F, G] on each axis, F the least float >= min, G the greatest
+  // float < max. Rounding to float is monotone and keeps F and G, so a point in it is within the
+  // workspace and its float is in [F, G], inside the tree's box. U bounds |float(p) - p| over it (half a
+  // float ulp below 2^e, doubled); near = 1e-7 + U / w. q(p) is monotone in p, so keys in
+  // [trunc(q(F)) + 2, trunc(q(G)) - 2] (and <= mask_) come from points in the fast box only. A near of
+  // 1/4 or more leaves the range empty.
+  void setFastBox() {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    double fastLo[3], fastHi[3], largest = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      float f = static_cast<float>(min_[a]), g = static_cast<float>(max_[a]);
+      if (static_cast<double>(f) < min_[a]) f = std::nextafter(f, kInf);
+      if (static_cast<double>(g) >= max_[a]) g = std::nextafter(g, -kInf);
+      fastLo[a] = std::max(workspaceLo_[a], static_cast<double>(f));
+      fastHi[a] = std::min(workspaceHi_[a], static_cast<double>(g));
+      largest = std::max({largest, std::abs(fastLo[a]), std::abs(fastHi[a])});
+    }
+    int exponent = 0;
+    std::frexp(largest, &exponent);  // largest < 2^exponent
+    const double near = kNear + std::ldexp(1.0, exponent - 24) * inverse_;
+    const bool usable = near < 0.25 && std::isfinite(largest);
+    for (int lane = 0; lane < 4; ++lane) {
+      const int a = std::min(lane, 2);
+      lanes_.min[lane] = min_[a];
+      const double first = std::floor((fastLo[a] - min_[a]) * inverse_) + 2;
+      const double last = std::min({std::floor((fastHi[a] - min_[a]) * inverse_) - 2, double(mask_), 0x1p22});
+      lanes_.under[lane] = usable && first <= last ? static_cast<std::int32_t>(first) - 1
+                                                   : std::numeric_limits<std::int32_t>::max();
+      lanes_.over[lane] = usable && first <= last ? static_cast<std::int32_t>(last) + 1
+                                                  : std::numeric_limits<std::int32_t>::min();
+    }
+    for (int lane = 0; lane < 2; ++lane) {
+      lanes_.inverse[lane] = inverse_;
+      lanes_.near[lane] = near;
+    }
+  }
+
   void setMask() { mask_ = depth_ >= 32 ? 0xFFFFFFFFu : ((1u << depth_) - 1u); }
 
   double resolution_, inverse_;
   double min_[3], max_[3];
+  double workspaceLo_[3], workspaceHi_[3];  // the workspace box within() tests
+  struct alignas(16) Lanes {  // locate()'s constants in its lanes (x, y, z, z; inverse and near twice)
+    double min[4], inverse[2], near[2];
+    std::int32_t under[4], over[4];  // the fast keys: under < k < over
+  } lanes_;
   unsigned depth_ = 0;
   std::uint32_t mask_ = 0;  // the key bits the tree reads: 2^depth - 1
   bool defined_ = true;
