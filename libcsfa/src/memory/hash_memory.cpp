@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "csfa/error.h"
@@ -55,24 +56,20 @@ Mask noLeaves;
 class BrickSet {
  public:
   BrickSet() { rebuild(64); }
+  // The brick's hint first; the table (then the hint is rewritten) only when it names another brick.
+  // The rare paths are calls of their own, so the common one saves no registers.
   bool contains(const PclKey& k) const {
-    const std::uint64_t brick = brickOf(k);
     const Hint& hint = hints_[hintOf(k)];
-    const Mask* mask = hint.brick == brick ? hint.mask : find(brick).mask;
-    return (mask->w[wordOf(k)] & bitOf(k)) != 0;
+    if (hint.brick == brickOf(k)) [[likely]]
+      return (hint.mask->w[wordOf(k)] & bitOf(k)) != 0;
+    return containsMissed(k);
   }
   // Returns true if `k` was not there.
   bool insert(const PclKey& k) {
-    const std::uint64_t brick = brickOf(k), bit = bitOf(k);
     const Hint& hint = hints_[hintOf(k)];
-    Mask* mask = hint.brick == brick ? hint.mask : find(brick).mask;
-    if (mask == &noLeaves) [[unlikely]]
-      return insertBrick(k);
-    std::uint64_t& w = mask->w[wordOf(k)];
-    const bool fresh = (w & bit) == 0;
-    w |= bit;
-    leaves_ += fresh;
-    return fresh;
+    if (hint.brick == brickOf(k) && hint.mask != &noLeaves) [[likely]]
+      return setBit(*hint.mask, k);
+    return insertMissed(k);
   }
   std::size_t size() const { return leaves_; }
   std::size_t bytes() const {
@@ -109,7 +106,7 @@ class BrickSet {
   };
 
   // The table's answer for `brick`, remembered as its hint.
-  [[gnu::noinline]] const Hint& find(std::uint64_t brick) const {
+  const Hint& find(std::uint64_t brick) const {
     Hint& hint = hints_[hintOf(brick)];
     for (std::size_t i = slot(brick);; i = next(i)) {
       if (keys_[i] == brick) {
@@ -122,8 +119,22 @@ class BrickSet {
       }
     }
   }
+  [[gnu::noinline]] bool containsMissed(const PclKey& k) const {
+    return (find(brickOf(k)).mask->w[wordOf(k)] & bitOf(k)) != 0;
+  }
+  [[gnu::noinline]] bool insertMissed(const PclKey& k) {
+    Mask* mask = find(brickOf(k)).mask;
+    return mask == &noLeaves ? insertBrick(k) : setBit(*mask, k);
+  }
+  bool setBit(Mask& mask, const PclKey& k) {
+    std::uint64_t& w = mask.w[wordOf(k)];
+    const bool fresh = (w & bitOf(k)) == 0;
+    w |= bitOf(k);
+    leaves_ += fresh;
+    return fresh;
+  }
   // Adds the brick of `k` (absent) holding only `k`.
-  [[gnu::noinline]] bool insertBrick(const PclKey& k) {
+  bool insertBrick(const PclKey& k) {
     const std::uint64_t brick = brickOf(k);
     std::size_t i = slot(brick);
     while (keys_[i] != kEmpty) i = next(i);
@@ -181,37 +192,36 @@ class HashMemory final : public VisitedMemory {
       : VisitedMemory(options), grid_(options.leafWidth, options.workspace.min, options.workspace.max) {
     checkDepth();
   }
-  bool occupied(const Eigen::Vector3d& p) const override {
-    const Located at = grid_.locate(p);
-    if (at.place == Place::Inside) [[likely]]
-      return set_.contains(at.key);
-    return at.place == Place::OutsideWorkspace;
-  }
-  // The keys first, then the look-ups.
+  bool occupied(const Eigen::Vector3d& p) const override { return lookUp(p); }
+  // One look-up after another: no branch depends on an answer, so their loads overlap.
   void occupiedMany(std::span<const Eigen::Vector3d> points, std::span<bool> answers) const override {
-    constexpr std::size_t kChunk = 8;
-    for (std::size_t first = 0; first < points.size(); first += kChunk) {
-      const std::size_t n = std::min(kChunk, points.size() - first);
-      Located at[kChunk];
-      for (std::size_t i = 0; i < n; ++i) at[i] = grid_.locate(points[first + i]);
-      for (std::size_t i = 0; i < n; ++i)
-        answers[first + i] =
-            at[i].place == Place::Inside ? set_.contains(at[i].key) : at[i].place == Place::OutsideWorkspace;
-    }
+    for (std::size_t i = 0; i < points.size(); ++i) answers[i] = lookUp(points[i]);
   }
   bool occupy(const Eigen::Vector3d& p) override {
-    const Located at = grid_.locate(p);
-    if (at.place == Place::Inside) [[likely]]
-      return set_.insert(at.key);
-    return at.place == Place::OutsideWorkspace ? false : grow(p);
+    if (const std::optional<PclKey> k = grid_.fastKey(p)) [[likely]]
+      return set_.insert(*k);
+    return occupyByTests(p);
   }
   std::size_t occupiedLeaves() const override { return set_.size(); }
   std::size_t bytes() const override { return set_.bytes(); }
 
  private:
-  // occupy() of a point outside the tree's box: the octree grows a level; existing keys move up by the
-  // old side on the shifted axes.
-  [[gnu::noinline]] bool grow(const Eigen::Vector3d& p) {
+  bool lookUp(const Eigen::Vector3d& p) const {
+    if (const std::optional<PclKey> k = grid_.fastKey(p)) [[likely]]
+      return set_.contains(*k);
+    return occupiedByTests(p);
+  }
+  // The rare points (near the faces of the boxes, a quotient near an integer), by locate().
+  [[gnu::noinline]] bool occupiedByTests(const Eigen::Vector3d& p) const {
+    const Located at = grid_.locate(p);
+    return at.place == Place::Inside ? set_.contains(at.key) : at.place == Place::OutsideWorkspace;
+  }
+  [[gnu::noinline]] bool occupyByTests(const Eigen::Vector3d& p) {
+    const Located at = grid_.locate(p);
+    if (at.place == Place::Inside) return set_.insert(at.key);
+    if (at.place == Place::OutsideWorkspace) return false;
+    // Outside the tree's box: the octree grows a level; existing keys move up by the old side on the
+    // shifted axes.
     const auto q = PclKeyGrid::toFloat(p);
     std::vector<PclKey> keys = set_.drain();
     grid_.adopt(q, keys.empty(), [&](int axis, std::uint32_t cells) {

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -98,6 +99,11 @@ class PclKeyGrid {
   // and truncates to k too. Anything else (near the box's faces, a quotient near an integer, NaN: rare)
   // takes those three tests themselves.
   Located locate(const Eigen::Vector3d& p) const {
+    if (const std::optional<PclKey> k = fastKey(p)) return {Place::Inside, *k};
+    return locateByTests(p);
+  }
+  // locate()'s fast way alone: the key, or nullopt where locate() takes the three tests.
+  std::optional<PclKey> fastKey(const Eigen::Vector3d& p) const {
 #if defined(__SSE2__)
     const __m128d inverse = _mm_load_pd(lanes_.inverse), near = _mm_load_pd(lanes_.near);
     const __m128d qxy = _mm_mul_pd(_mm_sub_pd(_mm_loadu_pd(p.data()), _mm_load_pd(lanes_.min)), inverse);
@@ -112,12 +118,11 @@ class PclKeyGrid {
         _mm_and_si128(_mm_cmpgt_epi32(k, _mm_load_si128(reinterpret_cast<const __m128i*>(lanes_.under))),
                       _mm_cmpgt_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(lanes_.over)), k)));
     if (_mm_movemask_epi8(fast) == 0xFFFF) [[likely]]
-      return {Place::Inside,
-              {static_cast<std::uint32_t>(_mm_cvtsi128_si32(k)),
-               static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1))),
-               static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 2)))}};
+      return PclKey{static_cast<std::uint32_t>(_mm_cvtsi128_si32(k)),
+                    static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1))),
+                    static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 2)))};
 #endif
-    return locateByTests(p);
+    return std::nullopt;
   }
   [[gnu::noinline]] Located locateByTests(const Eigen::Vector3d& p) const {
     if (!within(p, workspaceLo_, workspaceHi_)) return {Place::OutsideWorkspace, {}};
