@@ -25,6 +25,10 @@ endforeach()
 if(TARGET test_planner)
   target_include_directories(test_planner PRIVATE ${PROJECT_SOURCE_DIR}/libcsfa/src)
 endif()
+# The memory tests compare the hash's fast key arithmetic with PCL's (libcsfa/src/memory/internal).
+if(TARGET test_memory)
+  target_include_directories(test_memory PRIVATE ${PROJECT_SOURCE_DIR}/libcsfa/src)
+endif()
 # The robot tests check the UR10e kinematics against orocos-KDL (Debian liborocos-kdl-dev).
 if(TARGET test_robot)
   find_package(orocos_kdl REQUIRED)

@@ -173,7 +173,7 @@ class BrickSet {
   std::size_t leaves_ = 0, bricks_ = 0, limit_ = 0;
   // Hints of recently touched bricks, direct-mapped on the brick's low coordinate bits: a scan's
   // consecutive calls stay among a few neighbouring bricks. Checked against the key before use.
-  static constexpr unsigned kHintBits = 4;
+  static constexpr unsigned kHintBits = 3;
   static constexpr std::uint32_t kHintMask = (1u << kHintBits) - 1;
   static std::size_t hintOf(const PclKey& k) {
     return ((k.x >> 3) & kHintMask) << (2 * kHintBits) | ((k.y >> 3) & kHintMask) << kHintBits |

@@ -172,6 +172,7 @@ class PclKeyGrid {
   }
 
   unsigned depth() const { return depth_; }
+  double minimum(int axis) const { return min_[axis]; }  // the tree box's minimum: leaf planes min + k w
   // Whether the double point lies in [lo, hi] on every axis (Aabb::contains without branches).
   static bool within(const Eigen::Vector3d& p, const double (&lo)[3], const double (&hi)[3]) {
     return (p.x() >= lo[0]) & (p.y() >= lo[1]) & (p.z() >= lo[2]) & (p.x() <= hi[0]) & (p.y() <= hi[1]) &
