@@ -76,9 +76,9 @@ TEST(PclKeyGrid, FastKeysAreTheKeysOfTheThreeTests) {
       {1.0, {-20, -30, -5}, {45, 17, 12}},
       {0.5773502691896258, {-170, -170, -20}, {170, 170, 180}},  // the bowl's Eq. (3) leaf at d = 1
       {1.73205, {-200.5, -180.25, -60}, {190, 170, 90}},
-      {0.1, {0, 0, 0}, {6.4, 6.4, 6.4}},          // 2^6 leaves: no re-centring slack
+      {0.1, {0, 0, 0}, {6.4, 6.4, 6.4}},           // 2^6 leaves: no re-centring slack
       {2.5, {-1000, 3, 7}, {1000, 43, 9}, false},  // under a leaf thick: never the fast way
-      {0.01, {5000, 5000, 0}, {5005, 5010, 2}},   // far from the origin: float ulp ~ 5e-4 leaves
+      {0.01, {5000, 5000, 0}, {5005, 5010, 2}},    // far from the origin: float ulp ~ 5e-4 leaves
       {3.0, {-1600, -1600, -50}, {1600, 1600, 50}},
   };
   std::uint64_t seed = 1;

@@ -96,8 +96,8 @@ class PclKeyGrid {
   // and under < k < over on every axis. That range keeps p inside the fast box (setFastBox), so
   // p is in the workspace and in the tree's box, and the float rounding of p moves PCL's quotient by at
   // most U / w; with < 1e-9 from either's arithmetic below 2^22, PCL's quotient is within near of q
-  // and truncates to k too. Anything else (near the box's faces, a quotient near an integer, NaN: rare)
-  // takes those three tests themselves.
+  // and truncates to k too. In the range but near an integer, the key is PCL's division in the same
+  // lanes. Anything else (near the boxes' faces, NaN: rare) takes those three tests themselves.
   Located locate(const Eigen::Vector3d& p) const {
     if (const std::optional<PclKey> k = fastKey(p)) return {Place::Inside, *k};
     return locateByTests(p);
@@ -113,17 +113,32 @@ class PclKeyGrid {
         _mm_unpacklo_epi64(_mm_cvttpd_epi32(_mm_sub_pd(qxy, near)), _mm_cvttpd_epi32(_mm_sub_pd(qzz, near)));
     const __m128i k =
         _mm_unpacklo_epi64(_mm_cvttpd_epi32(_mm_add_pd(qxy, near)), _mm_cvttpd_epi32(_mm_add_pd(qzz, near)));
-    const __m128i fast = _mm_and_si128(
-        _mm_cmpeq_epi32(below, k),
+    const __m128i inRange =
         _mm_and_si128(_mm_cmpgt_epi32(k, _mm_load_si128(reinterpret_cast<const __m128i*>(lanes_.under))),
-                      _mm_cmpgt_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(lanes_.over)), k)));
-    if (_mm_movemask_epi8(fast) == 0xFFFF) [[likely]]
-      return PclKey{static_cast<std::uint32_t>(_mm_cvtsi128_si32(k)),
-                    static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1))),
-                    static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 2)))};
-#endif
+                      _mm_cmpgt_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(lanes_.over)), k));
+    if (_mm_movemask_epi8(_mm_and_si128(inRange, _mm_cmpeq_epi32(below, k))) == 0xFFFF) [[likely]]
+      return lanes(k);
+    if (_mm_movemask_epi8(inRange) != 0xFFFF) return std::nullopt;
+    // In the fast box but a quotient near an integer (points on leaf planes): PCL's own division of the
+    // float coordinates, in the same lanes.
+    const __m128d resolution = _mm_load_pd(lanes_.resolution);
+    const __m128d fxy = _mm_cvtps_pd(_mm_cvtpd_ps(_mm_loadu_pd(p.data())));
+    const __m128d fzz = _mm_cvtps_pd(_mm_cvtpd_ps(_mm_set1_pd(p.z())));
+    const __m128i divided = _mm_unpacklo_epi64(
+        _mm_cvttpd_epi32(_mm_div_pd(_mm_sub_pd(fxy, _mm_load_pd(lanes_.min)), resolution)),
+        _mm_cvttpd_epi32(_mm_div_pd(_mm_sub_pd(fzz, _mm_load_pd(lanes_.min + 2)), resolution)));
+    return lanes(_mm_and_si128(divided, _mm_set1_epi32(static_cast<int>(mask_))));
+#else
     return std::nullopt;
+#endif
   }
+#if defined(__SSE2__)
+  static PclKey lanes(__m128i k) {  // lanes x, y, z of k
+    return {static_cast<std::uint32_t>(_mm_cvtsi128_si32(k)),
+            static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1))),
+            static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(k, 2)))};
+  }
+#endif
   [[gnu::noinline]] Located locateByTests(const Eigen::Vector3d& p) const {
     if (!within(p, workspaceLo_, workspaceHi_)) return {Place::OutsideWorkspace, {}};
     const FloatPoint q = toFloat(p);
@@ -240,6 +255,7 @@ class PclKeyGrid {
     }
     for (int lane = 0; lane < 2; ++lane) {
       lanes_.inverse[lane] = inverse_;
+      lanes_.resolution[lane] = resolution_;
       lanes_.near[lane] = near;
     }
   }
@@ -250,7 +266,7 @@ class PclKeyGrid {
   double min_[3], max_[3];
   double workspaceLo_[3], workspaceHi_[3];  // the workspace box within() tests
   struct alignas(16) Lanes {  // locate()'s constants in its lanes (x, y, z, z; inverse and near twice)
-    double min[4], inverse[2], near[2];
+    double min[4], inverse[2], near[2], resolution[2];
     std::int32_t under[4], over[4];  // the fast keys: under < k < over
   } lanes_;
   unsigned depth_ = 0;
