@@ -3,7 +3,8 @@
 // array at the same index). The leaf keys are PCL's own octree keys (internal/pcl_key_grid.h), so this
 // backend answers every query exactly as the octree does; only the container differs. 72 bytes per
 // slot, load kept in (0.5, 0.8]: 90-144 bytes per brick, i.e. about 1-2 bytes per leaf on a scanned
-// surface (a brick cut by a surface holds ~64-128 visited leaves) and at most 144 for isolated leaves.
+// surface (a brick cut by a surface holds ~64-128 visited leaves) and at most 144 for isolated leaves;
+// plus 8 KB of brick hints in the object itself (not in bytes()).
 #include "memory/internal/hash_memory.h"
 
 #include <algorithm>
