@@ -11,6 +11,7 @@
 //   ./experiments/path_order --out ../notebooks-exports/path-order [--robot] [--pieces ...] [--orders ...]
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -96,14 +97,19 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Output folder");
   app.add_flag("--robot", robot,
                "Also drive the UR10e on the --online rows (scan time, push-backs, transits)");
-  app.add_option("--pieces", pieces, "Pieces to scan");
+  app.add_option("--pieces", pieces, "Pieces to scan")->delimiter(',');
   std::vector<std::string> orders{"lifo", "scanline", "shortest"};
-  app.add_option("--orders", orders, "Probe orders to run (lifo, scanline, shortest)");
+  app.add_option("--orders", orders, "Probe orders to run (lifo, scanline, shortest)")->delimiter(',');
+  std::vector<std::string> memories{"eq3", "online"};
+  app.add_option("--memories", memories, "Memories to run (eq3: the Eq. (3) leaf, online)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"eq3", "online"}));
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
   std::vector<Row> rows;
   for (const std::string& piece : pieces)
-    for (bool online : {false, true})
+    for (bool online : {false, true}) {
+      if (std::find(memories.begin(), memories.end(), online ? "online" : "eq3") == memories.end()) continue;
       for (const std::string& name : orders) {
         const csfa::ProbeOrder order = csfa::parseProbeOrder(name);
         rows.push_back(run(piece, online, order, robot && online));
@@ -112,6 +118,7 @@ int main(int argc, char** argv) {
                   << 100 * r.rearrangementShare << " % in moves > 2d, coverage " << 100 * r.coverage
                   << " %\n";
       }
+    }
   write(rows, out);
   return 0;
 }
