@@ -308,14 +308,17 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
     extension = r.extension;
   }
   const double d = options.step;
+  Eigen::Vector3d targets[4];
+  for (int k = 0; k < 4; ++k) targets[k] = p + d * directions[k];
+  bool occupied[4];
+  memory->occupiedMany(targets, occupied);  // nothing is inserted between the four look-ups
   for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector3d& dir = directions[k];
-    const Eigen::Vector3d q = p + d * dir;
+    const Eigen::Vector3d& q = targets[k];
     if (!options.workspace.contains(q)) {
       ++result.outsideWorkspace;
       continue;
     }
-    if (memory->occupied(q)) {
+    if (occupied[k]) {
       drop(q);
       continue;
     }
