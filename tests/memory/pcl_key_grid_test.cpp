@@ -6,6 +6,8 @@
 #include <limits>
 #include <random>
 
+#include "support/one_step_aside.h"
+
 namespace csfa::internal {
 namespace {
 
@@ -30,23 +32,7 @@ void compareWithTests(PclKeyGrid& grid, const Eigen::Vector3d& lo, const Eigen::
       if (kind < 5) c = grid.minimum(a) + std::round((c - grid.minimum(a)) / w) * w;  // a leaf plane
       if (kind == 5) c = lo[a];
       if (kind == 6) c = hi[a];
-      switch (pick(rng) % 5) {
-        case 0:
-          c = std::nextafter(static_cast<float>(c), std::numeric_limits<float>::infinity());
-          break;
-        case 1:
-          c = std::nextafter(static_cast<float>(c), -std::numeric_limits<float>::infinity());
-          break;
-        case 2:
-          c = std::nextafter(c, 1e300);
-          break;
-        case 3:
-          c = std::nextafter(c, -1e300);
-          break;
-        default:
-          break;
-      }
-      p[a] = c;
+      p[a] = test::oneStepAside(c, pick(rng) % 5);
     }
     const Located byTests = grid.locateByTests(p), at = grid.locate(p);
     ASSERT_EQ(static_cast<int>(at.place), static_cast<int>(byTests.place)) << p.transpose();

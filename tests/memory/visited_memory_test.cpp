@@ -10,6 +10,7 @@
 #include "csfa/memory/memory_trace.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/scan/simulated_scan.h"
+#include "support/one_step_aside.h"
 
 namespace csfa {
 namespace {
@@ -51,20 +52,9 @@ void compareOnBoundaryPoints(double w, const Eigen::Vector3d& lo, const Eigen::V
       default:
         break;  // anywhere
     }
-    switch (pick(rng) % 4) {
-      case 0:
-        c = std::nextafter(static_cast<float>(c), std::numeric_limits<float>::infinity());
-        break;
-      case 1:
-        c = std::nextafter(static_cast<float>(c), -std::numeric_limits<float>::infinity());
-        break;
-      case 2:
-        c = std::nextafter(c, pick(rng) < 4 ? 1e300 : -1e300);
-        break;
-      default:
-        break;
-    }
-    return c;
+    // A float step either way, a double step up or down, or none.
+    const int how = pick(rng) % 4;
+    return test::oneStepAside(c, how < 2 ? how : how == 2 ? (pick(rng) < 4 ? 2 : 3) : -1);
   };
   for (int i = 0; i < 60000; ++i) {
     const Eigen::Vector3d p(coordinate(0), coordinate(1), coordinate(2));

@@ -53,6 +53,21 @@ struct Rig {
   Aabb workspace{Eigen::Vector3d(-300, -300, -100), Eigen::Vector3d(300, 300, 100)};
 };
 
+// The smallest distance ahead of the TCP, in 0.25 mm steps below `limit`, at which a point on the tool
+// axis is clear of the arm at q (grown by the avoidance margin); `limit` when none is.
+double clearAhead(const Rig& rig, const JointVector& q, double limit) {
+  const Ur10e& k = rig.arm.kinematics();
+  const Eigen::Isometry3d tcp = k.toolPose(q);
+  double ahead = 0.0;
+  for (; ahead < limit; ahead += 0.25) {
+    PointObstacle probe(rig.avoid.margin);
+    const std::vector<Eigen::Vector3d> one{tcp.translation() + ahead * tcp.linear().col(2)};
+    probe.add(one);
+    if (probe.clearance(k, q, rig.geometry) >= rig.geometry.contactTolerance) break;
+  }
+  return ahead;
+}
+
 TEST(BlockedTarget, EveryBranchInsideTheDiscoveredPointsIsSkippedAndNotExecuted) {
   for (const bool measure : {false, true}) {
     Rig rig;
@@ -112,13 +127,7 @@ TEST(BlockedTarget, ClearFartherOutIsMeasuredFromTheShiftedStandoff) {
   const Eigen::Vector3d axis = tcp.linear().col(2);
   // A point on the tool axis ahead of the TCP, placed where the pose just touches it (the smallest
   // distance ahead at which the grown point is clear, less 1 mm): 4 mm farther out it is clear.
-  double ahead = 0.0;
-  for (; ahead < 60.0; ahead += 0.25) {
-    PointObstacle probe(rig.avoid.margin);
-    const std::vector<Eigen::Vector3d> one{tcp.translation() + ahead * axis};
-    probe.add(one);
-    if (probe.clearance(k, q, rig.geometry) >= rig.geometry.contactTolerance) break;
-  }
+  const double ahead = clearAhead(rig, q, 60.0);
   ASSERT_GT(ahead, 1.0);
   ASSERT_LT(ahead, 60.0);
   rig.discovered.push_back(tcp.translation() + (ahead - 1.0) * axis);
@@ -180,15 +189,7 @@ TEST(BlockedTarget, TheSecondTiltRingMeasuresWhatTheFirstDoesNot) {
   Rig probe;
   const Ur10e& k = probe.arm.kinematics();
   const JointVector q = down(0.0);
-  const Eigen::Isometry3d tcp = k.toolPose(q);
-  const Eigen::Vector3d axis = tcp.linear().col(2);
-  double ahead = 0.0;  // the smallest distance ahead of the TCP at which a point on the axis is clear
-  for (; ahead < 30.0; ahead += 0.25) {
-    PointObstacle o(probe.avoid.margin);
-    const std::vector<Eigen::Vector3d> one{tcp.translation() + ahead * axis};
-    o.add(one);
-    if (o.clearance(k, q, probe.geometry) >= probe.geometry.contactTolerance) break;
-  }
+  const double ahead = clearAhead(probe, q, 30.0);
   ASSERT_GT(ahead, 1.0);
   ASSERT_LT(ahead, 29.0);
   const Hypothesis h = targetAt(k, q);
