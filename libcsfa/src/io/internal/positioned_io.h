@@ -13,30 +13,31 @@
 
 namespace csfa::internal {
 
-// Reads `size` bytes at offset `at` into `out`; throws InputError("<what> failed (<errno text>)").
-inline void readAllAt(int fd, void* out, std::size_t size, off_t at, const std::string& what) {
-  char* p = static_cast<char*>(out);
+// pread / pwrite of `size` bytes at offset `at`, repeated until all are moved; EINTR is retried, an
+// error or end of file throws InputError("<what> failed (<reason>)").
+template <class Byte, class Transfer>
+void transferAllAt(Transfer transfer, int fd, Byte* p, std::size_t size, off_t at, const std::string& what) {
   while (size > 0) {
-    const ssize_t n = ::pread(fd, p, size, at);
+    const ssize_t n = transfer(fd, p, size, at);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw InputError(what + " failed (" + std::strerror(errno) + ")");
+    if (n <= 0)
+      throw InputError(what + " failed (" +
+                       (n == 0 ? "no bytes transferred: end of file or full device" : std::strerror(errno)) +
+                       ")");
     p += n;
     size -= static_cast<std::size_t>(n);
     at += n;
   }
 }
 
-// Writes `size` bytes of `data` at offset `at`; throws InputError("<what> failed (<errno text>)").
+// Reads `size` bytes at offset `at` into `out`.
+inline void readAllAt(int fd, void* out, std::size_t size, off_t at, const std::string& what) {
+  transferAllAt(::pread, fd, static_cast<char*>(out), size, at, what);
+}
+
+// Writes `size` bytes of `data` at offset `at`.
 inline void writeAllAt(int fd, const void* data, std::size_t size, off_t at, const std::string& what) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::pwrite(fd, p, size, at);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw InputError(what + " failed (" + std::strerror(errno) + ")");
-    p += n;
-    size -= static_cast<std::size_t>(n);
-    at += n;
-  }
+  transferAllAt(::pwrite, fd, static_cast<const char*>(data), size, at, what);
 }
 
 }  // namespace csfa::internal
