@@ -21,8 +21,9 @@
 // (piece, base, policy): true collisions (moves that touch), min clearance mm, coverage, robot scan
 // time s (motion + dwell), transits, unwinds, avoidance (planned transits, planned steps, via the safe
 // point, IK-branch changes, blocked, skipped and shifted-stand-off targets), the measuring
-// configurations in contact with the mesh (moves that end at a probe, checked at their end only), and
-// the wall seconds of the scan and of the check. Scans run in parallel (TBB); each is deterministic, so
+// configurations in contact with the mesh (moves that end at a probe, checked at their end only), the
+// coverage of the readings taken at every other probe (coverage_clear), and the wall seconds of the
+// scan and of the check. Scans run in parallel (TBB); each is deterministic, so
 // the table equals a serial run's apart from the seconds columns.
 //
 // Part of the table: --pieces P1,P2 and --policies avoid,... run only those rows; with --merge the rows
@@ -63,7 +64,6 @@ struct Row {
   int policy = 0;
   std::string error;
   csfa::SimulatedScan scan;
-  std::size_t measuringContacts = 0;
 };
 
 csfa::SimulatedScanOptions optionsFor(const csfa::meshes::PieceInfo& piece, const Eigen::Vector3d& base,
@@ -89,8 +89,9 @@ std::string baseName(const Eigen::Vector3d& b) {
 const char* const kHeader =
     "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
     "planned_transits,planned_moves,via_safe_point,branch_changes,blocked_targets,scan_wall_s,check_wall_s,"
-    "skipped_targets,shifted_standoffs,measuring_contacts,tilted_poses,camera_points,seen_targets";
-constexpr std::size_t kColumns = 23;
+    "skipped_targets,shifted_standoffs,measuring_contacts,tilted_poses,camera_points,seen_targets,coverage_"
+    "clear";
+constexpr std::size_t kColumns = 24;
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -98,17 +99,6 @@ std::vector<std::string> split(const std::string& line) {
   for (std::string f; std::getline(in, f, ',');) out.push_back(f);
   if (!line.empty() && line.back() == ',') out.emplace_back();
   return out;
-}
-
-// The measuring configurations (moves that end at a probe) in contact with the mesh.
-std::size_t measuringContacts(const csfa::TriangleMesh& mesh, const csfa::SimulatedScanOptions& o,
-                              const csfa::RobotScanReport& report) {
-  const csfa::ArmObstacle truth = csfa::ArmObstacle::fromMesh(mesh);
-  const csfa::Ur10e arm(csfa::ur10eOptions(o.robot));
-  std::size_t n = 0;
-  for (const csfa::RobotMove& m : report.moves)
-    if (m.probe >= 0 && truth.clearance(arm, m.q, o.robot.geometry) < o.robot.geometry.contactTolerance) ++n;
-  return n;
 }
 
 // One table.csv row (kColumns fields).
@@ -124,11 +114,11 @@ std::vector<std::string> csvFields(const Row& r) {
   const csfa::AvoidanceReport a = rr.avoidance.value_or(csfa::AvoidanceReport{});
   char line[512];
   std::snprintf(line, sizeof line,
-                "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu,%zu,%zu,%zu",
+                "%zu,%zu,%.1f,%.4f,%.1f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.2f,%.2f,%zu,%zu,%zu,%zu,%zu,%zu,%.4f",
                 t.collisions, rr.moves.size(), t.minClearance, r.scan.coverage.coverage, rr.totalSeconds(),
                 rr.transits, rr.unwinds, a.plannedTransits, a.plannedMoves, a.viaSafePoint, a.branchChanges,
                 a.blockedTargets, r.scan.scanSeconds, t.seconds, a.skippedTargets, a.shiftedStandoffs,
-                r.measuringContacts, a.tiltedPoses, a.cameraPoints, a.seenTargets);
+                t.measuringContacts, a.tiltedPoses, a.cameraPoints, a.seenTargets, t.clearCoverage);
   for (const std::string& v : split(line)) f.push_back(v);
   return f;
 }
@@ -138,9 +128,10 @@ std::string mdLine(std::vector<std::string> f) {
   f.resize(kColumns);
   const auto or_ = [](const std::string& v) { return v.empty() ? std::string("-") : v; };
   if (f[3].rfind("error", 0) == 0)
-    return "| " + f[0] + " | " + f[1] + " | " + f[2] + " | " + f[3] + " |||||||||||";
-  char cov[32], time[32], mclr[32];
+    return "| " + f[0] + " | " + f[1] + " | " + f[2] + " | " + f[3] + " ||||||||||||";
+  char cov[32], time[32], mclr[32], clear[32] = "-";
   std::snprintf(cov, sizeof cov, "%.2f%%", 100.0 * std::stod(f[6]));
+  if (!f[23].empty()) std::snprintf(clear, sizeof clear, "%.2f%%", 100.0 * std::stod(f[23]));
   std::snprintf(time, sizeof time, "%.0f", std::stod(f[7]));
   std::snprintf(mclr, sizeof mclr, "%.1f", std::stod(f[5]));
   const std::string avoid = f[2] == "avoid" ? f[10] + " / " + f[11] + " / " + f[12] + " / " + f[13] + " / " +
@@ -148,8 +139,8 @@ std::string mdLine(std::vector<std::string> f) {
                                                   or_(f[20]) + " / " + or_(f[21]) + " / " + or_(f[22])
                                             : "-";
   return "| " + f[0] + " | " + f[1] + " | " + f[2] + " | " + f[3] + " | " + or_(f[19]) + " | " + f[4] +
-         " | " + mclr + " | " + cov + " | " + time + " | " + f[8] + " | " + f[9] + " | " + avoid + " | " +
-         f[15] + " | " + f[16] + " |";
+         " | " + mclr + " | " + cov + " | " + clear + " | " + time + " | " + f[8] + " | " + f[9] + " | " +
+         avoid + " | " + f[15] + " | " + f[16] + " |";
 }
 
 // Writes table.csv and table.md. With `merge`, the rows of the table.csv already in `dir` are kept in
@@ -178,9 +169,10 @@ void writeTables(const std::vector<Row>& rows, const std::filesystem::path& dir,
   std::ofstream csv(dir / "table.csv"), md(dir / "table.md");
   csv << kHeader << '\n';
   md << "| piece | base mm | policy | collisions | at measuring poses | moves | min clear. mm | coverage | "
+        "coverage at clear poses | "
         "scan time s | transits | unwinds | planned tr. / steps / via safe / branch / blocked / skipped / "
         "shifted / tilted / camera points / seen targets | scan wall s | check wall s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::vector<std::string>& f : table) {
     f.resize(kColumns);
     for (std::size_t i = 0; i < f.size(); ++i) csv << (i ? "," : "") << f[i];
@@ -245,7 +237,6 @@ int main(int argc, char** argv) {
       const csfa::SimulatedScanOptions o =
           optionsFor(csfa::meshes::pieceInfo(r.piece), r.base, r.policy, step, motionLimit);
       r.scan = csfa::simulateScan(mesh, o);
-      if (r.scan.robot) r.measuringContacts = measuringContacts(mesh, o, *r.scan.robot);
     } catch (const std::exception& e) {
       r.error = e.what();
     }

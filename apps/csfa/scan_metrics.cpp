@@ -51,6 +51,9 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
     out["min_clearance_mm"] = rr.truth->minClearance;
     out["colliding_moves"] = rr.truth->collidingMoves;
     out["collision_samples"] = rr.truth->samples;
+    out["measuring_contacts"] = rr.truth->measuringContacts;
+    out["contact_probes"] = rr.truth->contactProbes;
+    out["coverage_clear"] = rr.truth->clearCoverage;
   }
   if (rr.avoidance) {
     const AvoidanceReport& a = *rr.avoidance;

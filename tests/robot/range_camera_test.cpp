@@ -1,7 +1,8 @@
 // The avoidance's environmental sensing (robot/range_camera.h): the range camera returns points on the
 // surface it images, thinned and repeatable for a seed; a measuring pose against surface that only the
 // camera has seen is refused; on a small bowl where the avoidance without it still measures from poses
-// that touch the part, with it no measuring pose touches.
+// that touch the part, with it no measuring pose touches. The true check counts the readings taken in
+// contact and leaves them out of the clear coverage.
 #include "csfa/robot/range_camera.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <tuple>
 
 #include "csfa/meshes/test_pieces.h"
+#include "csfa/metrics/coverage.h"
 #include "csfa/raycast/embree_scene.h"
 #include "csfa/robot/collision_model.h"
 #include "csfa/robot/motion_policy.h"
@@ -214,13 +216,16 @@ TEST(RangeCamera, ASkippedTargetIsFollowedBySeenSurfaceBeyondIt) {
   }
 }
 
-std::size_t measuringContacts(const TriangleMesh& mesh, const SimulatedScan& s, const RobotSetup& setup) {
+// The probes measured at a configuration in contact with the mesh, found here move by move.
+std::set<std::int64_t> contactProbes(const TriangleMesh& mesh, const SimulatedScan& s,
+                                     const RobotSetup& setup) {
   const ArmObstacle truth = ArmObstacle::fromMesh(mesh);
   const Ur10e arm(ur10eOptions(setup));
-  std::size_t n = 0;
+  std::set<std::int64_t> out;
   for (const RobotMove& m : s.robot->moves)
-    if (m.probe >= 0 && truth.clearance(arm, m.q, setup.geometry) < setup.geometry.contactTolerance) ++n;
-  return n;
+    if (m.probe >= 0 && truth.clearance(arm, m.q, setup.geometry) < setup.geometry.contactTolerance)
+      out.insert(m.probe);
+  return out;
 }
 
 TEST(RangeCamera, SmallBowlScanMeasuresFromNoPoseThatTouchesThePart) {
@@ -231,10 +236,39 @@ TEST(RangeCamera, SmallBowlScanMeasuresFromNoPoseThatTouchesThePart) {
   const SimulatedScan seen = simulateScan(mesh, o), unseen = simulateScan(mesh, blind);
   ASSERT_TRUE(seen.robot && seen.robot->avoidance && unseen.robot);
   // Without the camera, poses clear of everything discovered still touch the bowl not yet discovered.
-  EXPECT_GT(measuringContacts(mesh, unseen, blind.robot), 0u);
+  EXPECT_GT(contactProbes(mesh, unseen, blind.robot).size(), 0u);
   EXPECT_GT(seen.robot->avoidance->cameraPoints, 0u);
-  EXPECT_EQ(measuringContacts(mesh, seen, o.robot), 0u);
+  EXPECT_EQ(contactProbes(mesh, seen, o.robot).size(), 0u);
   EXPECT_GE(seen.coverage.coverage, unseen.coverage.coverage - 0.01);
+}
+
+TEST(TrueCollisions, ReadingsTakenInContactWithThePartDoNotCountTowardsTheClearCoverage) {
+  // The paper's motion-limit policy on the small bowl measures from poses inside the bowl's wall; the
+  // check counts them and leaves their points out of coverage_clear. The avoiding scan has none.
+  const TriangleMesh mesh = meshes::bowl(80.0);
+  SimulatedScanOptions avoiding = testing::smallBowlAvoidingScan();
+  avoiding.robot.checkCollisions = true;
+  SimulatedScanOptions limited = avoiding;
+  limited.robot.avoidCollisions = false;
+  const SimulatedScan a = simulateScan(mesh, avoiding), m = simulateScan(mesh, limited);
+  ASSERT_TRUE(a.robot && a.robot->truth && m.robot && m.robot->truth);
+  const ScanCollisions& t = *m.robot->truth;
+  const std::set<std::int64_t> inside = contactProbes(mesh, m, limited.robot);
+  ASSERT_GT(inside.size(), 0u);
+  EXPECT_EQ(t.measuringContacts, inside.size());
+  EXPECT_EQ(std::set<std::int64_t>(t.contactProbes.begin(), t.contactProbes.end()), inside);
+  // The clear coverage is the coverage of the other probes' points, on the scan's own ground truth.
+  std::vector<Eigen::Vector3d> kept;
+  std::int64_t probe = 0;
+  for (const ProbeRecord& p : m.scan.probeRecords())
+    if (!inside.count(probe++) && p.outcome == ProbeOutcome::Surface) kept.push_back(p.measured);
+  CoverageOptions c = limited.coverage;
+  c.step = limited.step;
+  c.rimBand = limited.sensor.beams.beamRadius;
+  EXPECT_DOUBLE_EQ(t.clearCoverage, evaluateCoverage(mesh, kept, c).coverage);
+  EXPECT_LT(t.clearCoverage, m.coverage.coverage - 0.01);
+  EXPECT_EQ(a.robot->truth->measuringContacts, 0u);
+  EXPECT_EQ(a.robot->truth->clearCoverage, a.coverage.coverage);
 }
 
 }  // namespace

@@ -512,7 +512,13 @@ ScanCollisions checkMoves(const ArmObstacle& obstacle, const Ur10e& robot,
       ++out.collisions;
       out.collidingMoves.push_back(i);
     }
+    if (moves[i].probe >= 0 && obstacle.clearance(robot, moves[i].q, geometry) < geometry.contactTolerance)
+      out.contactProbes.push_back(moves[i].probe);
   }
+  std::sort(out.contactProbes.begin(), out.contactProbes.end());
+  out.contactProbes.erase(std::unique(out.contactProbes.begin(), out.contactProbes.end()),
+                          out.contactProbes.end());
+  out.measuringContacts = out.contactProbes.size();
   if (moves.empty()) out.minClearance = 0.0;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

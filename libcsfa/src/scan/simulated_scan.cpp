@@ -70,6 +70,23 @@ std::size_t unreachableSamples(const TriangleMesh& mesh, const SimulatedScanOpti
   return lost;
 }
 
+// Coverage by the points of the Surface probes not in `contactProbes` (ascending); `all` when none is.
+double clearCoverage(const TriangleMesh& mesh, const CoverageOptions& c, const ScanResult& scan,
+                     const std::vector<std::int64_t>& contactProbes, double all) {
+  if (contactProbes.empty()) return all;
+  std::vector<Eigen::Vector3d> kept;
+  kept.reserve(scan.points.size());
+  auto contact = contactProbes.begin();
+  std::size_t i = 0;
+  for (const ProbeRecord& p : scan.probeRecords()) {
+    const auto index = static_cast<std::int64_t>(i++);
+    while (contact != contactProbes.end() && *contact < index) ++contact;
+    if (p.outcome == ProbeOutcome::Surface && (contact == contactProbes.end() || *contact != index))
+      kept.push_back(p.measured);
+  }
+  return evaluateCoverage(mesh, kept, c).coverage;
+}
+
 }  // namespace
 
 void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o, SimulatedScan& out,
@@ -86,9 +103,12 @@ void evaluateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o, Simul
                           static_cast<double>(out.coverage.samples);
   }
   // The arm's true collisions: the simulated robot sees the mesh, the planner never does.
-  if (out.robot && o.robot.checkCollisions)
+  if (out.robot && o.robot.checkCollisions) {
     out.robot->truth = checkMoves(ArmObstacle::fromMesh(mesh), Ur10e(ur10eOptions(o.robot)), out.robot->moves,
                                   o.robot.geometry);
+    out.robot->truth->clearCoverage =
+        clearCoverage(mesh, c, out.scan, out.robot->truth->contactProbes, out.coverage.coverage);
+  }
   out.evalSeconds = seconds(t1);
 }
 

@@ -121,14 +121,22 @@ class ArmObstacle {
 };
 
 // The true collisions of a scan's moves (metrics.json "robot": collisions, min_clearance_mm,
-// colliding_moves). Move i goes from move i-1's configuration to move i's; move 0 (the start) is
-// checked where it stands.
+// colliding_moves, measuring_contacts, contact_probes, coverage_clear). Move i goes from move i-1's
+// configuration to move i's; move 0 (the start) is checked where it stands.
 struct ScanCollisions {
   std::size_t collisions = 0;               // moves with a contact
   double minClearance = 0.0;                // smallest sampled clearance over all moves, mm
   std::vector<std::size_t> collidingMoves;  // indices into the moves (joints.csv's index column)
   std::size_t samples = 0;                  // configurations checked
-  double seconds = 0.0;                     // wall time of the check, s
+  // The measuring configurations (moves that end at a probe) in contact with the mesh: a real arm would
+  // have been inside the part when it took those readings (metrics.json "robot": measuring_contacts).
+  std::size_t measuringContacts = 0;
+  std::vector<std::int64_t> contactProbes;  // their probe indices, ascending, each once
+  // Coverage by the points read at measuring configurations clear of the mesh (evaluateScan fills it;
+  // metrics.json "robot": coverage_clear): what a scan keeps of its coverage without the readings a real
+  // arm could not have taken. Equals the coverage when no measuring configuration touches.
+  double clearCoverage = 0.0;
+  double seconds = 0.0;  // wall time of the check, s
 };
 // What the avoidance (`--avoid-collisions`, robot/transit_planner.h) did in a scan (metrics.json
 // "robot": "avoidance").

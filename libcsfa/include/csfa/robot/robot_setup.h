@@ -55,7 +55,8 @@ void describeFields(RobotSetup& o, Fields&& f) {
   f("joint_min", o.lower, "Q or Q1,...,Q6: lower joint limits, rad");
   f("joint_max", o.upper, "Q or Q1,...,Q6: upper joint limits, rad");
   f("check_collisions", o.checkCollisions,
-    "Check every robot move against the true mesh (metrics: collisions, min_clearance_mm, colliding_moves)");
+    "Check every robot move against the true mesh (metrics: collisions, min_clearance_mm, colliding_moves, "
+    "measuring_contacts, coverage_clear)");
   f("head_radius", o.geometry.headRadius, "Cradle and sensor head cylinder radius (collision model), mm");
   f("floor", o.geometry.floor, "World z of a table plane the arm must not touch, mm (default: none)");
   f("avoid_collisions", o.avoidCollisions,
