@@ -236,6 +236,42 @@ TEST(ProbeOrder, WithARobotTheShortestRowsRunAroundItsBase) {
   EXPECT_GT(shareAlong(simulateScan(plate, o).scan, Eigen::Vector3d::UnitY()), 0.8);
 }
 
+// The longest run of consecutive one-step moves that turn the same way about `axis` (through the
+// origin), in moves.
+std::size_t longestTurnRun(const ScanResult& r, const Eigen::Vector3d& axis, double step) {
+  std::size_t longest = 0, run = 0;
+  int sense = 0;
+  for (std::size_t i = 1; i < r.probeCount(); ++i) {
+    const Eigen::Vector3d p = r.probe(i - 1).target, move = r.probe(i).target - p;
+    const double turn = p.cross(move).dot(axis);
+    if (move.norm() > 1.2 * step || std::abs(turn) < 0.5 * step * p.cross(axis).norm()) continue;
+    const int s = turn > 0.0 ? 1 : -1;
+    run = s == sense ? run + 1 : 1;
+    sense = s;
+    longest = std::max(longest, run);
+  }
+  return longest;
+}
+
+TEST(ProbeOrder, ShortestRunsClosedRowsInTurnBothWaysRound) {
+  // On a sphere the shortest order's first rows are closed rings round one axis. A ring that comes
+  // round to its own start is followed by one that runs back, as a raster's rows do; were they all run
+  // the same way round, an arm following them would wind a joint one turn further per ring.
+  const double radius = 40.0, step = 3.0;
+  SimulatedScanOptions o;
+  o.step = step;
+  o.online = true;
+  o.order = ProbeOrder::Shortest;
+  o.probeBudget = 250;  // the first three rings, about 84 steps each
+  const SimulatedScan s = simulateScan(meshes::sphere(radius), o);
+  const Eigen::Vector3d start = s.scan.probe(0).target, next = s.scan.probe(1).target;
+  const Eigen::Vector3d axis = start.cross(next - start).normalized();  // the first ring's
+  const double ring = 2.0 * 3.141592653589793 * radius / step;
+  const std::size_t longest = longestTurnRun(s.scan, axis, step);
+  EXPECT_GT(longest, std::size_t(0.6 * ring));  // the rings are there, round this axis
+  EXPECT_LT(longest, std::size_t(1.3 * ring));  // and none runs on into the next the same way
+}
+
 TEST(ProbeOrder, ShortestProbesTheRimsOfVoidsAsItPasses) {
   // A neighbour within a step of a probe that read nothing counts as not free, so the hypotheses on a
   // void's rim are taken while the rows pass them, not fetched at the end by long moves: the moves

@@ -104,6 +104,7 @@ namespace {
 struct RowFrame {
   Eigen::Vector3d t, c;
   bool extension = false;  // reached against the parent's travel: a row reaching beyond its start
+  std::uint32_t row = 0;   // which row (a new one at every row change): index into State::rowStarts
 };
 
 // `v` in the plane normal to unit `n`, unit; nothing when it is (nearly) along n.
@@ -162,6 +163,9 @@ constexpr double kDegree = 0.017453292519943295;  // rad
 constexpr double kOneStepPerStep = 1.01;
 constexpr double kNearSlackPerStep = 0.25;
 constexpr double kKeepTop = 5.0;  // above any count of the four neighbours
+// A row closes on its start when the step after its last point lands within a step of its first and it
+// has at least this many points (fewer is a stub, whose start lies beside its end anyway).
+constexpr std::size_t kClosedRowPoints = 3;
 
 // Targets of the probes that returned no data, in a hash grid of cells one step wide: the shortest
 // order counts a neighbour within a step of one as not free (planner/csfa.h). A wrapped cell index only
@@ -201,7 +205,12 @@ struct CsfaPlanner::State {
   internal::OpenList open;  // a stack, with the bottom used by the scanline orders' extensions
   ScanResult result;
   std::size_t budget = 0;
-  std::vector<RowFrame> rows;                      // per point, scanline and shortest only
+  std::vector<RowFrame> rows;  // per point, scanline and shortest only
+  struct RowStart {
+    Eigen::Vector3d point;   // the row's first point
+    std::size_t points = 0;  // points on the row so far
+  };
+  std::vector<RowStart> rowStarts;                 // per row, scanline and shortest only
   Eigen::Vector3d last = Eigen::Vector3d::Zero();  // target of the last probe (shortest)
   bool haveLast = false;
   std::unique_ptr<internal::CreaseRetries> retries;  // when options.retry.enabled
@@ -298,13 +307,33 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
     bool rowChange = false;
     RowFrame ref{f.x, n.cross(f.x)};
     if (options.order == ProbeOrder::Shortest) ref = firstRow(n, f, options.rowsAcross);
-    if (h.parent >= 0) ref = inherit(rows[h.parent], h.point - result.points[h.parent], rowChange);
-    const RowFrame r = rowFrame(n, f, ref, options.prefer);
+    const Eigen::Vector3d move =
+        h.parent >= 0 ? Eigen::Vector3d(h.point - result.points[h.parent]) : Eigen::Vector3d::Zero();
+    if (h.parent >= 0) ref = inherit(rows[h.parent], move, rowChange);
+    RowFrame r = rowFrame(n, f, ref, options.prefer);
+    if (h.parent < 0 || rowChange) {
+      r.row = static_cast<std::uint32_t>(rowStarts.size());
+      rowStarts.push_back({p, 0});
+    } else {
+      r.row = rows[h.parent].row;
+    }
+    ++rowStarts[r.row].points;
     rows.push_back(r);
+    // Shortest: after a row change the step back goes first, as it may lie beyond the previous row's
+    // end. When the previous row instead came round to its own start (a closed row: a ring round a
+    // sphere, a pipe, a torus), the new row runs back at once, so rings alternate their direction as a
+    // raster's rows do and an arm following them does not wind a joint one turn further per ring; the
+    // step back is probed when the ring comes round to it.
+    const bool runBackFirst = rowChange && options.order == ProbeOrder::Shortest && [&] {
+      const RowStart& previous = rowStarts[rows[h.parent].row];
+      const Eigen::Vector3d next = p - options.step * r.t - move;  // the previous row's next step
+      return previous.points >= kClosedRowPoints &&
+             (next - previous.point).norm() <= kOneStepPerStep * options.step;
+    }();
     directions[0] = -r.c;
     directions[1] = r.c;
-    directions[2] = rowChange ? r.t : Eigen::Vector3d(-r.t);
-    directions[3] = rowChange ? Eigen::Vector3d(-r.t) : r.t;
+    directions[2] = rowChange && !runBackFirst ? r.t : Eigen::Vector3d(-r.t);
+    directions[3] = rowChange && !runBackFirst ? Eigen::Vector3d(-r.t) : r.t;
     extension = r.extension;
   }
   const double d = options.step;

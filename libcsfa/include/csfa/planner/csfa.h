@@ -101,7 +101,9 @@ enum class ProbeOrder {
              // when the top is one step on, a free hypothesis as near (+ d/4) with fewer free
              // neighbours than the top goes first (a row's end, a point beyond the rim). A neighbour
              // within a step of a probe that read nothing counts as not free (it most likely lies off
-             // the surface), so a void's rim is taken as the rows pass it. The first row runs as
+             // the surface), so a void's rim is taken as the rows pass it. After a row change the
+             // step back along the new row goes first, unless the previous row came round to its own
+             // start (a closed row): then the new row runs back at once. The first row runs as
              // CsfaOptions::rowsAcross says
 };
 ProbeOrder parseProbeOrder(
