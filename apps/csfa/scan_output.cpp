@@ -115,6 +115,16 @@ void reportScan(const SimulatedScan& s, bool groundTruth) {
     std::snprintf(line, sizeof line, "points %zu  probes %zu  boundary probes %zu  %.2f s",
                   s.scan.points.size(), s.path.probes, s.path.boundaryProbes, s.scanSeconds);
   progress(std::string("scan: ") + line);
+  // The true collisions, when the robot's moves were checked against the mesh.
+  if (s.robot && s.robot->truth) {
+    const ScanCollisions& t = *s.robot->truth;
+    std::snprintf(line, sizeof line,
+                  "robot: %zu of %zu moves touch the part, %zu readings taken in contact, coverage at "
+                  "clear poses %.4f%%, min clearance %.1f mm",
+                  t.collisions, s.robot->moves.size(), t.measuringContacts, 100.0 * t.clearCoverage,
+                  t.minClearance);
+    progress(std::string("scan: ") + line);
+  }
 }
 
 }  // namespace csfa::cli

@@ -93,13 +93,23 @@ TEST_F(RobotCli, AvoidingScanIsCheckedAgainstTheMeshAndRepeatsByteForByte) {
                            "--robot ur10e --base 0,-700,-300 --motion-limit 0.05 --avoid-collisions "
                            "--check-collisions --plan-seed 3 --out ";
   const fs::path a = dir_ / "a", b = dir_ / "b";
-  ASSERT_EQ(csfa(args + a.string(), dir_).code, 0);
+  const CliResult first = csfa(args + a.string(), dir_);
+  ASSERT_EQ(first.code, 0) << first.err;
   ASSERT_EQ(csfa(args + b.string(), dir_).code, 0);
   EXPECT_EQ(slurp(a / "joints.csv"), slurp(b / "joints.csv"));
   const nlohmann::json m = nlohmann::json::parse(slurp(a / "metrics.json"));
   const nlohmann::json& robot = m.at("robot");
   EXPECT_EQ(robot.at("collisions").get<std::size_t>(), 0u);
   EXPECT_GT(robot.at("min_clearance_mm").get<double>(), 0.0);
+  // No reading was taken in contact, so none is left out of the clear coverage.
+  EXPECT_EQ(robot.at("measuring_contacts").get<std::size_t>(), 0u);
+  EXPECT_TRUE(robot.at("contact_probes").empty());
+  EXPECT_EQ(robot.at("coverage_clear").get<double>(), m.at("coverage").get<double>());
+  EXPECT_EQ(first.err, "");  // --quiet
+  const std::string loud = args.substr(0, args.find("--quiet")) + args.substr(args.find("--quiet") + 8);
+  const CliResult told = csfa(loud + (dir_ / "c").string(), dir_);
+  ASSERT_EQ(told.code, 0) << told.err;
+  EXPECT_NE(told.err.find("scan: robot: 0 of "), std::string::npos) << told.err;
   const nlohmann::json& avoid = robot.at("avoidance");
   EXPECT_GT(robot.at("transits").get<std::size_t>(), 0u);
   // Every transit was either planned direct or kept the safe point.
