@@ -89,8 +89,8 @@ std::string baseName(const Eigen::Vector3d& b) {
 const char* const kHeader =
     "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
     "planned_transits,planned_moves,via_safe_point,branch_changes,blocked_targets,scan_wall_s,check_wall_s,"
-    "skipped_targets,shifted_standoffs,measuring_contacts,tilted_poses,camera_points,seen_targets,coverage_"
-    "clear";
+    "skipped_targets,shifted_standoffs,measuring_contacts,tilted_poses,camera_points,seen_targets,"
+    "coverage_clear";
 constexpr std::size_t kColumns = 24;
 
 std::vector<std::string> split(const std::string& line) {
