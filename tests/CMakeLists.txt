@@ -25,6 +25,10 @@ endforeach()
 if(TARGET test_planner)
   target_include_directories(test_planner PRIVATE ${PROJECT_SOURCE_DIR}/libcsfa/src)
 endif()
+# The sensor tests compare the noise stream made ahead (libcsfa/src/sensor/internal) with one draw at a time.
+if(TARGET test_sensor)
+  target_include_directories(test_sensor PRIVATE ${PROJECT_SOURCE_DIR}/libcsfa/src)
+endif()
 # The memory tests compare the hash's fast key arithmetic with PCL's (libcsfa/src/memory/internal).
 if(TARGET test_memory)
   target_include_directories(test_memory PRIVATE ${PROJECT_SOURCE_DIR}/libcsfa/src)

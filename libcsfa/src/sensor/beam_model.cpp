@@ -52,22 +52,6 @@ std::uint64_t deriveSeed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
-double boxMuller(std::mt19937_64& rng, bool& haveSpare, double& spare) {
-  if (haveSpare) {
-    haveSpare = false;
-    return spare;
-  }
-  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
-  double u1 = 0.0;
-  while (u1 <= 0.0) u1 = static_cast<double>(rng() >> 11) * kScale;
-  const double u2 = static_cast<double>(rng() >> 11) * kScale;
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 2.0 * std::numbers::pi * u2;
-  spare = radius * std::sin(angle);
-  haveSpare = true;
-  return radius * std::cos(angle);
-}
-
 // Stream indices of deriveSeed(); the noise stream is the seed itself (TriLaser's).
 enum : std::uint64_t { kMisalignStream = 1, kDropoutStream = 2, kOutlierStream = 3 };
 

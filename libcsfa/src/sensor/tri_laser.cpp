@@ -10,6 +10,7 @@
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"
 #include "sensor/internal/beam_rig.h"
+#include "sensor/internal/normal_stream.h"
 #include "sensor/internal/sensor_state.h"
 
 namespace csfa {
@@ -60,30 +61,26 @@ std::array<Eigen::Vector3d, 3> beamOffsets(const Eigen::Vector3d& axis, double r
 }
 
 TriLaser::TriLaser(const RayCaster& caster, const TriLaserOptions& options)
-    : caster_(caster), options_(options), rng_(options.seed) {
+    : caster_(caster), options_(options) {
   validate(options_);
+  noise_ = std::make_unique<internal::NormalStream>(options_.seed);
 }
+
+TriLaser::~TriLaser() = default;
 
 std::string TriLaser::saveState() const {
   internal::StateWriter w;
   w.tag("trilaser");
-  w.rng(rng_);
-  w.u64(haveSpare_ ? 1 : 0);
-  w.f64(spare_);
+  noise_->save(w);
   return w.str();
 }
 
 void TriLaser::restoreState(const std::string& state) {
   internal::StateReader r(state);
   r.tag("trilaser");
-  r.rng(rng_);
-  haveSpare_ = r.u64() != 0;
-  spare_ = r.f64();
+  noise_->restore(r);
   r.finish();
 }
-
-// Box-Muller on the raw 64-bit stream, so readings are identical across standard libraries.
-double TriLaser::gaussian() { return internal::boxMuller(rng_, haveSpare_, spare_); }
 
 void TriLaser::beams(const SensorPose& pose, Ray (&rays)[3], Eigen::Vector3d& axis) const {
   axis = pose.axis.normalized();
@@ -161,7 +158,7 @@ std::optional<Measurement> TriLaser::measure(const SensorPose& pose) {
   Eigen::Vector3d p[3];
   bool inRange = true;
   for (int k = 0; k < 3; ++k) {
-    const double noise = options_.noiseSigma > 0.0 ? options_.noiseSigma * gaussian() : 0.0;
+    const double noise = options_.noiseSigma > 0.0 ? options_.noiseSigma * noise_->next() : 0.0;
     const double range = hits[k]->distance + noise;
     inRange = inRange && range >= options_.minRange && range <= options_.maxRange;
     p[k] = rays[k].origin + range * axis;

@@ -4,13 +4,16 @@
 // `beamRadius` about it. A reading is the plane through the three hits (Section 2 of the paper: "at
 // least three distance measurements" give the normal).
 #include <cstdint>
-#include <random>
+#include <memory>
 #include <vector>
 
 #include "csfa/raycast/ray_caster.h"
 #include "csfa/sensor/sensor.h"
 
 namespace csfa {
+namespace internal {
+class NormalStream;
+}
 
 struct TriLaserOptions {
   double beamRadius = 5.0;   // radius of the beam circle about the tool axis, mm; default 5; (0, 100]
@@ -47,6 +50,7 @@ class TriLaser final : public Sensor {
  public:
   // `caster` must outlive the sensor.
   TriLaser(const RayCaster& caster, const TriLaserOptions& options);
+  ~TriLaser() override;
   std::optional<Measurement> measure(const SensorPose& pose) override;
   // Casts the beams of `poses` now (in packets through RayCaster::intersectMany) and keeps the hits
   // until measure() is asked for that exact pose; the noise is still drawn in measure(). No-op when
@@ -61,7 +65,6 @@ class TriLaser final : public Sensor {
   void restoreState(const std::string& state) override;
 
  private:
-  double gaussian();
   // The three beams at `pose` and the unit axis they travel along.
   void beams(const SensorPose& pose, Ray (&rays)[3], Eigen::Vector3d& axis) const;
   // Hits cast ahead for one pose; `pose` compared bit for bit.
@@ -74,9 +77,7 @@ class TriLaser final : public Sensor {
   static std::size_t slotOf(const SensorPose& pose);
   const RayCaster& caster_;
   TriLaserOptions options_;
-  std::mt19937_64 rng_;
-  bool haveSpare_ = false;
-  double spare_ = 0.0;
+  std::unique_ptr<internal::NormalStream> noise_;  // made ahead (sensor/internal/normal_stream.h)
   std::vector<Ahead> ahead_;  // direct-mapped on the pose, empty until the first prefetch()
   std::vector<Ray> aheadRays_;
   std::vector<std::optional<RayHit>> aheadHits_;

@@ -10,39 +10,13 @@
 #include "csfa/geometry/tangent_frame.h"
 #include "csfa/raycast/ray_caster.h"
 #include "csfa/sensor/beam_model.h"
+#include "sensor/internal/normal_stream.h"
 #include "sensor/internal/sensor_state.h"
 
 namespace csfa::internal {
 
 // Independent stream `stream` of a seed (SplitMix64 finaliser over seed and stream index).
 std::uint64_t deriveSeed(std::uint64_t seed, std::uint64_t stream);
-
-// One standard normal draw: Box-Muller on the raw 64-bit stream, the second value of each pair kept in
-// `spare` (haveSpare) for the next call. Identical across standard libraries.
-double boxMuller(std::mt19937_64& rng, bool& haveSpare, double& spare);
-
-// Standard normal draws, Box-Muller on the raw 64-bit stream with a cached spare: the exact sequence
-// TriLaser draws for the same seed, identical across standard libraries.
-class NormalStream {
- public:
-  explicit NormalStream(std::uint64_t seed) : rng_(seed) {}
-  double next() { return boxMuller(rng_, haveSpare_, spare_); }
-  void save(StateWriter& w) const {
-    w.rng(rng_);
-    w.u64(haveSpare_ ? 1 : 0);
-    w.f64(spare_);
-  }
-  void restore(StateReader& r) {
-    r.rng(rng_);
-    haveSpare_ = r.u64() != 0;
-    spare_ = r.f64();
-  }
-
- private:
-  std::mt19937_64 rng_;
-  bool haveSpare_ = false;
-  double spare_ = 0.0;
-};
 
 // Uniform draws in [0, 1) with 53 random bits.
 class UniformStream {
