@@ -3,10 +3,84 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstring>
 #include <random>
+#include <vector>
+
+#include "csfa/geometry/unit_vector.h"
 
 namespace csfa {
 namespace {
+
+bool sameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+}
+
+// The frame as Section 2 defines it, computed afresh with Eigen's normalized() every time.
+TangentFrame freshFrame(const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d n = normal.normalized();
+  int i = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(n[k]) < std::abs(n[i])) i = k;
+  const Eigen::Vector3d e = Eigen::Vector3d::Unit(i);
+  const Eigen::Vector3d x = (e - e.dot(n) * n).normalized();
+  return {x, n.cross(x)};
+}
+
+// Unit normals as a scan has them (a reading's n / |n|, many already unit to the last bit), their
+// negations (the sensor's axis), and axis normals with zeros of either sign.
+std::vector<Eigen::Vector3d> scanLikeNormals() {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g;
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < 4000; ++i) {
+    Eigen::Vector3d v(g(rng), g(rng), g(rng));
+    v /= v.norm();
+    out.push_back(v);
+    out.push_back(-v);
+    out.push_back(3.0 * v);
+  }
+  for (double a : {0.0, -0.0})
+    for (double b : {0.0, -0.0})
+      for (double c : {1.0, -1.0}) {
+        out.emplace_back(a, b, c);
+        out.emplace_back(c, a, b);
+        out.emplace_back(a, c, b);
+      }
+  return out;
+}
+
+TEST(UnitVector, IsEigensNormalizedBitForBit) {
+  for (const Eigen::Vector3d& v : scanLikeNormals())
+    ASSERT_TRUE(sameBits(unitVector(v), v.normalized())) << v.transpose();
+  EXPECT_TRUE(sameBits(unitVector(Eigen::Vector3d::Zero()), Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(unitVector(Eigen::Vector3d(NAN, 0, 1)).hasNaN());
+}
+
+TEST(UnitVector, OnlyOneAndOnePlusAnUlpHaveTheSquareRootOne) {
+  // The doubles within a thousand ulps of 1 either side.
+  double s = 1.0;
+  for (int k = 0; k < 1000; ++k) s = std::nextafter(s, 0.0);
+  int ones = 0;
+  for (int k = 0; k < 2000; ++k, s = std::nextafter(s, 2.0)) {
+    const bool one = std::sqrt(s) == 1.0;
+    EXPECT_EQ(one, s == 1.0 || s == 1.0 + 0x1p-52) << s;
+    ones += one;
+  }
+  EXPECT_EQ(ones, 2);
+}
+
+TEST(TangentFrame, RepeatedAndNegatedNormalsGiveTheFreshFramesBits) {
+  const std::vector<Eigen::Vector3d> normals = scanLikeNormals();
+  // Twice through, so the second pass meets the frames the first left behind.
+  for (int pass = 0; pass < 2; ++pass)
+    for (const Eigen::Vector3d& n : normals) {
+      const TangentFrame got = tangentFrame(n), want = freshFrame(n);
+      ASSERT_TRUE(sameBits(got.x, want.x) && sameBits(got.y, want.y))
+          << "pass " << pass << ": " << n.transpose();
+    }
+}
 
 TEST(TangentFrame, OrthonormalRightHandedOnRandomNormals) {
   std::mt19937_64 rng(7);

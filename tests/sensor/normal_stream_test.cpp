@@ -49,7 +49,8 @@ TEST(NormalStream, DrawsBoxMullersValuesInOrderAcrossInlineAndMadeAheadBlocks) {
 
 TEST(NormalStream, SavesTheStateAfterTheValuesReadAndRestoresIt) {
   // An odd count, so the saved state holds a spare; far enough in that the maker runs.
-  for (const std::size_t read : {std::size_t{0}, std::size_t{5}, (NormalStream::kInlineBlocks + 1) * kBlock + 3}) {
+  for (const std::size_t read :
+       {std::size_t{0}, std::size_t{5}, (NormalStream::kInlineBlocks + 1) * kBlock + 3}) {
     NormalStream stream(11);
     for (std::size_t i = 0; i < read; ++i) stream.next();
     StateWriter w;
@@ -74,7 +75,8 @@ TEST(NormalStream, AMovedStreamGoesOnWhereItsSourceWas) {
   // Time for the maker to finish the next block, so the move has a block made ahead to carry over.
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   NormalStream moved(std::move(source));
-  for (std::size_t i = read; i < want.size(); ++i) ASSERT_TRUE(sameBits(moved.next(), want[i])) << "draw " << i;
+  for (std::size_t i = read; i < want.size(); ++i)
+    ASSERT_TRUE(sameBits(moved.next(), want[i])) << "draw " << i;
 }
 
 }  // namespace

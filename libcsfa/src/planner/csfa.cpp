@@ -216,6 +216,7 @@ struct CsfaPlanner::State {
   std::unique_ptr<internal::CreaseRetries> retries;  // when options.retry.enabled
   std::vector<Hypothesis> pushed;                    // by the last report() (lastPushed)
   NoDataTargets noData;                              // shortest only
+  double cosSharp = 0.0;  // cos(options.retry.sharpDeg): a reading turned further is a sharp turn
 
   void drop(const Eigen::Vector3d& p) {
     ++result.aliased;
@@ -367,6 +368,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   State& s = *state_;
   s.options = options;
   s.noData = NoDataTargets(kOneStepPerStep * options.step);
+  s.cosSharp = std::cos(options.retry.sharpDeg * kDegree);
   s.open.deriveFrom(s.result.points, s.result.normals, options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
   const double cell = balls ? options.exclusionRadius : options.leafWidth;
@@ -471,8 +473,7 @@ void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
   const Eigen::Vector3d& n = reading->normal;
   s.memory->occupy(p);  // Algorithm 2, line 16
   if (s.retries) s.retries->measured(p);
-  const bool sharp =
-      h.parent >= 0 && n.dot(s.result.normals[h.parent]) < std::cos(s.options.retry.sharpDeg * kDegree);
+  const bool sharp = h.parent >= 0 && n.dot(s.result.normals[h.parent]) < s.cosSharp;
   if (sharp) ++s.result.sharpTurns;
   s.result.points.push_back(p);
   s.result.normals.push_back(n);

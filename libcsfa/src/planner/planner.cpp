@@ -16,13 +16,14 @@
 #include <vector>
 
 #include "csfa/error.h"
+#include "csfa/geometry/unit_vector.h"
 #include "io/internal/positioned_io.h"
 #include "memory/internal/address_space.h"
 
 namespace csfa {
 
 SensorPose poseFor(const Hypothesis& h, double standoff) {
-  const Eigen::Vector3d n = h.normal.normalized();
+  const Eigen::Vector3d n = unitVector(h.normal);
   return {h.point + standoff * n, -n, h.roll};
 }
 
@@ -120,7 +121,7 @@ void ProbeList::push(const ProbeRecord& r, std::int64_t parent, std::size_t poin
   if (parent >= 0 && static_cast<std::size_t>(parent) < normals.size() &&
       static_cast<std::uint64_t>(parent) <= std::numeric_limits<std::uint32_t>::max()) {
     if (std::isnan(standoff_)) {
-      const Eigen::Vector3d n = normals[static_cast<std::size_t>(parent)].normalized();
+      const Eigen::Vector3d n = unitVector(normals[static_cast<std::size_t>(parent)]);
       const double s = standoffOf(r.target, n, r.pose);
       if (std::isfinite(s) && s > 0.0 &&
           sameBits(poseFor({r.target, normals[static_cast<std::size_t>(parent)], parent}, s).origin,

@@ -9,6 +9,7 @@
 
 #include "csfa/error.h"
 #include "csfa/geometry/tangent_frame.h"
+#include "csfa/geometry/unit_vector.h"
 #include "sensor/internal/beam_rig.h"
 #include "sensor/internal/normal_stream.h"
 #include "sensor/internal/sensor_state.h"
@@ -83,7 +84,7 @@ void TriLaser::restoreState(const std::string& state) {
 }
 
 void TriLaser::beams(const SensorPose& pose, Ray (&rays)[3], Eigen::Vector3d& axis) const {
-  axis = pose.axis.normalized();
+  axis = unitVector(pose.axis);
   const auto offsets = beamOffsets(axis, options_.beamRadius, pose.roll);
   for (int k = 0; k < 3; ++k) rays[k] = Ray{pose.origin + offsets[k], axis, options_.maxRange + 1.0};
 }

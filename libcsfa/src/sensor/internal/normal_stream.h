@@ -55,7 +55,7 @@ class NormalStream {
   // The reading thread's.
   std::vector<double> block_;  // being read: block_[at_] is the next value
   std::size_t at_ = 0;
-  Generator blockStart_;       // the generator as it was before block_[0] was drawn
+  Generator blockStart_;  // the generator as it was before block_[0] was drawn
   std::size_t inlineBlocks_ = 0;
   // Shared with the maker, under mutex_; gen_ is the maker's alone once it runs (the reading thread's
   // before). The maker fills ahead_ only while aheadReady_ is false, the reader takes it only while true.
