@@ -1,10 +1,13 @@
 // Google Benchmark view of the workloads in workloads.h: visited-memory backends on a recorded bowl
-// trace, EmbreeScene::intersect3 vs three intersect() calls, and full CSFA steps. The JSON report
-// (report.cpp) holds the target numbers; this is for profiling one piece at a time:
+// trace, EmbreeScene::intersect3 vs three intersect() calls, and full CSFA steps (on the bowl, and on
+// the large plate: *_Plate_*). The JSON report (report.cpp) holds the target numbers; this is for
+// profiling one piece at a time:
 //   build/bin/csfa_microbench --benchmark_filter=Memory
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <map>
+#include <memory>
 #include <numeric>
 #include <random>
 
@@ -19,20 +22,24 @@ struct Recorded {
   CsfaOptions options;
   ScanResult scan;
   std::vector<MemoryCall> calls;
+  std::unique_ptr<EmbreeScene> scene;
 };
 
-const Recorded& bowl() {
-  static const Recorded r = [] {
-    Recorded out{parts()[1], {}, {}, {}};
-    out.options = plannerOptions(out.part, MemoryBackend::Hash);
-    const EmbreeScene scene(out.part.mesh);
-    TriLaser sensor(scene, {});
-    out.scan = scanOnce(sensor, startOf(out.part), out.options);
-    out.calls = memoryTrace(out.scan, out.options.step, out.options.workspace);
-    return out;
-  }();
-  return r;
+// parts()[i], scanned once: 0 the large plate, 1 the bowl.
+const Recorded& recorded(std::size_t i) {
+  static std::map<std::size_t, Recorded> cache;
+  auto it = cache.find(i);
+  if (it != cache.end()) return it->second;
+  Recorded out{parts()[i], {}, {}, {}, {}};
+  out.options = plannerOptions(out.part, MemoryBackend::Hash);
+  out.scene = std::make_unique<EmbreeScene>(out.part.mesh);
+  TriLaser sensor(*out.scene, {});
+  out.scan = scanOnce(sensor, startOf(out.part), out.options);
+  out.calls = memoryTrace(out.scan, out.options.step, out.options.workspace);
+  return cache.emplace(i, std::move(out)).first->second;
 }
+constexpr std::size_t kPlate = 0, kBowl = 1;
+const Recorded& bowl() { return recorded(kBowl); }
 
 void memoryTraceBench(benchmark::State& state, MemoryBackend backend) {
   const Recorded& r = bowl();
@@ -61,9 +68,9 @@ BENCHMARK_CAPTURE(memoryBatchedBench, Memory_Octree_Batched, MemoryBackend::Octr
 BENCHMARK_CAPTURE(memoryBatchedBench, Memory_Hash_Batched, MemoryBackend::Hash)
     ->Unit(benchmark::kMillisecond);
 
-void castBench(benchmark::State& state, bool three) {
-  const Recorded& r = bowl();
-  static const EmbreeScene scene(r.part.mesh);
+void castBench(benchmark::State& state, bool three, std::size_t part) {
+  const Recorded& r = recorded(part);
+  const EmbreeScene& scene = *r.scene;
   const TriLaserOptions o;
   std::vector<SensorPose> poses;  // rebuilt from the compact records once, outside the timing
   for (const ProbeRecord& probe : r.scan.probeRecords()) poses.push_back(probe.pose);
@@ -85,13 +92,14 @@ void castBench(benchmark::State& state, bool three) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.scan.probeCount()));
   state.SetLabel("items = sensor poses");
 }
-BENCHMARK_CAPTURE(castBench, RayCast_Intersect3, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(castBench, RayCast_Intersect3, true, kBowl)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(castBench, RayCast_Plate_Intersect3, true, kPlate)->Unit(benchmark::kMillisecond);
 
 // The same poses, `group` consecutive ones at a time (3 group rays) through intersectMany: Embree
 // packets of up to 16 rays.
 void packetBench(benchmark::State& state) {
   const Recorded& r = bowl();
-  static const EmbreeScene scene(r.part.mesh);
+  const EmbreeScene& scene = *r.scene;
   const TriLaserOptions o;
   const auto group = static_cast<std::size_t>(state.range(0));
   std::vector<Ray> rays(3 * group);
@@ -114,13 +122,13 @@ void packetBench(benchmark::State& state) {
   state.SetLabel("items = sensor poses");
 }
 BENCHMARK(packetBench)->Name("RayCast_Packet")->Arg(1)->Arg(2)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(castBench, RayCast_Intersect1x3, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(castBench, RayCast_Intersect1x3, false, kBowl)->Unit(benchmark::kMillisecond);
 
 // Full CSFA steps, with the tri-laser's speculative packet casts of pushed targets (Sensor::prefetch)
 // or with every beam cast at probe time.
-void scanBench(benchmark::State& state, bool speculative) {
-  const Recorded& r = bowl();
-  static const EmbreeScene scene(r.part.mesh);
+void scanBench(benchmark::State& state, bool speculative, std::size_t part) {
+  const Recorded& r = recorded(part);
+  const EmbreeScene& scene = *r.scene;
   std::size_t steps = 0;
   TriLaserOptions o;
   o.speculative = speculative;
@@ -131,8 +139,9 @@ void scanBench(benchmark::State& state, bool speculative) {
   state.SetItemsProcessed(static_cast<std::int64_t>(steps));
   state.SetLabel("items = CSFA steps");
 }
-BENCHMARK_CAPTURE(scanBench, Scan_Speculative, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(scanBench, Scan_AtProbeTime, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(scanBench, Scan_Speculative, true, kBowl)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(scanBench, Scan_AtProbeTime, false, kBowl)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(scanBench, Scan_Plate_AtProbeTime, false, kPlate)->Unit(benchmark::kMillisecond);
 
 // The accuracy report's statistics over 1e7 values (its distances): errorStats (a radix sort of the
 // values) against the std::sort it replaced, the same figures.

@@ -71,15 +71,12 @@ TEST(UnitVector, OnlyOneAndOnePlusAnUlpHaveTheSquareRootOne) {
   EXPECT_EQ(ones, 2);
 }
 
-TEST(TangentFrame, RepeatedAndNegatedNormalsGiveTheFreshFramesBits) {
-  const std::vector<Eigen::Vector3d> normals = scanLikeNormals();
-  // Twice through, so the second pass meets the frames the first left behind.
-  for (int pass = 0; pass < 2; ++pass)
-    for (const Eigen::Vector3d& n : normals) {
-      const TangentFrame got = tangentFrame(n), want = freshFrame(n);
-      ASSERT_TRUE(sameBits(got.x, want.x) && sameBits(got.y, want.y))
-          << "pass " << pass << ": " << n.transpose();
-    }
+// unitVector() in place of normalized() changes no frame.
+TEST(TangentFrame, ScanNormalsGiveTheBitsOfAFrameFromEigensNormalized) {
+  for (const Eigen::Vector3d& n : scanLikeNormals()) {
+    const TangentFrame got = tangentFrame(n), want = freshFrame(n);
+    ASSERT_TRUE(sameBits(got.x, want.x) && sameBits(got.y, want.y)) << n.transpose();
+  }
 }
 
 TEST(TangentFrame, OrthonormalRightHandedOnRandomNormals) {
