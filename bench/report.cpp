@@ -66,6 +66,13 @@ double cpuNow() {
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
+// CPU time of every thread of the process, s: the scan's and the helpers' it starts (the noise maker).
+double processCpuNow() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 std::size_t residentBytes() {
   std::ifstream statm("/proc/self/statm");
   std::size_t pages = 0, resident = 0;
@@ -100,12 +107,17 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
     const CsfaOptions options = plannerOptions(part, MemoryBackend::Hash);
     ScanResult result;
     SpeculationStats speculation;
-    double scanCpu = 0.0;
+    double scanCpu = 0.0, scanProcessCpu = 0.0;
     const double scanSeconds = best(2, [&] {
-      TriLaser sensor(scene, sensorOptions);
+      const double p0 = processCpuNow();
       const double c0 = cpuNow();
-      result = scanOnce(sensor, startOf(part), options);
-      scanCpu = scanCpu == 0.0 ? cpuNow() - c0 : std::min(scanCpu, cpuNow() - c0);
+      {
+        TriLaser sensor(scene, sensorOptions);
+        result = scanOnce(sensor, startOf(part), options);
+      }  // the sensor's noise maker stops with it
+      const double c = cpuNow() - c0, p = processCpuNow() - p0;
+      scanCpu = scanCpu == 0.0 ? c : std::min(scanCpu, c);
+      scanProcessCpu = scanProcessCpu == 0.0 ? p : std::min(scanProcessCpu, p);
     });
     // The same scan with the beams of every newly pushed target cast ahead as one packet
     // (TriLaserOptions::speculative, Sensor::prefetch): what speculation gains, and what it wastes.
@@ -176,6 +188,7 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
         {"checksum_hits", hitCount},
         {"steps_over_raycast", threeSeconds / scanSeconds},
         {"steps_over_raycast_cpu", threeCpu / scanCpu},
+        {"steps_over_raycast_process_cpu", threeCpu / scanProcessCpu},
         {"speculative_scan_s", speculativeSeconds},
         {"speculation_speedup", scanSeconds / speculativeSeconds},
         {"speculative_probes_equal", speculativeProbes == steps},
