@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <system_error>
 
 namespace csfa::internal {
 
@@ -38,6 +39,10 @@ NormalStream::NormalStream(NormalStream&& other) noexcept {
   ahead_ = std::move(other.ahead_);
   aheadStart_ = other.aheadStart_;
   aheadReady_ = other.aheadReady_;
+  makerRefused_ = other.makerRefused_;
+  other.block_.clear();  // the source reads nothing more without making it first
+  other.at_ = 0;
+  other.aheadReady_ = false;
 }
 
 NormalStream::~NormalStream() { stopMaker(); }
@@ -67,28 +72,34 @@ void NormalStream::make() {
   }
 }
 
-void NormalStream::refill() {
-  if (!maker_.joinable() && aheadReady_) {  // made before a move stopped the maker
-    block_.swap(ahead_);
-    blockStart_ = aheadStart_;
-    at_ = 0;
-    aheadReady_ = false;
-    return;
-  }
-  if (!maker_.joinable() && inlineBlocks_ < kInlineBlocks) {
-    ++inlineBlocks_;
-    blockStart_ = gen_;
-    gen_.fill(block_);
-    at_ = 0;
-    return;
-  }
-  if (!maker_.joinable()) maker_ = std::thread([this] { make(); });
-  std::unique_lock lock(mutex_);
-  changed_.wait(lock, [&] { return aheadReady_; });
+void NormalStream::take() {
   block_.swap(ahead_);
   blockStart_ = aheadStart_;
   at_ = 0;
   aheadReady_ = false;
+}
+
+void NormalStream::refill() {
+  if (!maker_.joinable()) {
+    if (aheadReady_) return take();  // made before a move stopped the maker
+    if (inlineBlocks_ >= kInlineBlocks && !makerRefused_) {
+      try {
+        maker_ = std::thread([this] { make(); });
+      } catch (const std::system_error&) {
+        makerRefused_ = true;  // no thread to be had: every block is made here, as the first ones
+      }
+    }
+    if (!maker_.joinable()) {
+      ++inlineBlocks_;
+      blockStart_ = gen_;
+      gen_.fill(block_);
+      at_ = 0;
+      return;
+    }
+  }
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return aheadReady_; });
+  take();
   lock.unlock();
   changed_.notify_all();
 }

@@ -49,6 +49,7 @@ class NormalStream {
     void fill(std::vector<double>& out);  // kBlock draws
   };
   void refill();
+  void take();  // ahead_ becomes the block read
   void stopMaker();
   void make();  // the maker thread's loop
 
@@ -57,6 +58,7 @@ class NormalStream {
   std::size_t at_ = 0;
   Generator blockStart_;  // the generator as it was before block_[0] was drawn
   std::size_t inlineBlocks_ = 0;
+  bool makerRefused_ = false;  // the system gave no thread: blocks are made here
   // Shared with the maker, under mutex_; gen_ is the maker's alone once it runs (the reading thread's
   // before). The maker fills ahead_ only while aheadReady_ is false, the reader takes it only while true.
   Generator gen_;  // after the last value made
