@@ -143,41 +143,11 @@ BENCHMARK_CAPTURE(scanBench, Scan_Speculative, true, kBowl)->Unit(benchmark::kMi
 BENCHMARK_CAPTURE(scanBench, Scan_AtProbeTime, false, kBowl)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(scanBench, Scan_Plate_AtProbeTime, false, kPlate)->Unit(benchmark::kMillisecond);
 
-// The drive loop and the planner alone: the bowl's or the plate's readings, recorded once from the
-// tri-laser, handed back in order by a sensor that casts nothing. What a step costs besides the beams.
-class ReplaySensor final : public Sensor {
- public:
-  explicit ReplaySensor(const std::vector<std::optional<Measurement>>& readings) : readings_(readings) {}
-  std::optional<Measurement> measure(const SensorPose&) override { return readings_.at(next_++); }
-  double standoff() const override { return TriLaserOptions{}.standoff; }
-
- private:
-  const std::vector<std::optional<Measurement>>& readings_;
-  std::size_t next_ = 0;
-};
-
-class RecordingSensor final : public Sensor {
- public:
-  explicit RecordingSensor(Sensor& inner) : inner_(inner) {}
-  std::optional<Measurement> measure(const SensorPose& pose) override {
-    return readings.emplace_back(inner_.measure(pose));
-  }
-  double standoff() const override { return inner_.standoff(); }
-  std::vector<std::optional<Measurement>> readings;
-
- private:
-  Sensor& inner_;
-};
-
+// The drive loop and the planner alone (workloads.h, ReplaySensor): what a step costs besides the beams.
 void replayBench(benchmark::State& state, std::size_t part) {
   const Recorded& r = recorded(part);
   static std::map<std::size_t, std::vector<std::optional<Measurement>>> readings;
-  if (!readings.count(part)) {
-    TriLaser laser(*r.scene, {});
-    RecordingSensor recording(laser);
-    scanOnce(recording, startOf(r.part), r.options);
-    readings[part] = std::move(recording.readings);
-  }
+  if (!readings.count(part)) readings[part] = recordReadings(*r.scene, r.part, r.options);
   std::size_t steps = 0;
   for (auto _ : state) {
     ReplaySensor sensor(readings[part]);

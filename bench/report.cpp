@@ -171,6 +171,15 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
       castThree();
       threeCpu = threeCpu == 0.0 ? cpuNow() - c0 : std::min(threeCpu, cpuNow() - c0);
     });
+    // The drive loop and the planner alone on this scan's readings (no casts, no noise): what bounds
+    // steps_over_raycast. A step within 1.25x of the casts (0.8) leaves the planner, the memory and the
+    // sensor's arithmetic a quarter of the casts' time.
+    const std::vector<std::optional<Measurement>> readings = recordReadings(scene, part, options);
+    std::size_t replaySteps = 0;
+    const double replaySeconds = best(2, [&] {
+      ReplaySensor replay(readings);
+      replaySteps = scanOnce(replay, startOf(part), options).probeCount();
+    });
     const double eachSeconds = best(3, castEach);
     const double packetSeconds = best(3, castPackets);
     out[part.name] = {
@@ -189,6 +198,10 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
         {"steps_over_raycast", threeSeconds / scanSeconds},
         {"steps_over_raycast_cpu", threeCpu / scanCpu},
         {"steps_over_raycast_process_cpu", threeCpu / scanProcessCpu},
+        {"raycast_ns_per_pose", 1e9 * threeSeconds / double(steps)},
+        {"planner_replay_ns_per_step", 1e9 * replaySeconds / double(steps)},
+        {"planner_replay_over_raycast", replaySeconds / threeSeconds},
+        {"planner_replay_probes_equal", replaySteps == steps},
         {"speculative_scan_s", speculativeSeconds},
         {"speculation_speedup", scanSeconds / speculativeSeconds},
         {"speculative_probes_equal", speculativeProbes == steps},

@@ -96,4 +96,40 @@ inline void beams(const SensorPose& pose, const TriLaserOptions& o, Ray (&rays)[
   for (int k = 0; k < 3; ++k) rays[k] = Ray{pose.origin + offsets[k], axis, o.maxRange + 1.0};
 }
 
+// The readings of a recorded scan handed back in order by a sensor that casts nothing: the drive loop
+// and the planner alone on the same steps (the benches' bookkeeping figures).
+class ReplaySensor final : public csfa::Sensor {
+ public:
+  explicit ReplaySensor(const std::vector<std::optional<csfa::Measurement>>& readings)
+      : readings_(readings) {}
+  std::optional<csfa::Measurement> measure(const csfa::SensorPose&) override { return readings_.at(next_++); }
+  double standoff() const override { return csfa::TriLaserOptions{}.standoff; }
+
+ private:
+  const std::vector<std::optional<csfa::Measurement>>& readings_;
+  std::size_t next_ = 0;
+};
+
+// Every reading of a tri-laser scan of `part`, in order (the start's first).
+inline std::vector<std::optional<csfa::Measurement>> recordReadings(const csfa::EmbreeScene& scene,
+                                                                    const Part& part,
+                                                                    const csfa::CsfaOptions& options) {
+  class Recording final : public csfa::Sensor {
+   public:
+    explicit Recording(csfa::Sensor& inner) : inner_(inner) {}
+    std::optional<csfa::Measurement> measure(const csfa::SensorPose& pose) override {
+      return readings.emplace_back(inner_.measure(pose));
+    }
+    double standoff() const override { return inner_.standoff(); }
+    std::vector<std::optional<csfa::Measurement>> readings;
+
+   private:
+    csfa::Sensor& inner_;
+  };
+  csfa::TriLaser laser(scene, {});
+  Recording recording(laser);
+  scanOnce(recording, startOf(part), options);
+  return std::move(recording.readings);
+}
+
 }  // namespace csfa::bench
