@@ -64,7 +64,7 @@ void OpenList::deriveFrom(const std::vector<Eigen::Vector3d>& points,
 }
 
 const OpenList::Frame& OpenList::frameOf(std::uint32_t parent) const {
-  Frame& f = frames_[parent % 64];
+  Frame& f = frames_[parent % kFrames];
   if (f.parent != std::int64_t{parent}) {
     const TangentFrame t = tangentFrame((*parentNormals_)[parent]);
     f = {std::int64_t{parent}, t.x, t.y};
@@ -74,7 +74,7 @@ const OpenList::Frame& OpenList::frameOf(std::uint32_t parent) const {
 
 void OpenList::knownFrame(std::int64_t parent, const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
   if (parent >= 0 && parent < std::int64_t{kNoUid})
-    frames_[static_cast<std::uint64_t>(parent) % 64] = {parent, x, y};
+    frames_[static_cast<std::uint64_t>(parent) % kFrames] = {parent, x, y};
 }
 
 // The neighbour `code` of point `parent`, computed as the planner computes it: p + d * dir.

@@ -115,7 +115,10 @@ class OpenList {
   const std::vector<Eigen::Vector3d>* parentPoints_ = nullptr;   // deriveFrom's
   const std::vector<Eigen::Vector3d>* parentNormals_ = nullptr;  // deriveFrom's
   double step_ = 0.0;
-  mutable Frame frames_[64];                          // by parent % 64: the recent parents' frames
+  // By parent % kFrames: the recent parents' frames. 256 rather than 64 catch most of the parents a
+  // depth-first fill comes back to (the planner alone 5 % faster on the bowl and the plate, bench/).
+  static constexpr std::size_t kFrames = 256;
+  mutable Frame frames_[kFrames];
   std::vector<Hypothesis> explicit_;                  // the entries not derived
   std::vector<std::uint32_t> freeExplicit_;           // slots of explicit_ to reuse
   std::vector<Eigen::Vector3d> points_;               // by uid: every point pushed since the grid exists
