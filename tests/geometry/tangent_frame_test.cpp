@@ -58,6 +58,9 @@ TEST(UnitVector, IsEigensNormalizedBitForBit) {
   EXPECT_TRUE(unitVector(Eigen::Vector3d(NAN, 0, 1)).hasNaN());
 }
 
+// The premise unitVector() rests on, checked on the machine's own square root (IEEE 754 asks for it
+// correctly rounded): were another squared norm to give 1, unitVector() would skip a division that
+// changes the vector, and the bit-for-bit test above is where that would show.
 TEST(UnitVector, OnlyOneAndOnePlusAnUlpHaveTheSquareRootOne) {
   // The doubles within a thousand ulps of 1 either side.
   double s = 1.0;
