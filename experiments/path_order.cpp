@@ -4,14 +4,18 @@
 // re-arrangements (moves longer than 2 d) and their share of the path, coverage, and with --robot the
 // UR10e's scan time, push-backs and transits (base at (-650, 0, -300), the tests' placement) on the
 // --online rows (the Eq. (3) rows over-sample 2.5-3.4 times on the curved pieces, and the robot's time
-// follows the probes).
+// follows the probes). With --seeds N the robot rows are scanned again with sensor seeds 2..N: the
+// noise moves every normal a little and the path follows, so one seed's scan time is one sample; the
+// mean, least and most over seeds 1..N go in their own columns.
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
-// Command (from the build folder; a few minutes, the robot runs most of it):
-//   ./experiments/path_order --out ../notebooks-exports/path-order [--robot] [--pieces ...] [--orders ...]
+// Command (from the build folder; under a minute):
+//   ./experiments/path_order --out ../notebooks-exports/path-order [--robot [--seeds 6]] [--pieces ...]
+//   [--orders ...]
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,9 +36,13 @@ struct Row {
   double pathPerProbe = 0, rearrangementShare = 0, coverage = 0;
   double scanSeconds = -1;  // robot, -1 without
   std::size_t pushBacks = 0, transits = 0;
+  // Robot scan time over sensor seeds 1..--seeds (the noise moves every normal a little, and the path
+  // follows): mean, least and most, s; -1 without.
+  double meanSeconds = -1, minSeconds = -1, maxSeconds = -1;
 };
 
-Row run(const std::string& piece, bool online, csfa::ProbeOrder order, bool robot) {
+csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, csfa::ProbeOrder order,
+                                       bool robot) {
   csfa::SimulatedScanOptions o;
   o.step = 3.0;
   if (online)
@@ -46,7 +54,13 @@ Row run(const std::string& piece, bool online, csfa::ProbeOrder order, bool robo
     o.robot.model = "ur10e";
     o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650.0, 0.0, -300.0));
   }
-  const csfa::SimulatedScan s = csfa::simulateScan(csfa::meshes::makePiece(piece), o);
+  return o;
+}
+
+Row run(const std::string& piece, bool online, csfa::ProbeOrder order, bool robot, std::uint64_t seeds) {
+  csfa::SimulatedScanOptions o = scanOptions(piece, online, order, robot);
+  const csfa::TriangleMesh mesh = csfa::meshes::makePiece(piece);
+  const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
   Row r{piece, online ? "online" : "eq3", csfa::toString(order)};
   r.probes = s.path.probes;
   r.pathPerProbe = s.path.pathLength / (double(s.path.probes) * o.step);
@@ -57,31 +71,48 @@ Row run(const std::string& piece, bool online, csfa::ProbeOrder order, bool robo
     r.scanSeconds = s.robot->totalSeconds();
     r.pushBacks = s.robot->pushBacks;
     r.transits = s.robot->transits;
+    double sum = r.scanSeconds;
+    r.minSeconds = r.maxSeconds = r.scanSeconds;
+    for (std::uint64_t seed = 2; seed <= seeds; ++seed) {
+      o.sensor.beams.seed = seed;
+      const double t = csfa::simulateScan(mesh, o).robot->totalSeconds();
+      sum += t;
+      r.minSeconds = std::min(r.minSeconds, t);
+      r.maxSeconds = std::max(r.maxSeconds, t);
+    }
+    r.meanSeconds = sum / double(seeds);
   }
   return r;
 }
 
-void write(const std::vector<Row>& rows, const std::filesystem::path& out) {
+void write(const std::vector<Row>& rows, const std::filesystem::path& out, std::uint64_t seeds) {
   std::ofstream csv(out / "path_order.csv");
   std::ofstream md(out / "path_order.md");
   csv << "piece,memory,order,probes,path_per_probe_d,rearrangements,rearrangement_share,coverage,"
-         "robot_scan_time_s,push_backs,transits\n";
+         "robot_scan_time_s,push_backs,transits,robot_seeds,robot_scan_time_mean_s,robot_scan_time_min_s,"
+         "robot_scan_time_max_s\n";
   md << "| piece | memory | order | probes | path / probes·d | moves > 2d | their share | coverage | robot s "
-        "| push-backs | transits |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| push-backs | transits | robot s, seeds 1-"
+     << seeds << ": mean (least-most) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
+  const auto whole = [](double v) { return std::to_string(static_cast<long>(v + 0.5)); };
   for (const Row& r : rows) {
-    std::snprintf(line, sizeof line, "%s,%s,%s,%zu,%.4f,%zu,%.4f,%.6f,%.1f,%zu,%zu\n", r.piece.c_str(),
-                  r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe, r.rearrangements,
-                  r.rearrangementShare, r.coverage, r.scanSeconds, r.pushBacks, r.transits);
-    csv << line;
     const bool robot = r.scanSeconds >= 0;
+    std::snprintf(line, sizeof line, "%s,%s,%s,%zu,%.4f,%zu,%.4f,%.6f,%.1f,%zu,%zu,%llu,%.1f,%.1f,%.1f\n",
+                  r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe,
+                  r.rearrangements, r.rearrangementShare, r.coverage, r.scanSeconds, r.pushBacks, r.transits,
+                  robot ? static_cast<unsigned long long>(seeds) : 0ull, r.meanSeconds, r.minSeconds,
+                  r.maxSeconds);
+    csv << line;
+    const std::string spread =
+        robot ? whole(r.meanSeconds) + " (" + whole(r.minSeconds) + "-" + whole(r.maxSeconds) + ")" : "-";
     std::snprintf(
-        line, sizeof line, "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s | %s | %s |\n",
+        line, sizeof line, "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s | %s | %s | %s |\n",
         r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe, r.rearrangements,
-        100 * r.rearrangementShare, 100 * r.coverage,
-        robot ? std::to_string(int(r.scanSeconds + 0.5)).c_str() : "-",
-        robot ? std::to_string(r.pushBacks).c_str() : "-", robot ? std::to_string(r.transits).c_str() : "-");
+        100 * r.rearrangementShare, 100 * r.coverage, robot ? whole(r.scanSeconds).c_str() : "-",
+        robot ? std::to_string(r.pushBacks).c_str() : "-", robot ? std::to_string(r.transits).c_str() : "-",
+        spread.c_str());
     md << line;
   }
 }
@@ -104,6 +135,11 @@ int main(int argc, char** argv) {
   app.add_option("--memories", memories, "Memories to run (eq3: the Eq. (3) leaf, online)")
       ->delimiter(',')
       ->check(CLI::IsMember({"eq3", "online"}));
+  std::uint64_t seeds = 1;
+  app.add_option("--seeds", seeds,
+                 "Robot rows: also scan with sensor seeds 2..N and report the scan time's mean, least and "
+                 "most over seeds 1..N")
+      ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
   std::vector<Row> rows;
@@ -112,13 +148,13 @@ int main(int argc, char** argv) {
       if (std::find(memories.begin(), memories.end(), online ? "online" : "eq3") == memories.end()) continue;
       for (const std::string& name : orders) {
         const csfa::ProbeOrder order = csfa::parseProbeOrder(name);
-        rows.push_back(run(piece, online, order, robot && online));
+        rows.push_back(run(piece, online, order, robot && online, seeds));
         const Row& r = rows.back();
         std::cerr << piece << " " << r.memory << " " << r.order << ": " << r.pathPerProbe << " x probes·d, "
                   << 100 * r.rearrangementShare << " % in moves > 2d, coverage " << 100 * r.coverage
                   << " %\n";
       }
     }
-  write(rows, out);
+  write(rows, out, seeds);
   return 0;
 }
