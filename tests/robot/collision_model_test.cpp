@@ -59,6 +59,34 @@ TEST(ArmCollision, CapsuleClearanceMatchesBruteForcePointToSegment) {
   }
 }
 
+TEST(ArmCollision, OneBodysClearanceIsItsShareOfTheArms) {
+  // The head alone at a tool pose (what a pose search checks before any configuration is solved): the
+  // arm's clearance is the least of its bodies' own, and the flat head over a panel is by hand its
+  // height less nothing (axis vertical: the flat end is the lowest point).
+  const ArmGeometry g;
+  const TriangleMesh mesh = panel(Eigen::Vector3d(0, 0, 0), 400.0, 10.0);
+  const ArmObstacle obstacle = ArmObstacle::fromMesh(mesh);
+  const Capsule head{Eigen::Vector3d(0, 0, 130), Eigen::Vector3d(0, 0, 30), g.headRadius, true};
+  const double c = obstacle.clearance(head, g);
+  EXPECT_GE(c, 30.0 - 1e-6);
+  EXPECT_LE(c, 1.1 * 30.0);
+  const Capsule tilted{Eigen::Vector3d(60, 0, 110), Eigen::Vector3d(0, 0, 30), g.headRadius, true};
+  EXPECT_LT(obstacle.clearance(tilted, g), 30.0 - 5.0);  // the rim of a tilted flat end dips lower
+  Ur10eOptions placed;
+  placed.base = Eigen::Isometry3d(Eigen::Translation3d(-700, 0, -300));
+  const Ur10e arm(placed);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    JointVector q;
+    for (int j = 0; j < 6; ++j) q[j] = 1.5 * u(rng);
+    const std::array<Capsule, kArmBodies> bodies = armBodies(arm, q, g);
+    double least = std::numeric_limits<double>::infinity();
+    for (const Capsule& b : bodies) least = std::min(least, obstacle.clearance(b, g));
+    EXPECT_NEAR(obstacle.clearance(bodies, g), least, 0.1 * least + 1e-9) << trial;
+  }
+}
+
 TEST(ArmCollision, PointSegmentDistance) {
   const Eigen::Vector3d a(0, 0, 0), b(10, 0, 0);
   EXPECT_DOUBLE_EQ(pointSegmentDistance(Eigen::Vector3d(5, 3, 4), a, b), 5.0);

@@ -492,6 +492,10 @@ double ArmObstacle::clearance(const Ur10e& robot, const JointVector& q, const Ar
   return clearance(armBodies(robot, q, g), g);
 }
 
+double ArmObstacle::clearance(const Capsule& body, const ArmGeometry& g) const {
+  return std::max(0.0, internal::bodyClearance(body, g, impl_->distance(false)));
+}
+
 MoveClearance ArmObstacle::checkMove(const Ur10e& robot, const JointVector& from, const JointVector& to,
                                      const ArmGeometry& g, const MoveCheckOptions& options) const {
   return internal::advanceMove(robot, from, to, g, impl_->distance(options.reference), options.reference);

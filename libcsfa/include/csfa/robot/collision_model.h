@@ -110,6 +110,8 @@ class ArmObstacle {
   // Smallest distance of the bodies to the obstacle and the floor, mm (0 when touching or inside).
   double clearance(const std::array<Capsule, kArmBodies>& bodies, const ArmGeometry& geometry) const;
   double clearance(const Ur10e& robot, const JointVector& q, const ArmGeometry& geometry) const;
+  // The same for one body alone (e.g. the head at a tool pose, before any configuration is solved).
+  double clearance(const Capsule& body, const ArmGeometry& geometry) const;
   // The move from -> to sampled by conservative advancement (header comment).
   MoveClearance checkMove(const Ur10e& robot, const JointVector& from, const JointVector& to,
                           const ArmGeometry& geometry, const MoveCheckOptions& options = {}) const;
@@ -159,6 +161,8 @@ struct AvoidanceReport {
   std::size_t cameraPoints = 0;      // their points in the obstacle (after thinning)
   std::size_t seenTargets = 0;       // targets handed to the planner from camera points near skipped
                                      // ones (MotionOptions::refusedSeen)
+  std::size_t revisitedTargets = 0;  // misses tried again when the open list was empty
+                                     // (MotionOptions::revisitTilt)
   bool startRefused = false;         // no pose at the start was clear: the scan began from a skip
   double planningSeconds = 0.0;      // wall time spent checking and planning, s
 };
