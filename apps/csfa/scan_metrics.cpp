@@ -73,6 +73,7 @@ nlohmann::json robotMetrics(const SimulatedScan& s) {
                         {"camera_views", a.cameraViews},
                         {"camera_points", a.cameraPoints},
                         {"seen_targets", a.seenTargets},
+                        {"revisited_targets", a.revisitedTargets},
                         {"start_refused", a.startRefused}};
   }
   return out;

@@ -275,6 +275,67 @@ TEST(BlockedTarget, TheSecondTiltRingMeasuresWhatTheFirstDoesNot) {
   }
 }
 
+// An arm that admits only poses whose tool axis lies within 5 deg of `axis`: the surface's true normal
+// is -axis, and the wrist fits nowhere else.
+class OnlyAlong : public SimulatedUr10e {
+ public:
+  explicit OnlyAlong(const Eigen::Vector3d& axis) : SimulatedUr10e(Ur10eOptions{}, down(0.6)), axis_(axis) {}
+  std::optional<JointVector> admit(const JointVector& q) override {
+    if (kinematics().toolPose(q).linear().col(2).dot(axis_) >= std::cos(5.0 * std::numbers::pi / 180.0))
+      return q;
+    return std::nullopt;
+  }
+
+ private:
+  Eigen::Vector3d axis_;
+};
+
+// A target whose hypothesised normal is 60 deg off the surface's: no pose of the ladder round it is
+// admitted, so it is skipped (a no-data probe). Once the open list is empty it is revisited with the
+// mean normal of the surface discovered round it, and measured from straight above that surface. Not
+// with --revisit-tilt 0, not when the surface round it has been reached since, and only once.
+TEST(BlockedTarget, ASkippedTargetIsRevisitedWithTheNormalOfTheSurfaceRoundIt) {
+  const double step = 3.0;
+  const Ur10e k{Ur10eOptions{}};
+  const Hypothesis truth = targetAt(k, down(0.0));  // its normal is the surface's
+  const Eigen::Vector3d side = truth.normal.unitOrthogonal();
+  const double off = 60.0 * std::numbers::pi / 180.0;
+  Hypothesis h = truth;
+  h.normal = std::cos(off) * truth.normal + std::sin(off) * side;
+  const Aabb workspace{Eigen::Vector3d(-2000, -2000, -2000), Eigen::Vector3d(2000, 2000, 2000)};
+  enum class Case { Revisit, Off, Reached, Refused };
+  for (const Case c : {Case::Revisit, Case::Off, Case::Reached, Case::Refused}) {
+    OnlyAlong arm(c == Case::Refused ? Eigen::Vector3d(-side) : Eigen::Vector3d(-truth.normal));
+    MotionOptions motion;
+    if (c == Case::Off) motion.revisitTilt = 0.0;
+    MotionPolicy policy(arm, motion, workspace, kStandoff, step);
+    ListPlanner planner({h});
+    // The surface found round the target: four points 1.5 steps out, with the true normal.
+    for (int i = 0; i < 4; ++i) {
+      const double b = 0.5 * std::numbers::pi * i;
+      const Eigen::Vector3d t = std::cos(b) * side + std::sin(b) * truth.normal.cross(side);
+      planner.discover(truth.point + 1.5 * step * t, truth.normal);
+    }
+    if (c == Case::Reached) planner.discover(truth.point + 0.4 * step * side, truth.normal);
+    const std::optional<MotionPolicy::Pick> pick = policy.next(planner);
+    const RobotScanReport report = policy.finish();
+    ASSERT_EQ(planner.reported.size(), 1u);  // the skip
+    EXPECT_FALSE(planner.reported[0].data);
+    EXPECT_EQ(report.refused.size(), 1u);
+    if (c != Case::Revisit) {
+      EXPECT_FALSE(pick);
+      EXPECT_EQ(report.revisits, c == Case::Refused ? 1u : 0u);
+      continue;
+    }
+    ASSERT_TRUE(pick);
+    EXPECT_EQ(report.revisits, 1u);
+    EXPECT_FALSE(pick->fallback);  // a revisit is not kept again
+    EXPECT_NEAR((pick->pose.axis + truth.normal).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((pick->pose.origin + kStandoff * pick->pose.axis - truth.point).norm(), 0.0, 1e-9);
+    EXPECT_EQ(report.reachable, 1u);
+  }
+}
+
 std::string jointsCsv(const RobotScanReport& report, const std::string& name) {
   const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / name;
   writeJointsCsv(p, report);

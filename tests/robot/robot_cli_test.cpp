@@ -121,7 +121,8 @@ TEST_F(RobotCli, AvoidingScanIsCheckedAgainstTheMeshAndRepeatsByteForByte) {
   EXPECT_GT(avoid.at("guessed_points").get<std::size_t>(), 0u);
   EXPECT_EQ(avoid.at("camera_views").get<std::size_t>(), 9u);  // the cell views before the scan
   EXPECT_GT(avoid.at("camera_points").get<std::size_t>(), 0u);
-  EXPECT_EQ(avoid.at("seen_targets").get<std::size_t>(), 0u);  // nothing skipped
+  EXPECT_EQ(avoid.at("seen_targets").get<std::size_t>(), 0u);       // nothing skipped
+  EXPECT_EQ(avoid.at("revisited_targets").get<std::size_t>(), 0u);  // nor missed
   EXPECT_FALSE(avoid.at("start_refused").get<bool>());
   EXPECT_EQ(lineCount(a / "joints.csv"), 2 + robot.at("reachable").get<std::size_t>() +
                                              avoid.at("via_safe_point").get<std::size_t>() +
@@ -159,7 +160,9 @@ TEST_F(RobotCli, BadRobotOptionsAreOneLineErrors) {
                                  "--robot ur10e --base 0,-700,-300 --avoid-collisions --view-cell 0",
                                  "--robot ur10e --base 0,-700,-300 --refused-seen 65",
                                  "--robot ur10e --base 0,-700,-300 --tilt-rings 4",
-                                 "--robot ur10e --base 0,-700,-300 --tilt-directions 0"}) {
+                                 "--robot ur10e --base 0,-700,-300 --tilt-directions 0",
+                                 "--robot ur10e --base 0,-700,-300 --revisit-tilt 46",
+                                 "--robot ur10e --base 0,-700,-300 --revisit-tilt nan"}) {
     const CliResult r = csfa(kPlate + args + " --out " + (dir_ / "bad").string(), dir_);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

@@ -29,6 +29,11 @@ class ListPlanner : public Planner {
     result_.addProbe({h.point, pose, reading ? ProbeOutcome::Surface : ProbeOutcome::Boundary}, -1);
   }
   std::size_t openTargets() const override { return open_.size(); }
+  // Surface the scan has discovered, as a test sets it (what result() reports as points and normals).
+  void discover(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+    result_.points.push_back(point);
+    result_.normals.push_back(normal);
+  }
   const ScanResult& result() const override { return result_; }
   ScanResult takeResult() override { return std::move(result_); }
   void streamProbes(const ProbeStreamOptions&) override {}

@@ -64,6 +64,8 @@ void validate(const MotionOptions& o) {
     throw ParameterError("tilt_rings", "times refused_tilt must be at most 60 deg");
   if (o.tiltDirections < 1 || o.tiltDirections > 16)
     throw ParameterError("tilt_directions", "must be in [1, 16]");
+  if (!(o.revisitTilt >= 0.0 && o.revisitTilt <= 45.0))
+    throw ParameterError("revisit_tilt", "must be in [0, 45] deg, got " + formatNumber(o.revisitTilt));
   if (!(o.standoffShift >= 0.0 && o.standoffShift <= 10.0))
     throw ParameterError("standoff_shift", "must be in [0, 10] mm, got " + formatNumber(o.standoffShift));
   if (!o.home.allFinite()) throw ParameterError("home", "must be finite");
@@ -195,7 +197,21 @@ std::optional<MotionPolicy::Candidate> MotionPolicy::admitted(const Hypothesis& 
   return Candidate{h, pose, *taken, motionCost(q, *taken, m_.weights), true};
 }
 
-MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h) {
+MotionPolicy::Ladder MotionPolicy::Ladder::of(const MotionOptions& m) {
+  return {m.refusedTilt, m.tiltRings, m.tiltDirections};
+}
+
+MotionPolicy::Ladder MotionPolicy::Ladder::revisitOf(const MotionOptions& m) {
+  // Up to the same largest tilt in finer steps, twice as many directions.
+  if (!(m.revisitTilt > 0.0)) return {};
+  const double largest = m.refusedTilt * static_cast<double>(m.tiltRings);
+  const auto rings = static_cast<std::size_t>(std::floor(largest / m.revisitTilt + 1e-9));
+  return {rings > 0 ? m.revisitTilt : 0.0, rings, std::min<std::size_t>(16, 2 * m.tiltDirections)};
+}
+
+MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h) { return evaluate(h, Ladder::of(m_)); }
+
+MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h, const Ladder& ladder) {
   // The ladder below is walked in order and its first admitted pose is taken, except one that the
   // robot admitted only on another IK branch a joint would turn by more than pi to reach (an unwind):
   // that one is kept in case no later pose needs none.
@@ -223,15 +239,15 @@ MotionPolicy::Evaluation MotionPolicy::evaluate(const Hypothesis& h) {
   }
   // Then the axis tilted about the target point (it still passes through it): ring k at k x the tilt,
   // towards the tilt directions evenly round the normal.
-  if (m_.refusedTilt > 0.0) {
+  if (ladder.tilt > 0.0) {
     const Eigen::Vector3d n = h.normal.normalized(), u = n.unitOrthogonal(), v = n.cross(u);
-    for (std::size_t k = 1; k <= m_.tiltRings; ++k) {
-      const double a = static_cast<double>(k) * m_.refusedTilt * kDeg;
-      for (std::size_t i = 0; i < m_.tiltDirections; ++i) {
+    for (std::size_t k = 1; k <= ladder.rings; ++k) {
+      const double a = static_cast<double>(k) * ladder.tilt * kDeg;
+      for (std::size_t i = 0; i < ladder.directions; ++i) {
         const double b =
-            2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(m_.tiltDirections);
+            2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(ladder.directions);
         // Four directions are u, v, -u, -v exactly (as before the directions were a parameter).
-        const Eigen::Vector3d t = m_.tiltDirections == 4 ? (i == 0   ? u
+        const Eigen::Vector3d t = ladder.directions == 4 ? (i == 0   ? u
                                                             : i == 1 ? v
                                                             : i == 2 ? Eigen::Vector3d(-u)
                                                                      : Eigen::Vector3d(-v))
@@ -277,7 +293,10 @@ std::optional<MotionPolicy::Candidate> MotionPolicy::popCandidates(Planner& plan
       // Out of reach or refused: a probe with no data for the planner (it hypothesises nothing from here).
       (e.refused ? report_.refused : report_.unreachable).push_back(h->point);
       planner.report(*h, poseFor(*h, standoff_), std::nullopt);
-      if (e.refused) hypothesiseBeyond(planner, *h);
+      if (e.refused) {
+        hypothesiseBeyond(planner, *h);
+        if (m_.revisitTilt > 0.0) misses_.push_back(*h);
+      }
       continue;
     }
     std::optional<Candidate>& c = e.candidate;
@@ -320,10 +339,15 @@ std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
     return std::nullopt;
   }
   MoveKind kind = MoveKind::Step;
+  bool revisiting = false;  // a revisit is measured once: its miss is not kept again
   if (pick) {
     if (!aside.empty()) kind = MoveKind::PushBackPick;
+  } else if (aside.empty()) {
+    pick = revisit(planner);
+    if (!pick) return std::nullopt;  // open list exhausted, nothing to revisit
+    kind = pick->cost > m_.motionLimit ? MoveKind::Transit : MoveKind::Step;
+    revisiting = true;
   } else {
-    if (aside.empty()) return std::nullopt;  // open list exhausted
     const auto smallest = std::min_element(
         aside.begin(), aside.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
     pick = *smallest;
@@ -345,7 +369,66 @@ std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
   report_.targets.push_back(pick->pose);
   at_ = pick->pose;
   ++report_.reachable;
-  return Pick{pick->h, pick->pose};
+  return Pick{pick->h, pick->pose, !revisiting && (pick->shifted || pick->tilted)};
+}
+
+void MotionPolicy::measured(const Pick& pick, bool withData) {
+  if (!withData && pick.fallback && m_.revisitTilt > 0.0) misses_.push_back(pick.target);
+}
+
+std::optional<Hypothesis> MotionPolicy::refitted(const Planner& planner, Hypothesis h) const {
+  const std::vector<Eigen::Vector3d>& points = planner.result().points;
+  const std::vector<Eigen::Vector3d>& normals = planner.result().normals;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double d = (points[i] - h.point).norm();
+    if (d <= 0.5 * step_) return std::nullopt;  // reached since
+    if (d <= 2.0 * step_) sum += normals[i];
+  }
+  if (!(sum.norm() > 1e-9)) return std::nullopt;  // nothing known round it to take a normal from
+  h.normal = sum.normalized();
+  h.parent = -1;
+  return h;
+}
+
+std::optional<MotionPolicy::Candidate> MotionPolicy::revisit(const Planner& planner) {
+  // Nearest the sensor first; as with the open list, the first of up to K admitted within the motion
+  // limit is taken, else the one of least motion among them (through a transit).
+  const Eigen::Vector3d from = at_ ? Eigen::Vector3d(at_->origin) : safeOrigin_;
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t i = 0; i < misses_.size(); ++i)
+    order.push_back({(misses_[i].point - from).squaredNorm(), i});
+  std::sort(order.begin(), order.end());
+  std::vector<bool> done(misses_.size(), false);
+  std::optional<Candidate> pick;
+  std::size_t pickIndex = 0, admitted = 0;
+  for (const auto& [d2, i] : order) {
+    const std::optional<Hypothesis> h = refitted(planner, misses_[i]);
+    if (!h) {
+      done[i] = true;
+      continue;
+    }
+    Evaluation e = evaluate(*h, Ladder::revisitOf(m_));
+    if (!e.candidate) {  // no pose for it even so: given up
+      done[i] = true;
+      ++report_.revisits;
+      continue;
+    }
+    if (!pick || e.candidate->cost < pick->cost) {
+      pick = std::move(e.candidate);
+      pickIndex = i;
+    }
+    if (pick->cost <= m_.motionLimit || ++admitted >= m_.candidates) break;
+  }
+  if (pick) {
+    done[pickIndex] = true;
+    ++report_.revisits;
+  }
+  std::vector<Hypothesis> kept;
+  for (std::size_t i = 0; i < misses_.size(); ++i)
+    if (!done[i]) kept.push_back(misses_[i]);
+  misses_ = std::move(kept);
+  return pick;
 }
 
 RobotScanReport MotionPolicy::finish() {

@@ -557,6 +557,7 @@ void AvoidingRobot::finish(RobotScanReport& report) {
   report.avoidance = report_;
   report.avoidance->cameraViews = camera_ ? camera_->views() : 0;
   report.avoidance->seenTargets = report.hypothesisedBeyond;
+  report.avoidance->revisitedTargets = report.revisits;
   report.avoidance->startRefused = report.startRefused;
   // The measuring poses the policy took from admit(): other IK branches, shifted stand-offs, skips.
   report.avoidance->branchChanges += report.otherConfigurations;

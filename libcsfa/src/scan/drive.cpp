@@ -77,8 +77,10 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
       pick = MotionPolicy::Pick{*h, poseFor(*h, sensor.standoff())};
     }
     if (!pick) break;
-    planner.report(pick->target, pick->pose, sensor.measure(pick->pose));
+    const std::optional<Measurement> m = sensor.measure(pick->pose);
+    planner.report(pick->target, pick->pose, m);
     if (avoiding) avoiding->expect(planner.lastPushed());
+    if (policy) policy->measured(*pick, m.has_value());
     prefetchPushed(planner, sensor, ahead);
     countVisits(sensor, pick->pose, out);
     ++count;

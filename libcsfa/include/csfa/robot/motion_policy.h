@@ -47,11 +47,21 @@
 //     taken and the robot travels through a safe retract point: tool pointing down (-z) above the centre
 //     of the workspace box, MotionOptions::retractHeight above its top. If the safe point itself is out
 //     of reach the transit goes direct (counted in transitsWithoutSafePoint).
+//   * Revisits (MotionOptions::revisitTilt): a target the robot refused every pose for, or whose
+//     shifted or tilted pose read nothing, is a miss: its no-data report says that the pose failed, not
+//     that no surface is there (the tilted pose's beams may fall outside the sensor's window on a surface
+//     the parent's normal did not predict). Misses are kept, and when the open list is empty the one
+//     nearest the sensor is tried once more, unless a discovered point has come within half a step of
+//     it: its normal is now the mean of the discovered normals within 2 steps (known from more sides
+//     than its parent's), and it goes up the ladder in finer steps (0, revisitTilt, 2 revisitTilt, ...
+//     up to tiltRings x refusedTilt, in twice the directions). Its probe's neighbours go on the open list
+//     as any probe's do, and the scan goes on from there. A revisited target is not kept again.
 // Each loop iteration probes exactly one hypothesis (or consumes one unreachable or refused), so the
 // planner's termination bound (probes <= workspace leaves, consuming rule) is kept (the targets from
-// seen surface are popped like the planner's own, and each seen point is handed out at most once); IK runs at
-// most K times per probe plus once per unreachable hypothesis (3 + tiltRings x tiltDirections times per
-// refused target).
+// seen surface are popped like the planner's own, and each seen point is handed out at most once), with
+// one probe more at most per miss: a revisit measures in a leaf already consumed, and is made once. IK
+// runs at most K times per probe plus once per unreachable hypothesis (3 + tiltRings x tiltDirections
+// times per refused target, 3 + revisit rings x directions per revisit).
 //
 // Scan time: every move is a synchronous joint move; each joint follows a trapezoidal velocity profile
 // with its own speed and acceleration limit, and the move takes the longest joint time. Each probe adds
@@ -93,6 +103,12 @@ struct MotionOptions {
   std::size_t tiltRings = 2;       // tilts tried: 1..rings x refusedTilt; default 2 (20 then 40 deg);
                                    // [1, 4], rings x refusedTilt <= 60 deg
   std::size_t tiltDirections = 4;  // directions per tilt, evenly round the normal; default 4; [1, 16]
+  double revisitTilt = 10.0;       // misses (skipped targets, and targets whose shifted or tilted pose
+                                   // read nothing) are revisited once when the open list is empty, their
+                                   // normal the mean of the discovered normals within 2 steps, tilted by
+                                   // 0, 1, 2, ... x this up to tiltRings x refusedTilt, in 2 x
+                                   // tiltDirections directions (at most 16); deg; default 10; [0, 45],
+                                   // 0 = no revisits
   std::size_t refusedSeen = 4;     // a skipped target hands the planner up to this many points the
                                    // robot's environmental sensing saw within 3 steps of it and the
                                    // scan has not discovered (Robot::seenSurface); default 4; [0, 64],
@@ -143,6 +159,7 @@ struct RobotScanReport {
                                              // at its limit unwinding, or an IK branch change);
                                              // with avoidance, of the moves executed (countUnwinds)
   std::size_t convexRejections = 0;          // candidates set aside by the convex-part rule
+  std::size_t revisits = 0;                  // misses tried again when the open list was empty (revisit())
   std::size_t hypothesisedBeyond = 0;        // targets put on the open list from seen surface near
                                              // skipped ones (MotionOptions::refusedSeen)
   bool startRefused = false;                 // the robot refused every pose at the start
@@ -163,6 +180,7 @@ class MotionPolicy {
   struct Pick {
     Hypothesis target;
     SensorPose pose;
+    bool fallback = false;  // pose is a shifted or tilted one (the target's own was refused)
   };
   // `workspace` places the safe point and bounds the targets hypothesised beyond skipped ones; `standoff`
   // is the sensor's; `step` the planner's (the distance of those targets; 0: none are hypothesised).
@@ -176,6 +194,9 @@ class MotionPolicy {
   // The next target to measure, with the robot already moved there; unreachable targets on the way
   // are reported to the planner as no-data probes. Nothing when the planner has nothing left.
   std::optional<Pick> next(Planner& planner);
+  // After the sensor measured `pick` (the planner already told): a fallback pose that read nothing is
+  // kept to be revisited once the open list is empty (MotionOptions::revisitTilt).
+  void measured(const Pick& pick, bool withData);
   // Ends the scan: the report with the dwell time added.
   RobotScanReport finish();
 
@@ -193,7 +214,15 @@ class MotionPolicy {
     std::optional<Candidate> candidate;  // nothing: out of reach, or refused by the robot
     bool refused = false;                // reachable, but the robot refused every stand-off tried
   };
+  // The tilts a refused pose is tried at: ring k (1..rings) at k x tilt, `directions` round the normal.
+  struct Ladder {
+    double tilt = 0.0;  // deg; 0: no tilts
+    std::size_t rings = 0, directions = 0;
+    static Ladder of(const MotionOptions& m);         // refusedTilt, tiltRings, tiltDirections
+    static Ladder revisitOf(const MotionOptions& m);  // revisitTilt steps up to the same largest tilt
+  };
   Evaluation evaluate(const Hypothesis& h);
+  Evaluation evaluate(const Hypothesis& h, const Ladder& ladder);
   // The least-motion configuration for `pose` as the robot admits it; nothing when out of reach or
   // refused (`reachable` says which).
   std::optional<Candidate> admitted(const Hypothesis& h, const SensorPose& pose, bool& reachable);
@@ -204,6 +233,14 @@ class MotionPolicy {
   // Pops up to K candidates: the first within the limit, or nothing with `aside` holding the rest.
   std::optional<Candidate> popCandidates(Planner& planner, std::vector<Candidate>& aside);
   void transit(Candidate& pick);
+  // A kept miss to measure again (MotionOptions::revisitTilt): nearest the sensor first, the first of
+  // up to K the robot admits a pose of the revisit ladder for within the motion limit, else the one of
+  // least motion among them. Misses reached since, or with no pose admitted, are dropped. Nothing when
+  // none is left.
+  std::optional<Candidate> revisit(const Planner& planner);
+  // `h` with the mean normal of the discovered points within 2 steps; nothing when one lies within half
+  // a step (reached since) or none within 2 steps.
+  std::optional<Hypothesis> refitted(const Planner& planner, Hypothesis h) const;
 
   Robot& robot_;
   MotionOptions m_;
@@ -213,6 +250,7 @@ class MotionPolicy {
   Eigen::Vector3d safeOrigin_;
   std::optional<SensorPose> at_;  // the pose of the last target (or the start): the convex rule's "from"
   RobotScanReport report_;
+  std::vector<Hypothesis> misses_;  // targets whose fallback pose read nothing, to revisit
 };
 
 }  // namespace csfa

@@ -77,6 +77,10 @@ void describeFields(RobotSetup& o, Fields&& f) {
   f("refused_tilt", o.motion.refusedTilt,
     "Then with the sensor axis tilted by 1..--tilt-rings times this about the target (--tilt-directions "
     "directions), deg; [0, 45], 0 = off");
+  f("revisit_tilt", o.motion.revisitTilt,
+    "Targets skipped, or whose shifted or tilted pose read nothing, are tried once more when the open list "
+    "is empty, with the mean normal of the discovered points round them, tilted in steps of this up to "
+    "--tilt-rings x --refused-tilt; deg; [0, 45], 0 = no revisits");
   f("avoid_views", o.avoidance.camera.views,
     "Range camera views of the cell before the scan, whose hits join the avoidance obstacle: one above "
     "the workspace, the rest around it alternately 45 deg above and 30 deg below; [0, 64], 0 = none");
