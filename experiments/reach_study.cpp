@@ -50,6 +50,7 @@
 #include "csfa/robot/robot_setup.h"
 #include "csfa/scan/simulated_scan.h"
 #include "csfa/sensor/sensor_model.h"
+#include "robot_rows.h"
 
 namespace {
 
@@ -71,20 +72,6 @@ struct Row {
   double seconds = 0.0;
 };
 
-csfa::SimulatedScanOptions avoidOptions(const csfa::meshes::PieceInfo& piece, const Eigen::Vector3d& base,
-                                        double step, double motionLimit) {
-  csfa::SimulatedScanOptions o;
-  o.step = step;
-  o.online = true;
-  if (piece.creased) o.creaseRetry = "on";
-  o.robot.model = "ur10e";
-  o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(base));
-  o.robot.checkCollisions = true;
-  o.robot.motionLimit = motionLimit;
-  o.robot.avoidCollisions = true;
-  return o;
-}
-
 // The best clearance of a measuring configuration at `pose` (0 when none is clear or none exists); stops
 // once one reaches `enough`.
 double bestClearance(const csfa::ArmObstacle& obstacle, const csfa::Ur10e& robot, const csfa::ArmGeometry& g,
@@ -102,8 +89,8 @@ double bestClearance(const csfa::ArmObstacle& obstacle, const csfa::Ur10e& robot
 void runRow(Row& r, const Search& s, double step, double motionLimit) {
   const auto t0 = std::chrono::steady_clock::now();
   const csfa::TriangleMesh mesh = csfa::meshes::makePiece(r.piece);
-  const csfa::SimulatedScanOptions o =
-      avoidOptions(csfa::meshes::pieceInfo(r.piece), r.base, step, motionLimit);
+  const csfa::SimulatedScanOptions o = csfa::experiments::robotRowOptions(
+      csfa::meshes::pieceInfo(r.piece), r.base, csfa::experiments::RobotPolicy::Avoid, step, motionLimit);
   const csfa::SimulatedScan scan = csfa::simulateScan(mesh, o);
   r.coverage = scan.coverage.coverage;
 
@@ -156,11 +143,7 @@ void runRow(Row& r, const Search& s, double step, double motionLimit) {
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string baseName(const Eigen::Vector3d& b) {
-  char s[64];
-  std::snprintf(s, sizeof s, "%g/%g/%g", b.x(), b.y(), b.z());
-  return s;
-}
+using csfa::experiments::baseName;
 
 std::string number(double v) {
   char b[32];
@@ -252,7 +235,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::vector<Eigen::Vector3d> bases{{-650.0, 0.0, -300.0}, {0.0, -700.0, -300.0}};
+  const std::vector<Eigen::Vector3d> bases = csfa::experiments::robotBases();
   std::vector<Row> rows;
   for (const csfa::meshes::PieceInfo& p : csfa::meshes::pieces()) {
     if (!only.empty() && std::find(only.begin(), only.end(), p.name) == only.end()) continue;

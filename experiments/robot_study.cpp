@@ -53,6 +53,7 @@
 #include "csfa/robot/collision_model.h"
 #include "csfa/robot/robot_setup.h"
 #include "csfa/scan/simulated_scan.h"
+#include "robot_rows.h"
 
 namespace {
 
@@ -66,25 +67,7 @@ struct Row {
   csfa::SimulatedScan scan;
 };
 
-csfa::SimulatedScanOptions optionsFor(const csfa::meshes::PieceInfo& piece, const Eigen::Vector3d& base,
-                                      int policy, double step, double motionLimit) {
-  csfa::SimulatedScanOptions o;
-  o.step = step;
-  o.online = true;
-  if (piece.creased) o.creaseRetry = "on";
-  o.robot.model = "ur10e";
-  o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(base));
-  o.robot.checkCollisions = true;
-  o.robot.motionLimit = policy >= 1 ? motionLimit : 0.0;  // 0: none
-  if (policy == 2) o.robot.avoidCollisions = true;
-  return o;
-}
-
-std::string baseName(const Eigen::Vector3d& b) {
-  char s[64];
-  std::snprintf(s, sizeof s, "%g/%g/%g", b.x(), b.y(), b.z());
-  return s;
-}
+using csfa::experiments::baseName;
 
 const char* const kHeader =
     "piece,base_mm,policy,collisions,moves,min_clearance_mm,coverage,scan_time_s,transits,unwinds,"
@@ -199,7 +182,7 @@ int main(int argc, char** argv) {
   app.add_flag("--merge", merge,
                "Replace only the rows run in the table.csv already in --out (the others are kept)");
   CLI11_PARSE(app, argc, argv);
-  const std::vector<Eigen::Vector3d> bases{{-650.0, 0.0, -300.0}, {0.0, -700.0, -300.0}};
+  const std::vector<Eigen::Vector3d> bases = csfa::experiments::robotBases();
   for (const std::string& p : policies)
     if (std::find(std::begin(kPolicies), std::end(kPolicies), p) == std::end(kPolicies)) {
       std::cerr << "robot_study: --policies: unknown policy '" << p << "' (plain, motion-limit, avoid)\n";
@@ -234,8 +217,9 @@ int main(int argc, char** argv) {
     Row& r = rows[i];
     try {
       const csfa::TriangleMesh mesh = csfa::meshes::makePiece(r.piece);
-      const csfa::SimulatedScanOptions o =
-          optionsFor(csfa::meshes::pieceInfo(r.piece), r.base, r.policy, step, motionLimit);
+      const csfa::SimulatedScanOptions o = csfa::experiments::robotRowOptions(
+          csfa::meshes::pieceInfo(r.piece), r.base, static_cast<csfa::experiments::RobotPolicy>(r.policy),
+          step, motionLimit);
       r.scan = csfa::simulateScan(mesh, o);
     } catch (const std::exception& e) {
       r.error = e.what();
