@@ -50,12 +50,14 @@
 //   * Revisits (MotionOptions::revisitTilt): a target the robot refused every pose for, or whose
 //     shifted or tilted pose read nothing, is a miss: its no-data report says that the pose failed, not
 //     that no surface is there (the tilted pose's beams may fall outside the sensor's window on a surface
-//     the parent's normal did not predict). Misses are kept, and when the open list is empty the one
-//     nearest the sensor is tried once more, unless a discovered point has come within half a step of
-//     it: its normal is now the mean of the discovered normals within 2 steps (known from more sides
-//     than its parent's), and it goes up the ladder in finer steps (0, revisitTilt, 2 revisitTilt, ...
-//     up to tiltRings x refusedTilt, in twice the directions). Its probe's neighbours go on the open list
-//     as any probe's do, and the scan goes on from there. A revisited target is not kept again.
+//     the parent's normal did not predict). Misses are kept, and when the open list is empty they are
+//     tried once more, nearest the sensor first, unless a discovered point has come within half a step
+//     of one since: its normal is now the mean of the discovered normals within 2 steps (known from more
+//     sides than its parent's), and it goes up the ladder in finer steps (0, revisitTilt, 2 revisitTilt,
+//     ... up to tiltRings x refusedTilt, in twice the directions). As with the open list, the first of up
+//     to K admitted within the motion limit is taken, else the one of least motion (a transit). Its
+//     probe's neighbours go on the open list as any probe's do, and the scan goes on from there. A
+//     revisited target is not kept again.
 // Each loop iteration probes exactly one hypothesis (or consumes one unreachable or refused), so the
 // planner's termination bound (probes <= workspace leaves, consuming rule) is kept (the targets from
 // seen surface are popped like the planner's own, and each seen point is handed out at most once), with
@@ -250,7 +252,7 @@ class MotionPolicy {
   Eigen::Vector3d safeOrigin_;
   std::optional<SensorPose> at_;  // the pose of the last target (or the start): the convex rule's "from"
   RobotScanReport report_;
-  std::vector<Hypothesis> misses_;  // targets whose fallback pose read nothing, to revisit
+  std::vector<Hypothesis> misses_;  // skipped targets and those whose fallback pose read nothing, to revisit
 };
 
 }  // namespace csfa
