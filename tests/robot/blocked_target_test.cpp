@@ -336,6 +336,44 @@ TEST(BlockedTarget, ASkippedTargetIsRevisitedWithTheNormalOfTheSurfaceRoundIt) {
   }
 }
 
+// A sheet measured from both sides: round the skipped target three discovered points face away from the
+// side the arm can measure from (the far side) and one faces towards it. The mean of all four points
+// away, where the wrist does not fit; the revisit tries the larger group's normal first, then the
+// other's, and measures the target straight along the near side's normal. With no near-side point it
+// has no pose to try and gives the target up.
+TEST(BlockedTarget, ARevisitOnASheetTriesTheOtherSidesNormalWhenItsOwnSideIsRefused) {
+  const double step = 3.0;
+  const Ur10e k{Ur10eOptions{}};
+  const Hypothesis truth = targetAt(k, down(0.0));  // its normal is the near side's
+  const Eigen::Vector3d side = truth.normal.unitOrthogonal(), across = truth.normal.cross(side);
+  const double off = 60.0 * std::numbers::pi / 180.0;
+  Hypothesis h = truth;
+  h.normal = std::cos(off) * truth.normal + std::sin(off) * side;
+  const Aabb workspace{Eigen::Vector3d(-2000, -2000, -2000), Eigen::Vector3d(2000, 2000, 2000)};
+  for (const bool nearSide : {true, false}) {
+    OnlyAlong arm(-truth.normal);
+    MotionOptions motion;
+    MotionPolicy policy(arm, motion, workspace, kStandoff, step);
+    ListPlanner planner({h});
+    for (int i = 0; i < 3; ++i) {
+      const double b = 2.0 * std::numbers::pi * i / 3.0;
+      planner.discover(truth.point + 1.5 * step * (std::cos(b) * side + std::sin(b) * across), -truth.normal);
+    }
+    if (nearSide) planner.discover(truth.point - 1.5 * step * across, truth.normal);
+    const std::optional<MotionPolicy::Pick> pick = policy.next(planner);
+    const RobotScanReport report = policy.finish();
+    ASSERT_EQ(planner.reported.size(), 1u);  // the skip
+    EXPECT_EQ(report.revisits, 1u);
+    if (!nearSide) {
+      EXPECT_FALSE(pick);
+      continue;
+    }
+    ASSERT_TRUE(pick);
+    EXPECT_NEAR((pick->pose.axis + truth.normal).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((pick->pose.origin + kStandoff * pick->pose.axis - truth.point).norm(), 0.0, 1e-9);
+  }
+}
+
 std::string jointsCsv(const RobotScanReport& report, const std::string& name) {
   const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / name;
   writeJointsCsv(p, report);

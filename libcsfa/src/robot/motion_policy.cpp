@@ -376,19 +376,32 @@ void MotionPolicy::measured(const Pick& pick, bool withData) {
   if (!withData && pick.fallback && m_.revisitTilt > 0.0) misses_.push_back(pick.target);
 }
 
-std::optional<Hypothesis> MotionPolicy::refitted(const Planner& planner, Hypothesis h) const {
+std::vector<Hypothesis> MotionPolicy::refitted(const Planner& planner, const Hypothesis& h) const {
+  // The discovered normals within 2 steps, in two groups: those facing the target's own normal's way and
+  // those facing against it (a sheet measured from both sides). Each group's mean is a normal to try,
+  // the group with more points first.
   const std::vector<Eigen::Vector3d>& points = planner.result().points;
   const std::vector<Eigen::Vector3d>& normals = planner.result().normals;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::size_t count[2] = {0, 0};
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double d = (points[i] - h.point).norm();
-    if (d <= 0.5 * step_) return std::nullopt;  // reached since
-    if (d <= 2.0 * step_) sum += normals[i];
+    if (d <= 0.5 * step_) return {};  // reached since
+    if (d > 2.0 * step_) continue;
+    const int side = normals[i].dot(h.normal) >= 0.0 ? 0 : 1;
+    sum[side] += normals[i];
+    ++count[side];
   }
-  if (!(sum.norm() > 1e-9)) return std::nullopt;  // nothing known round it to take a normal from
-  h.normal = sum.normalized();
-  h.parent = -1;
-  return h;
+  std::vector<Hypothesis> out;
+  const int first = count[1] > count[0] ? 1 : 0;
+  for (const int side : {first, 1 - first}) {
+    if (count[side] == 0 || !(sum[side].norm() > 1e-9)) continue;
+    Hypothesis r = h;
+    r.normal = sum[side].normalized();
+    r.parent = -1;
+    out.push_back(r);
+  }
+  return out;
 }
 
 std::optional<MotionPolicy::Candidate> MotionPolicy::revisit(const Planner& planner) {
@@ -403,12 +416,14 @@ std::optional<MotionPolicy::Candidate> MotionPolicy::revisit(const Planner& plan
   std::optional<Candidate> pick;
   std::size_t pickIndex = 0, admitted = 0;
   for (const auto& [d2, i] : order) {
-    const std::optional<Hypothesis> h = refitted(planner, misses_[i]);
-    if (!h) {
+    const std::vector<Hypothesis> refits = refitted(planner, misses_[i]);
+    if (refits.empty()) {
       done[i] = true;
       continue;
     }
-    Evaluation e = evaluate(*h, Ladder::revisitOf(m_));
+    Evaluation e;
+    for (const Hypothesis& h : refits)
+      if ((e = evaluate(h, Ladder::revisitOf(m_))).candidate) break;
     if (!e.candidate) {  // no pose for it even so: given up
       done[i] = true;
       ++report_.revisits;

@@ -54,7 +54,9 @@
 //     tried once more, nearest the sensor first, unless a discovered point has come within half a step
 //     of one since: its normal is now the mean of the discovered normals within 2 steps (known from more
 //     sides than its parent's), and it goes up the ladder in finer steps (0, revisitTilt, 2 revisitTilt,
-//     ... up to tiltRings x refusedTilt, in twice the directions). As with the open list, the first of up
+//     ... up to tiltRings x refusedTilt, in twice the directions). The normals facing against the miss's
+//     own are averaged apart (a sheet measured from both sides): the larger group's mean is tried first,
+//     then, if no pose is admitted, the other's. As with the open list, the first of up
 //     to K admitted within the motion limit is taken, else the one of least motion (a transit). Its
 //     probe's neighbours go on the open list as any probe's do, and the scan goes on from there. A
 //     revisited target is not kept again.
@@ -63,7 +65,7 @@
 // seen surface are popped like the planner's own, and each seen point is handed out at most once), with
 // one probe more at most per miss: a revisit measures in a leaf already consumed, and is made once. IK
 // runs at most K times per probe plus once per unreachable hypothesis (3 + tiltRings x tiltDirections
-// times per refused target, 3 + revisit rings x directions per revisit).
+// times per refused target, 3 + revisit rings x directions per side per revisit).
 //
 // Scan time: every move is a synchronous joint move; each joint follows a trapezoidal velocity profile
 // with its own speed and acceleration limit, and the move takes the longest joint time. Each probe adds
@@ -240,9 +242,10 @@ class MotionPolicy {
   // least motion among them. Misses reached since, or with no pose admitted, are dropped. Nothing when
   // none is left.
   std::optional<Candidate> revisit(const Planner& planner);
-  // `h` with the mean normal of the discovered points within 2 steps; nothing when one lies within half
-  // a step (reached since) or none within 2 steps.
-  std::optional<Hypothesis> refitted(const Planner& planner, Hypothesis h) const;
+  // `h` with the mean normal of the discovered points within 2 steps that face its normal's way, and with
+  // that of those that face against it (a sheet measured from both sides), the larger group first;
+  // nothing when a discovered point lies within half a step (reached since) or none within 2 steps.
+  std::vector<Hypothesis> refitted(const Planner& planner, const Hypothesis& h) const;
 
   Robot& robot_;
   MotionOptions m_;
