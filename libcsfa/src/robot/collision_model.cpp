@@ -177,6 +177,8 @@ double pointBodyDistance(const Eigen::Vector3d& p, const Capsule& c) {
   const double t = ap.dot(u);
   const double radial = std::max(0.0, (ap - t * u).norm() - c.radius);
   const double axial = t < 0.0 ? -t : std::max(0.0, t - length);
+  if (axial == 0.0) return radial;  // beside the disc or the side: hypot's value, without its cost
+  if (radial == 0.0) return axial;
   return std::hypot(axial, radial);
 }
 

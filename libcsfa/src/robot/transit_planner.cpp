@@ -84,12 +84,17 @@ class CloudDistance : public internal::BodyDistance {
       : pts_(pts), tree_(tree), built_(built), margin_(margin), lo_(lo), hi_(hi) {}
 
   double distance(const Capsule& c) const override {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = built_; i < pts_.size(); ++i)
-      best = std::min(best, internal::pointBodyDistance(pts_[i], c) - margin_);
-    if (tree_.nodes.empty()) return std::max(best, 0.0);
     Eigen::Vector3d blo, bhi;
     internal::bodyBox(c, blo, bhi);
+    // The points not in the tree yet, one by one: a point at least `best` from the body's box is at
+    // least that far from the body, so only the others need the exact distance.
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = built_; i < pts_.size(); ++i) {
+      const Eigen::Vector3d& p = pts_[i];
+      if (internal::boxDistance(p, p, blo, bhi) - margin_ >= best) continue;
+      best = std::min(best, internal::pointBodyDistance(p, c) - margin_);
+    }
+    if (tree_.nodes.empty()) return std::max(best, 0.0);
     const auto bound = [&](int n) {
       const PointTree::Node& node = tree_.nodes[static_cast<std::size_t>(n)];
       return internal::boxBound(c, blo, bhi, node.lo, node.hi) - margin_;
@@ -226,7 +231,7 @@ void PointObstacle::add(std::span<const Eigen::Vector3d> points) {
     m.hi = m.hi.cwiseMax(p);
   }
   m.points.insert(m.points.end(), points.begin(), points.end());
-  if (m.points.size() - m.built > std::max<std::size_t>(256, m.built / 4)) {
+  if (m.points.size() - m.built > std::max<std::size_t>(32, m.built / 32)) {
     m.tree.rebuild(m.points);
     m.built = m.points.size();
   }
