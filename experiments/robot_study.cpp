@@ -28,7 +28,8 @@
 //
 // Part of the table: --pieces P1,P2 and --policies avoid,... run only those rows; with --merge the rows
 // of the table.csv already in --out are kept and only the rows run are replaced (rows from an older
-// table lack the newer columns, "-" in table.md). Unknown names are an error (exit 2).
+// table lack the newer columns, "-" in table.md). Unknown names are an error (exit 2). --avoid-margin M
+// runs the avoiding rows with that margin (default the toolkit's 10 mm; outside [0, 200] is exit 2).
 //
 // Command (from the build folder; about three minutes on two shared cores at the default 6 mm step,
 // twice the toolkit's 3 mm, to keep it short):
@@ -170,12 +171,15 @@ int main(int argc, char** argv) {
   CLI::App app{"True UR10e collisions per test piece under the plain, motion-limit and avoiding policies"};
   std::string out = "notebooks-exports/robot";
   double step = 6.0, motionLimit = 0.5;
+  double margin = csfa::AvoidanceOptions{}.margin;
   int threads = 0;
   std::vector<std::string> only, policies;
   bool merge = false;
   app.add_option("--out", out, "Output folder for table.csv and table.md");
   app.add_option("--step", step, "Step d, mm (default 6: twice the toolkit's, to keep the study short)");
   app.add_option("--motion-limit", motionLimit, "The motion-limit policy's --motion-limit, rad");
+  app.add_option("--avoid-margin", margin,
+                 "The avoiding policy's --avoid-margin, mm (default: the toolkit's); [0, 200]");
   app.add_option("--threads", threads, "Scans in parallel (0: all cores)");
   app.add_option("--pieces", only, "Only these pieces")->delimiter(',');
   app.add_option("--policies", policies, "Only these policies (plain, motion-limit, avoid)")->delimiter(',');
@@ -194,6 +198,10 @@ int main(int argc, char** argv) {
       std::cerr << "robot_study: --pieces: unknown piece '" << name << "'\n";
       return 2;
     }
+  }
+  if (!(margin >= 0.0 && margin <= 200.0)) {
+    std::cerr << "robot_study: --avoid-margin: must be in [0, 200] mm, got " << margin << '\n';
+    return 2;
   }
   if (merge && !std::filesystem::exists(std::filesystem::path(out) / "table.csv")) {
     std::cerr << "robot_study: --merge: no table.csv in " << out << '\n';
@@ -217,9 +225,10 @@ int main(int argc, char** argv) {
     Row& r = rows[i];
     try {
       const csfa::TriangleMesh mesh = csfa::meshes::makePiece(r.piece);
-      const csfa::SimulatedScanOptions o = csfa::experiments::robotRowOptions(
+      csfa::SimulatedScanOptions o = csfa::experiments::robotRowOptions(
           csfa::meshes::pieceInfo(r.piece), r.base, static_cast<csfa::experiments::RobotPolicy>(r.policy),
           step, motionLimit);
+      o.robot.avoidance.margin = margin;
       r.scan = csfa::simulateScan(mesh, o);
     } catch (const std::exception& e) {
       r.error = e.what();
