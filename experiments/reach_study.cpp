@@ -23,7 +23,10 @@
 // (piece, base): non-rim samples, the avoiding scan's coverage, its uncovered samples, how many of them a
 // pose clear by each clearance measures, the coverage bound each gives, and the share of the surface no
 // searched pose clear by the first clearance measures (no_clear_pose). Rows run in parallel (TBB); each is
-// deterministic.
+// deterministic. With --samples also reach_samples.csv: one line per uncovered sample (piece, base, x, y,
+// z mm, the best clearance of a measuring pose for it, mm, 0 when none reads it or none is clear, and
+// that pose's tilt, deg, and side: 0 the face normal's, 1 the other). The search stops at the first pose
+// clear by the largest of --clearances, so a clearance at or above it is that pose's, not the best.
 //
 // Command (from the build folder; several minutes on two cores, most of it the stiffened panel):
 //   ./experiments/reach_study --threads 2 --out ../notebooks-exports/robot
@@ -70,6 +73,14 @@ struct Row {
   std::size_t uncovered = 0;           // non-rim samples it leaves uncovered
   std::vector<std::size_t> reachable;  // per Search::clearances: of those, a measuring pose clear by it
   double seconds = 0.0;
+  struct Sample {
+    Eigen::Vector3d point;
+    double clearance = 0.0;  // the best measuring pose's (0: none reads it, or none is clear); the search
+                             // stops at the first one clear by the largest clearance
+    double tiltDeg = 0.0;    // that pose's tilt from the face normal
+    int side = 0;            // 0: the face normal's side, 1: the other
+  };
+  std::vector<Sample> uncoveredSamples;  // the uncovered samples, in the sampling's order
 };
 
 // The best clearance of a measuring configuration at `pose` (0 when none is clear or none exists); stops
@@ -116,7 +127,8 @@ void runRow(Row& r, const Search& s, double step, double motionLimit) {
     ++r.uncovered;
     const Eigen::Vector3d p = truth.samples[i];
     const Eigen::Vector3d faceN = csfa::closestPoint(mesh, p).normal;
-    double best = 0.0;
+    double best = 0.0, bestTilt = 0.0;
+    int bestSide = 0;
     for (int side = 0; side < 2 && best < enough; ++side) {
       const Eigen::Vector3d n = side == 0 ? faceN : Eigen::Vector3d(-faceN);
       const csfa::TangentFrame f = csfa::tangentFrame(n);
@@ -131,7 +143,12 @@ void runRow(Row& r, const Search& s, double step, double motionLimit) {
             const csfa::SensorPose pose{p + standoff * u, -u, 0.0};
             const std::optional<csfa::Measurement> m = sensor->measure(pose);
             if (!m || (m->point - p).norm() > step) continue;
-            best = std::max(best, bestClearance(obstacle, robot, g, toolOffset, pose, enough));
+            const double c = bestClearance(obstacle, robot, g, toolOffset, pose, enough);
+            if (c > best) {
+              best = c;
+              bestTilt = tilt;
+              bestSide = side;
+            }
             if (best >= enough) break;
           }
         }
@@ -139,6 +156,7 @@ void runRow(Row& r, const Search& s, double step, double motionLimit) {
     }
     for (std::size_t c = 0; c < s.clearances.size(); ++c)
       if (best >= s.clearances[c]) ++r.reachable[c];
+    r.uncoveredSamples.push_back({p, best, best > 0.0 ? bestTilt : 0.0, best > 0.0 ? bestSide : 0});
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -197,6 +215,19 @@ void writeTables(const std::vector<Row>& rows, const Search& s, const std::files
   }
 }
 
+// reach_samples.csv: every uncovered sample of every row, with its best measuring pose.
+void writeSamples(const std::vector<Row>& rows, const std::filesystem::path& dir) {
+  std::ofstream csv(dir / "reach_samples.csv");
+  csv << "piece,base_mm,x_mm,y_mm,z_mm,best_clearance_mm,tilt_deg,side\n";
+  char f[160];
+  for (const Row& r : rows)
+    for (const Row::Sample& u : r.uncoveredSamples) {
+      std::snprintf(f, sizeof f, ",%.3f,%.3f,%.3f,%.2f,%g,%d\n", u.point.x(), u.point.y(), u.point.z(),
+                    u.clearance, u.tiltDeg, u.side);
+      csv << r.piece << ',' << baseName(r.base) << f;
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -206,7 +237,11 @@ int main(int argc, char** argv) {
   int threads = 0;
   std::vector<std::string> only;
   Search search;
+  bool samples = false;
   app.add_option("--out", out, "Output folder for reach.csv and reach.md");
+  app.add_flag("--samples", samples,
+               "Also write reach_samples.csv: every uncovered sample, the best clearance of a measuring "
+               "pose for it, that pose's tilt and side");
   app.add_option("--step", step, "Step d, mm (default 6, as the robot study)");
   app.add_option("--motion-limit", motionLimit, "The avoiding scan's --motion-limit, rad");
   app.add_option("--threads", threads, "Rows in parallel (0: all cores)");
@@ -259,6 +294,7 @@ int main(int argc, char** argv) {
   });
   std::filesystem::create_directories(out);
   writeTables(rows, search, out);
+  if (samples) writeSamples(rows, out);
   std::cerr << "reach_study: " << rows.size() << " rows in "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s -> " << out
             << '\n';
