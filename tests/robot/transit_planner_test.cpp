@@ -47,13 +47,19 @@ TEST(PointObstacle, ClearanceMatchesBruteForceWithinTenPercent) {
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < 3000; ++i) pts.emplace_back(-700 + 400 * u(rng), 300 * u(rng), 100 + 150 * u(rng));
   PointObstacle obstacle(10.0);
-  // Added in three pieces: the tree and the tail searched one by one both count.
+  // Added in three pieces: the first two go into the tree, the last 50 (under 1/32 of the 2950 in it)
+  // stay outside it and are searched one by one, so both count.
   const std::span<const Eigen::Vector3d> all(pts);
   obstacle.add(all.subspan(0, 100));
-  obstacle.add(all.subspan(100, 1900));
-  obstacle.add(all.subspan(2000));
+  obstacle.add(all.subspan(100, 2850));
+  obstacle.add(all.subspan(2950));
   EXPECT_EQ(obstacle.size(), pts.size());
-  int positive = 0;
+  // Fewer points than the tree is built for: all searched one by one (culled by the body's box), so the
+  // clearance is the brute force's exactly.
+  const std::vector<Eigen::Vector3d> few(pts.begin(), pts.begin() + 30);
+  PointObstacle small(10.0);
+  small.add(few);
+  int positive = 0, fewPositive = 0;
   for (int trial = 0; trial < 30; ++trial) {
     JointVector q;
     for (int j = 0; j < 6; ++j) q[j] = 3.0 * u(rng);
@@ -62,8 +68,12 @@ TEST(PointObstacle, ClearanceMatchesBruteForceWithinTenPercent) {
     EXPECT_GE(fast, brute - 1e-9) << trial;
     EXPECT_LE(fast, 1.1 * brute + 1e-9) << trial;
     positive += brute > 0.0;
+    const double fewBrute = bruteClearance(arm, q, g, few, 10.0);
+    EXPECT_NEAR(small.clearance(arm, q, g), fewBrute, 1e-9) << trial;
+    fewPositive += fewBrute > 0.0;
   }
   EXPECT_GT(positive, 5);
+  EXPECT_GT(fewPositive, 5);
   EXPECT_TRUE(std::isinf(PointObstacle(5.0).clearance(arm, JointVector::Zero(), g)));
 }
 
