@@ -263,13 +263,7 @@ int main(int argc, char** argv) {
     std::cerr << "reach_study: --clearances: give one or more clearances in ascending order\n";
     return 2;
   }
-  for (const std::string& name : only) {
-    const auto& all = csfa::meshes::pieces();
-    if (std::none_of(all.begin(), all.end(), [&](const auto& p) { return p.name == name; })) {
-      std::cerr << "reach_study: --pieces: unknown piece '" << name << "'\n";
-      return 2;
-    }
-  }
+  if (!csfa::experiments::knownPieces(only, "reach_study")) return 2;
   const std::vector<Eigen::Vector3d> bases = csfa::experiments::robotBases();
   std::vector<Row> rows;
   for (const csfa::meshes::PieceInfo& p : csfa::meshes::pieces()) {

@@ -192,13 +192,7 @@ int main(int argc, char** argv) {
       std::cerr << "robot_study: --policies: unknown policy '" << p << "' (plain, motion-limit, avoid)\n";
       return 2;
     }
-  for (const std::string& name : only) {
-    const auto& all = csfa::meshes::pieces();
-    if (std::none_of(all.begin(), all.end(), [&](const auto& p) { return p.name == name; })) {
-      std::cerr << "robot_study: --pieces: unknown piece '" << name << "'\n";
-      return 2;
-    }
-  }
+  if (!csfa::experiments::knownPieces(only, "robot_study")) return 2;
   if (!(margin >= 0.0 && margin <= 200.0)) {
     std::cerr << "robot_study: --avoid-margin: must be in [0, 200] mm, got " << margin << '\n';
     return 2;
