@@ -10,7 +10,7 @@
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
 // Command (from the build folder; under a minute):
-//   ./experiments/path_order --out ../notebooks-exports/path-order [--robot [--seeds 6]] [--pieces ...]
+//   ./experiments/path_order --out ../notebooks-exports/path-order [--robot [--seeds 20]] [--pieces ...]
 //   [--orders ...]
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>

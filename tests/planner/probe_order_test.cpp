@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <random>
 #include <set>
 #include <tuple>
@@ -286,6 +287,80 @@ TEST(ProbeOrder, ShortestProbesTheRimsOfVoidsAsItPasses) {
   }
   EXPECT_LT(toNoData, 0.01 * path);
   EXPECT_GT(s.scan.boundaryProbes, 100u);  // the voids' rims were probed
+}
+
+// Steps of one d from a reading to the next probe's target (the pushes the order took in turn), split
+// by whether they run along world `rows` (the row steps) or across: the share of the row steps that keep
+// to a plane normal to `across` (|step . across| under 2 % of d).
+double rowStepsOnSections(const ScanResult& r, const Eigen::Vector3d& rows, const Eigen::Vector3d& across,
+                          double step) {
+  std::size_t rowSteps = 0, onSection = 0, point = 0;
+  std::optional<Eigen::Vector3d> last;  // the last probe's reading
+  for (std::size_t i = 0; i < r.probeCount(); ++i) {
+    const ProbeRecord p = r.probe(i);
+    if (last) {
+      const Eigen::Vector3d move = p.target - *last;
+      if (std::abs(move.norm() - step) < 1e-6 * step &&
+          std::abs(move.dot(rows)) > std::abs(move.dot(across))) {
+        ++rowSteps;
+        if (std::abs(move.dot(across)) < 0.02 * step) ++onSection;
+      }
+    }
+    last.reset();
+    if (p.outcome == ProbeOutcome::Surface) last = r.points[point++];
+  }
+  return rowSteps ? double(onSection) / double(rowSteps) : 0.0;
+}
+
+SimulatedScan saddleScan(const TriangleMesh& mesh, bool saddleRows, double noise = 0.01) {
+  SimulatedScanOptions o;
+  o.step = 3.0;
+  o.online = true;
+  o.order = ProbeOrder::Shortest;
+  o.saddleRows = saddleRows;
+  o.sensor.beams.noiseSigma = noise;
+  return simulateScan(mesh, o);
+}
+
+TEST(ProbeOrder, ShortestRowsKeepToPlaneSectionsOnASaddle) {
+  // z = (x^2 - y^2) / 300: the frame's rows are the sections x = const or y = const only while the
+  // frame keeps one basis vector; past the diagonals |n_x| = |n_y| they bend off them by up to 0.1 d
+  // per step. Saddle rows keep to the plane section the rows had where the ground first measured
+  // saddle-shaped (the first row's, near the centre).
+  const TriangleMesh saddle = meshes::makePiece("saddle");
+  const SimulatedScan on = saddleScan(saddle, true), off = saddleScan(saddle, false);
+  EXPECT_GT(on.scan.sectionRowPoints, 9 * on.scan.points.size() / 10);  // negative K everywhere
+  EXPECT_EQ(off.scan.sectionRowPoints, 0u);
+  // The first rows run along world x or y, whichever the start's frame gave.
+  const Eigen::Vector3d first = on.scan.probe(1).target - on.scan.probe(0).target;
+  const bool alongY = std::abs(first.y()) > std::abs(first.x());
+  const Eigen::Vector3d rows = alongY ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d across = alongY ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const double withRule = rowStepsOnSections(on.scan, rows, across, 3.0);
+  const double without = rowStepsOnSections(off.scan, rows, across, 3.0);
+  EXPECT_GT(withRule, 0.95);
+  EXPECT_LT(without, 0.8);
+  EXPECT_NEAR(on.coverage.coverage, off.coverage.coverage, 0.001);
+}
+
+TEST(ProbeOrder, SaddleRowsAreOffOnGroundWithoutCurvaturesOfOppositeSigns) {
+  // Bowl and sphere (positive K) and a plate under ten times the default range noise: their rows
+  // follow the tangent frame exactly as without the rule. On the pipe (K = 0) only a few points pass
+  // the test (26 of 12 000, on one ring at x = -116 mm). The torus is
+  // saddle-shaped on its inner side only (K < 0 on 37 % of its area, less where the section's tangent
+  // is poor).
+  for (const char* piece : {"bowl", "sphere"}) {
+    const TriangleMesh mesh = meshes::makePiece(piece);
+    EXPECT_EQ(saddleScan(mesh, true).scan.sectionRowPoints, 0u) << piece;
+  }
+  const SimulatedScan pipe = saddleScan(meshes::makePiece("pipe_with_hole"), true);
+  EXPECT_LT(pipe.scan.sectionRowPoints, pipe.scan.points.size() / 100);
+  const SimulatedScan noisy = saddleScan(meshes::makePiece("flat_plate"), true, 0.1);
+  EXPECT_EQ(noisy.scan.sectionRowPoints, 0u);
+  const SimulatedScan torus = saddleScan(meshes::makePiece("torus"), true);
+  const double share = double(torus.scan.sectionRowPoints) / double(torus.scan.points.size());
+  EXPECT_GT(share, 0.15);
+  EXPECT_LT(share, 0.45);
 }
 
 // The shortest order's step as it was first written, over a std::deque: the oracle for the open list.

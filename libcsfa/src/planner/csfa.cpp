@@ -99,13 +99,44 @@ Aabb memoryBox(const Aabb& workspace, double w) {
 }  // namespace
 
 namespace {
+// Saddle rows (shortest only, without --prefer). Where the surface bends one way along the rows and the
+// other way across them (negative Gaussian curvature: a saddle, the inside of a torus), rows that follow
+// the tangent frame's axes bend away from one another, and the lattice of rows tears into seams that
+// take extra probes. There each row keeps to a plane section instead, the plane normal to the across
+// direction where the ground first measured saddle-shaped (inherited from row to row), and the one-step
+// frontier override does not take a candidate more than half a step ahead across the row, so that the
+// next row is laid beside this one, not ahead of it. Elsewhere (plates, cylinders, bowls, spheres: no
+// curvature of opposite signs) the rows are exactly as before.
+//
+// Each row frame carries the normal curvature (Rodrigues along the chord of the step) smoothed over the
+// steps along the rows and, separately, over the row changes. The ground is saddle-shaped where the two
+// have opposite signs and both exceed kSaddleCurvature and three standard deviations of their
+// smoothing's noise, estimated from the steps' residuals against the smoothed values over the scan so
+// far; the first kNoiseSamples residuals only estimate it.
+constexpr double kCurvatureSmoothing = 0.25;    // weight of each new step in the smoothed curvatures
+constexpr double kSaddleCurvature = 1.0 / 500;  // 1/mm: flatter is not worth a plane section
+constexpr std::size_t kNoiseSamples = 32;
+constexpr double kSectionMaxNormal = 0.9;  // |section . n| beyond which the section's tangent is poor
+constexpr double kAheadPerStep = 0.5;      // the override's bound ahead across a saddle row, steps
+// Only where each probe consumes at least a square of the rows' lattice: a leaf or ball of d / sqrt(2)
+// or more (the --online default). A smaller leaf (Eq. (3)'s on curved parts, 1.7 mm for the saddle at
+// d = 3) keeps two to three readings per d x d square; its rows are no lattice to keep consistent.
+constexpr double kLatticeCellPerStep = 0.70710678118654752;
+
 // The scanline orders' row directions at a point: t along the row (the direction of travel) and
 // c = +-(n x t) across it, towards the rows still to come.
 struct RowFrame {
   Eigen::Vector3d t, c;
   bool extension = false;  // reached against the parent's travel: a row reaching beyond its start
   std::uint32_t row = 0;   // which row (a new one at every row change): index into State::rowStarts
+  // Shortest only: the normal curvatures measured along the rows and across them, each smoothed over
+  // the steps taken that way (1/mm; NaN until one was), and the plane section the row keeps to on
+  // saddle-shaped ground (index into State::sections; kNoSection: rows follow the tangent frame).
+  float kAlong = std::numeric_limits<float>::quiet_NaN();
+  float kAcross = std::numeric_limits<float>::quiet_NaN();
+  std::int32_t section = -1;
 };
+constexpr std::int32_t kNoSection = -1;
 
 // `v` in the plane normal to unit `n`, unit; nothing when it is (nearly) along n.
 std::optional<Eigen::Vector3d> inPlane(const Eigen::Vector3d& v, const Eigen::Vector3d& n) {
@@ -120,9 +151,12 @@ std::optional<Eigen::Vector3d> inPlane(const Eigen::Vector3d& v, const Eigen::Ve
 // the parent's after a step along the row, the travel reversed after a row change (boustrophedon).
 // The row axis is --prefer projected into the tangent plane when given, otherwise the frame axis
 // nearest the inherited travel, so that the four neighbours are exactly lifo's.
+// On saddle-shaped ground (`section`, the normal of the plane the rows keep to) the row axis is the
+// tangent of that plane section instead, where the normal is not nearly along the plane's normal.
 RowFrame rowFrame(const Eigen::Vector3d& n, const TangentFrame& f, const RowFrame& ref,
-                  const std::optional<Eigen::Vector3d>& prefer) {
+                  const std::optional<Eigen::Vector3d>& prefer, const Eigen::Vector3d* section) {
   std::optional<Eigen::Vector3d> axis = prefer ? inPlane(*prefer, n) : std::nullopt;
+  if (!axis && section && std::abs(section->dot(n)) < kSectionMaxNormal) axis = inPlane(n.cross(*section), n);
   if (!axis) {
     const std::optional<Eigen::Vector3d> t = inPlane(ref.t, n);
     const Eigen::Vector3d a = t.value_or(f.x);
@@ -133,6 +167,9 @@ RowFrame rowFrame(const Eigen::Vector3d& n, const TangentFrame& f, const RowFram
   r.c = n.cross(r.t);
   if (r.c.dot(ref.c) < 0.0) r.c = -r.c;
   r.extension = ref.extension;
+  r.kAlong = ref.kAlong;
+  r.kAcross = ref.kAcross;
+  r.section = ref.section;
   return r;
 }
 
@@ -151,9 +188,17 @@ RowFrame firstRow(const Eigen::Vector3d& n, const TangentFrame& f,
 // that step changed rows.
 RowFrame inherit(const RowFrame& p, const Eigen::Vector3d& move, bool& rowChange) {
   rowChange = std::abs(move.dot(p.c)) > std::abs(move.dot(p.t));
-  if (rowChange) return {-p.t, move.dot(p.c) < 0.0 ? Eigen::Vector3d(-p.c) : p.c, false};
-  const bool back = move.dot(p.t) < 0.0;
-  return {back ? Eigen::Vector3d(-p.t) : p.t, p.c, p.extension || back};
+  RowFrame r = p;
+  if (rowChange) {
+    r.t = -p.t;
+    r.c = move.dot(p.c) < 0.0 ? Eigen::Vector3d(-p.c) : p.c;
+    r.extension = false;
+  } else {
+    const bool back = move.dot(p.t) < 0.0;
+    r.t = back ? Eigen::Vector3d(-p.t) : p.t;
+    r.extension = p.extension || back;
+  }
+  return r;
 }
 
 constexpr double kDegree = 0.017453292519943295;  // rad
@@ -216,13 +261,19 @@ struct CsfaPlanner::State {
   std::unique_ptr<internal::CreaseRetries> retries;  // when options.retry.enabled
   std::vector<Hypothesis> pushed;                    // by the last report() (lastPushed)
   NoDataTargets noData;                              // shortest only
-  double cosSharp = 0.0;  // cos(options.retry.sharpDeg): a reading turned further is a sharp turn
+  bool saddleRows = false;                           // the saddle rows apply (CsfaOptions::saddleRows)
+  std::vector<Eigen::Vector3d> sections;             // saddle rows' plane normals (RowFrame::section)
+  double residualSquares = 0.0;                      // saddle test: the curvature residuals so far
+  std::size_t residuals = 0;
+  std::size_t sectionPoints = 0;  // ScanResult::sectionRowPoints
+  double cosSharp = 0.0;          // cos(options.retry.sharpDeg): a reading turned further is a sharp turn
 
   void drop(const Eigen::Vector3d& p) {
     ++result.aliased;
     if (options.recordDropped) result.dropped.push_back(p);
   }
   void nearestToTop(bool nearTop);
+  void measureSaddle(RowFrame& ref, bool rowChange, double curvature);
   void pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n);
   void retryAfterNoData(const Hypothesis& h, const std::optional<internal::RetryTag>& tag);
   void noteRetry(const internal::RetryTag& tag);
@@ -285,12 +336,45 @@ void CsfaPlanner::State::nearestToTop(bool nearTop) {
   const Eigen::Vector3d top = open.back().point;
   if (taken(top)) return;  // next() drops it and looks again
   const double topScore = freeNeighbours(open.back());
+  const bool saddleRow = !rows.empty() && rows.back().section != kNoSection;
+  const Eigen::Vector3d across = saddleRow ? rows.back().c : Eigen::Vector3d::Zero();
   const auto fewerThanTop = [&](const Hypothesis& h) {
+    if (saddleRow && h.point != top && (h.point - last).dot(across) > kAheadPerStep * d)
+      return kKeepTop + 1.0;
     const double v = freeNeighbours(h);
     if (v < topScore) return v;
     return h.point == top ? kKeepTop : kKeepTop + 1.0;
   };
   open.moveBestNearToTop(last, (top - last).norm(), kNearSlackPerStep * d, taken, fewerThanTop);
+}
+
+// Saddle rows (above): folds the step's curvature into the frame the new point inherits, and starts or
+// ends its plane section.
+void CsfaPlanner::State::measureSaddle(RowFrame& ref, bool rowChange, double curvature) {
+  if (!std::isfinite(curvature)) return;
+  float& smoothed = rowChange ? ref.kAcross : ref.kAlong;
+  if (std::isnan(smoothed)) {
+    smoothed = static_cast<float>(curvature);
+  } else {
+    const double residual = curvature - smoothed;
+    residualSquares += residual * residual;
+    ++residuals;
+    smoothed = static_cast<float>((1.0 - kCurvatureSmoothing) * smoothed + kCurvatureSmoothing * curvature);
+  }
+  // The smoothed value's noise is sqrt(a / 2) of a residual's (a the smoothing weight; a residual is
+  // the new step's noise and the smoothed value's together).
+  const double noise = residuals >= kNoiseSamples
+                           ? std::sqrt(0.5 * kCurvatureSmoothing * residualSquares / double(residuals))
+                           : std::numeric_limits<double>::infinity();
+  const double least = std::max(kSaddleCurvature, 3.0 * noise);
+  const bool saddle = double(ref.kAlong) * double(ref.kAcross) < 0.0 && std::abs(ref.kAlong) > least &&
+                      std::abs(ref.kAcross) > least;
+  if (!saddle) {
+    ref.section = kNoSection;
+  } else if (ref.section == kNoSection) {
+    ref.section = static_cast<std::int32_t>(sections.size());
+    sections.push_back(ref.c);
+  }
 }
 
 // Lines 17-23. Lifo pushes the paper's UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y. The scanline orders push
@@ -311,7 +395,11 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
     const Eigen::Vector3d move =
         h.parent >= 0 ? Eigen::Vector3d(h.point - result.points[h.parent]) : Eigen::Vector3d::Zero();
     if (h.parent >= 0) ref = inherit(rows[h.parent], move, rowChange);
-    RowFrame r = rowFrame(n, f, ref, options.prefer);
+    if (saddleRows && h.parent >= 0) measureSaddle(ref, rowChange, result.stepCurvature.back());
+    const Eigen::Vector3d* section =
+        ref.section == kNoSection ? nullptr : &sections[static_cast<std::size_t>(ref.section)];
+    RowFrame r = rowFrame(n, f, ref, options.prefer, section);
+    if (section) ++sectionPoints;
     if (h.parent < 0 || rowChange) {
       r.row = static_cast<std::uint32_t>(rowStarts.size());
       rowStarts.push_back({p, 0});
@@ -369,6 +457,10 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   s.options = options;
   s.noData = NoDataTargets(kOneStepPerStep * options.step);
   s.cosSharp = std::cos(options.retry.sharpDeg * kDegree);
+  const double consumed =
+      options.memory == MemoryBackend::Proximity ? options.exclusionRadius : options.leafWidth;
+  s.saddleRows = options.saddleRows && options.order == ProbeOrder::Shortest && !options.prefer &&
+                 consumed >= (kLatticeCellPerStep - 1e-9) * options.step;
   s.open.deriveFrom(s.result.points, s.result.normals, options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
   const double cell = balls ? options.exclusionRadius : options.leafWidth;
@@ -504,6 +596,7 @@ void CsfaPlanner::streamProbes(const ProbeStreamOptions& o) { state_->result.pro
 ScanResult CsfaPlanner::takeResult() {
   State& s = *state_;
   s.result.occupiedLeaves = s.memory->occupiedLeaves() + (s.retries ? s.retries->poseBalls() : 0);
+  s.result.sectionRowPoints = s.sectionPoints;
   s.result.memoryBytes = s.memory->bytes();
   if (!s.open.empty() && s.budget != 0 && s.result.probeCount() >= s.budget) s.result.budgetExhausted = true;
   return std::move(s.result);

@@ -141,6 +141,7 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.recordDropped = o.recordDropped;
   c.order = o.order;
   c.prefer = o.prefer;
+  c.saddleRows = o.saddleRows;
   c.retry.enabled = o.creaseRetry == "on" || (o.creaseRetry == "auto" && o.online);
   c.retry.halvings = o.creaseHalvings;
   c.retry.tiltDeg = o.creaseTilt;

@@ -104,7 +104,9 @@ enum class ProbeOrder {
              // the surface), so a void's rim is taken as the rows pass it. After a row change the
              // step back along the new row goes first, unless the previous row came round to its own
              // start (a closed row): then the new row runs back at once. The first row runs as
-             // CsfaOptions::rowsAcross says
+             // CsfaOptions::rowsAcross says. On saddle-shaped ground (the normal curvatures measured
+             // along and across the rows of opposite signs) rows keep to plane sections and the
+             // override takes no candidate more than d/2 ahead across the row (CsfaOptions::saddleRows)
 };
 ProbeOrder parseProbeOrder(
     const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError
@@ -148,7 +150,13 @@ struct CsfaOptions {
                                               // lifo's stack runs. A scan with a robot sets it to the
                                               // horizontal direction from the base to the start, so that
                                               // the base joint sweeps the rows; non-zero, finite
-  CreaseRetryOptions retry;                   // crease retries; default off
+  bool saddleRows = true;    // shortest without prefer, and a leaf or ball of at least d / sqrt(2): on
+                             // saddle-shaped ground each row keeps to the plane section normal to the
+                             // across direction where the ground first measured so, and the one-step
+                             // override takes no candidate more than d/2 ahead across the row
+                             // (planner/csfa.cpp, "Saddle rows"); ScanResult::sectionRowPoints counts the
+                             // points; default on (false: the rows follow the tangent frame everywhere)
+  CreaseRetryOptions retry;  // crease retries; default off
 };
 void validate(const CsfaOptions& options);  // throws ParameterError naming the option
 

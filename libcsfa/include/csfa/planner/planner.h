@@ -163,6 +163,8 @@ struct ScanResult {
   std::size_t primaryProbes = 0;         // probes of neighbours at the full step (not retries)
   std::size_t sharpTurns = 0;            // readings whose normal turned more than the sharp angle from
                                          // the parent's (CreaseRetryOptions::sharpDeg)
+  std::size_t sectionRowPoints = 0;      // shortest order: points whose rows kept to a plane section on
+                                         // saddle-shaped ground (planner/csfa.h)
 
   // The probe records, rebuilt from probeList (their measured points from `points`, derived poses from
   // `normals`).
