@@ -6,7 +6,8 @@
 // --online rows (the Eq. (3) rows over-sample 2.5-3.4 times on the curved pieces, and the robot's time
 // follows the probes). With --seeds N the robot rows are scanned again with sensor seeds 2..N: the
 // noise moves every normal a little and the path follows, so one seed's scan time is one sample; the
-// mean, least and most over seeds 1..N go in their own columns.
+// mean, least and most over seeds 1..N go in their own columns, and for scanline and shortest the
+// number of seeds at which the order was faster than lifo (paired by seed).
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
 // Command (from the build folder; under a minute):
@@ -39,6 +40,10 @@ struct Row {
   // Robot scan time over sensor seeds 1..--seeds (the noise moves every normal a little, and the path
   // follows): mean, least and most, s; -1 without.
   double meanSeconds = -1, minSeconds = -1, maxSeconds = -1;
+  std::vector<double> seedSeconds;  // by seed 1..--seeds
+  // Seeds at which this order's robot scan was faster than lifo's on the same piece and memory (paired
+  // by seed; the noise is the same for both); -1 without a lifo row.
+  long fasterThanLifo = -1;
 };
 
 csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, csfa::ProbeOrder order,
@@ -73,9 +78,11 @@ Row run(const std::string& piece, bool online, csfa::ProbeOrder order, bool robo
     r.transits = s.robot->transits;
     double sum = r.scanSeconds;
     r.minSeconds = r.maxSeconds = r.scanSeconds;
+    r.seedSeconds.push_back(r.scanSeconds);
     for (std::uint64_t seed = 2; seed <= seeds; ++seed) {
       o.sensor.beams.seed = seed;
       const double t = csfa::simulateScan(mesh, o).robot->totalSeconds();
+      r.seedSeconds.push_back(t);
       sum += t;
       r.minSeconds = std::min(r.minSeconds, t);
       r.maxSeconds = std::max(r.maxSeconds, t);
@@ -90,29 +97,32 @@ void write(const std::vector<Row>& rows, const std::filesystem::path& out, std::
   std::ofstream md(out / "path_order.md");
   csv << "piece,memory,order,probes,path_per_probe_d,rearrangements,rearrangement_share,coverage,"
          "robot_scan_time_s,push_backs,transits,robot_seeds,robot_scan_time_mean_s,robot_scan_time_min_s,"
-         "robot_scan_time_max_s\n";
+         "robot_scan_time_max_s,robot_faster_than_lifo_seeds\n";
   md << "| piece | memory | order | probes | path / probes·d | moves > 2d | their share | coverage | robot s "
         "| push-backs | transits | robot s, seeds 1-"
-     << seeds << ": mean (least-most) |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << seeds << ": mean (least-most) | faster than lifo at |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   const auto whole = [](double v) { return std::to_string(static_cast<long>(v + 0.5)); };
   for (const Row& r : rows) {
     const bool robot = r.scanSeconds >= 0;
-    std::snprintf(line, sizeof line, "%s,%s,%s,%zu,%.4f,%zu,%.4f,%.6f,%.1f,%zu,%zu,%llu,%.1f,%.1f,%.1f\n",
+    std::snprintf(line, sizeof line, "%s,%s,%s,%zu,%.4f,%zu,%.4f,%.6f,%.1f,%zu,%zu,%llu,%.1f,%.1f,%.1f,%ld\n",
                   r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe,
                   r.rearrangements, r.rearrangementShare, r.coverage, r.scanSeconds, r.pushBacks, r.transits,
                   robot ? static_cast<unsigned long long>(seeds) : 0ull, r.meanSeconds, r.minSeconds,
-                  r.maxSeconds);
+                  r.maxSeconds, r.fasterThanLifo);
     csv << line;
     const std::string spread =
         robot ? whole(r.meanSeconds) + " (" + whole(r.minSeconds) + "-" + whole(r.maxSeconds) + ")" : "-";
-    std::snprintf(
-        line, sizeof line, "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s | %s | %s | %s |\n",
-        r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe, r.rearrangements,
-        100 * r.rearrangementShare, 100 * r.coverage, robot ? whole(r.scanSeconds).c_str() : "-",
-        robot ? std::to_string(r.pushBacks).c_str() : "-", robot ? std::to_string(r.transits).c_str() : "-",
-        spread.c_str());
+    const std::string faster =
+        r.fasterThanLifo >= 0 ? std::to_string(r.fasterThanLifo) + " of " + std::to_string(seeds) : "-";
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s | %s | %s | %s | %s |\n",
+                  r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe,
+                  r.rearrangements, 100 * r.rearrangementShare, 100 * r.coverage,
+                  robot ? whole(r.scanSeconds).c_str() : "-",
+                  robot ? std::to_string(r.pushBacks).c_str() : "-",
+                  robot ? std::to_string(r.transits).c_str() : "-", spread.c_str(), faster.c_str());
     md << line;
   }
 }
@@ -155,6 +165,16 @@ int main(int argc, char** argv) {
                   << " %\n";
       }
     }
+  for (Row& r : rows) {
+    if (r.order == "lifo" || r.seedSeconds.empty()) continue;
+    for (const Row& lifo : rows)
+      if (lifo.order == "lifo" && lifo.piece == r.piece && lifo.memory == r.memory &&
+          lifo.seedSeconds.size() == r.seedSeconds.size()) {
+        r.fasterThanLifo = 0;
+        for (std::size_t i = 0; i < r.seedSeconds.size(); ++i)
+          r.fasterThanLifo += r.seedSeconds[i] < lifo.seedSeconds[i];
+      }
+  }
   write(rows, out, seeds);
   return 0;
 }
