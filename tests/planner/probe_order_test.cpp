@@ -136,7 +136,8 @@ INSTANTIATE_TEST_SUITE_P(Pieces, EveryOrder,
                          ::testing::Values(PieceCase{"flat_plate", false},
                                            PieceCase{"plate_with_cutout", false},
                                            PieceCase{"aerofoil", false}, PieceCase{"aerofoil", true},
-                                           PieceCase{"plate_with_voids", true}),
+                                           PieceCase{"plate_with_voids", true},
+                                           PieceCase{"saddle", true}),  // shortest: saddle rows
                          [](const auto& info) {
                            return info.param.piece + (info.param.online ? "_online" : "_leaf");
                          });
