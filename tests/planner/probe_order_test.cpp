@@ -347,7 +347,7 @@ TEST(ProbeOrder, ShortestRowsKeepToPlaneSectionsOnASaddle) {
 TEST(ProbeOrder, SaddleRowsAreOffOnGroundWithoutCurvaturesOfOppositeSigns) {
   // Bowl and sphere (positive K) and a plate under ten times the default range noise: their rows
   // follow the tangent frame exactly as without the rule. On the pipe (K = 0) only a few points pass
-  // the test (26 of 12 000, on one ring at x = -116 mm). The torus is
+  // the test (26 of 11 827, on one ring at x = -116 mm). The torus is
   // saddle-shaped on its inner side only (K < 0 on 37 % of its area, less where the section's tangent
   // is poor).
   for (const char* piece : {"bowl", "sphere"}) {

@@ -105,8 +105,9 @@ namespace {
 // take extra probes. There each row keeps to a plane section instead, the plane normal to the across
 // direction where the ground first measured saddle-shaped (inherited from row to row), and the one-step
 // frontier override does not take a candidate more than half a step ahead across the row, so that the
-// next row is laid beside this one, not ahead of it. Elsewhere (plates, cylinders, bowls, spheres: no
-// curvature of opposite signs) the rows are exactly as before.
+// next row is laid beside this one, not ahead of it. Where the normal lies within acos(0.9) of the
+// plane's normal the section's tangent is poor and the row follows the frame. Elsewhere (plates, bowls,
+// spheres, cylinders: no curvatures of opposite signs beyond the noise) the rows are as before.
 //
 // Each row frame carries the normal curvature (Rodrigues along the chord of the step) smoothed over the
 // steps along the rows and, separately, over the row changes. The ground is saddle-shaped where the two
@@ -151,12 +152,12 @@ std::optional<Eigen::Vector3d> inPlane(const Eigen::Vector3d& v, const Eigen::Ve
 // the parent's after a step along the row, the travel reversed after a row change (boustrophedon).
 // The row axis is --prefer projected into the tangent plane when given, otherwise the frame axis
 // nearest the inherited travel, so that the four neighbours are exactly lifo's.
-// On saddle-shaped ground (`section`, the normal of the plane the rows keep to) the row axis is the
-// tangent of that plane section instead, where the normal is not nearly along the plane's normal.
+// On saddle-shaped ground (`section`, the normal of the plane the rows keep to, not nearly along n) the
+// row axis is the tangent of that plane section instead.
 RowFrame rowFrame(const Eigen::Vector3d& n, const TangentFrame& f, const RowFrame& ref,
                   const std::optional<Eigen::Vector3d>& prefer, const Eigen::Vector3d* section) {
   std::optional<Eigen::Vector3d> axis = prefer ? inPlane(*prefer, n) : std::nullopt;
-  if (!axis && section && std::abs(section->dot(n)) < kSectionMaxNormal) axis = inPlane(n.cross(*section), n);
+  if (!axis && section) axis = inPlane(n.cross(*section), n);
   if (!axis) {
     const std::optional<Eigen::Vector3d> t = inPlane(ref.t, n);
     const Eigen::Vector3d a = t.value_or(f.x);
@@ -398,6 +399,7 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
     if (saddleRows && h.parent >= 0) measureSaddle(ref, rowChange, result.stepCurvature.back());
     const Eigen::Vector3d* section =
         ref.section == kNoSection ? nullptr : &sections[static_cast<std::size_t>(ref.section)];
+    if (section && !(std::abs(section->dot(n)) < kSectionMaxNormal)) section = nullptr;
     RowFrame r = rowFrame(n, f, ref, options.prefer, section);
     if (section) ++sectionPoints;
     if (h.parent < 0 || rowChange) {
