@@ -39,6 +39,7 @@
 #include "csfa/metrics/coverage.h"
 #include "csfa/scan/simulated_scan.h"
 #include "csfa/sensor/tri_laser.h"
+#include "known_pieces.h"
 
 namespace {
 
@@ -145,6 +146,7 @@ int main(int argc, char** argv) {
   app.add_option("--pieces", only, "Pieces to scan (default all)");
   app.add_option("--modes", modes, "Modes to run (default all)")->check(CLI::IsMember(all));
   CLI11_PARSE(app, argc, argv);
+  if (!csfa::experiments::knownPieces(only, "creases")) return 2;
   std::filesystem::create_directories(out);
   std::vector<Row> rows;
   std::vector<std::pair<std::string, std::array<std::array<std::size_t, 2>, kBins>>> bands;

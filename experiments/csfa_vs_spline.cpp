@@ -39,6 +39,7 @@
 
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/scan/simulated_scan.h"
+#include "known_pieces.h"
 
 namespace {
 
@@ -148,6 +149,7 @@ int main(int argc, char** argv) {
   app.add_option("--dump", dumpDir,
                  "Also write every scan's points and probe targets here (for the figures)");
   CLI11_PARSE(app, argc, argv);
+  if (!csfa::experiments::knownPieces(only, "csfa_vs_spline")) return 2;
   std::vector<Row> rows;
   for (const csfa::meshes::PieceInfo& p : csfa::meshes::pieces())
     if (only.empty() || std::find(only.begin(), only.end(), p.name) != only.end())

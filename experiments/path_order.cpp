@@ -28,6 +28,7 @@
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/planner/csfa.h"
 #include "csfa/scan/simulated_scan.h"
+#include "known_pieces.h"
 
 namespace {
 
@@ -140,7 +141,9 @@ int main(int argc, char** argv) {
                "Also drive the UR10e on the --online rows (scan time, push-backs, transits)");
   app.add_option("--pieces", pieces, "Pieces to scan")->delimiter(',');
   std::vector<std::string> orders{"lifo", "scanline", "shortest"};
-  app.add_option("--orders", orders, "Probe orders to run (lifo, scanline, shortest)")->delimiter(',');
+  app.add_option("--orders", orders, "Probe orders to run (lifo, scanline, shortest)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"lifo", "scanline", "shortest"}));
   std::vector<std::string> memories{"eq3", "online"};
   app.add_option("--memories", memories, "Memories to run (eq3: the Eq. (3) leaf, online)")
       ->delimiter(',')
@@ -151,6 +154,7 @@ int main(int argc, char** argv) {
                  "most over seeds 1..N")
       ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
+  if (!csfa::experiments::knownPieces(pieces, "path_order")) return 2;
   std::filesystem::create_directories(out);
   std::vector<Row> rows;
   for (const std::string& piece : pieces)

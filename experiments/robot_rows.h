@@ -10,6 +10,7 @@
 
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/scan/simulated_scan.h"
+#include "known_pieces.h"
 
 namespace csfa::experiments {
 
@@ -33,18 +34,6 @@ inline SimulatedScanOptions robotRowOptions(const meshes::PieceInfo& piece, cons
   o.robot.motionLimit = policy == RobotPolicy::Plain ? 0.0 : motionLimit;  // 0: none
   o.robot.avoidCollisions = policy == RobotPolicy::Avoid;
   return o;
-}
-
-// The first name in `names` that is no built-in test piece, reported on one line as `tool: --pieces: ...`;
-// true when every name is one.
-inline bool knownPieces(const std::vector<std::string>& names, const char* tool) {
-  const auto& all = meshes::pieces();
-  for (const std::string& name : names)
-    if (std::none_of(all.begin(), all.end(), [&](const auto& p) { return p.name == name; })) {
-      std::cerr << tool << ": --pieces: unknown piece '" << name << "'\n";
-      return false;
-    }
-  return true;
 }
 
 // "x/y/z" in the tables' base_mm column.

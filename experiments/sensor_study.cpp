@@ -28,6 +28,7 @@
 #include "csfa/io/scan_files.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/scan/sweep.h"
+#include "known_pieces.h"
 
 namespace {
 
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
   app.add_option("--sensors", sensors, "Sensors")->delimiter(',');
   app.add_option("--pieces", pieces, "Smooth test pieces for table 1")->delimiter(',');
   CLI11_PARSE(app, argc, argv);
+  if (!csfa::experiments::knownPieces(pieces, "sensor_study")) return 2;
   try {
     std::map<std::string, csfa::TriangleMesh> meshes;
     for (const csfa::meshes::PieceInfo& p : csfa::meshes::pieces())

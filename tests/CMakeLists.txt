@@ -51,6 +51,19 @@ if(NOT CSFA_SANITIZE)
 endif()
 
 # Python-driven tests run on CSFA_PYTHON (top-level CMakeLists.txt), standard library only.
+# The experiments' --pieces check (experiments/known_pieces.h): an unknown piece is one line and exit 2.
+set(csfa_piece_experiments)
+foreach(experiment path_order creases csfa_vs_spline sensor_study robot_study reach_study)
+  if(TARGET ${experiment})
+    list(APPEND csfa_piece_experiments $<TARGET_FILE:${experiment}>)
+  endif()
+endforeach()
+if(csfa_piece_experiments)
+  add_test(NAME Experiments.RejectAnUnknownPiece
+    COMMAND ${CSFA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/unknown_piece_test.py
+      --work ${CMAKE_CURRENT_BINARY_DIR}/unknown_piece ${csfa_piece_experiments})
+  set_tests_properties(Experiments.RejectAnUnknownPiece PROPERTIES TIMEOUT 300)
+endif()
 # `csfa serve` against the shipped Python client (scripts/serve_client.py), over a pipe and over
 # loopback TCP; replay and serve byte-identical to the simulator; protocol errors.
 if(TARGET csfa_cli)
