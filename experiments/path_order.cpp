@@ -135,7 +135,8 @@ int main(int argc, char** argv) {
   std::string out = "notebooks-exports/path-order";
   bool robot = false;
   std::vector<std::string> pieces{
-      "flat_plate", "plate_with_voids", "plate_with_cutout", "aerofoil", "bowl", "sphere", "saddle"};
+      "flat_plate", "plate_with_voids", "plate_with_cutout",      "aerofoil", "bowl", "sphere",
+      "saddle",     "pipe_with_hole",   "doubly_curved_aerofoil", "torus"};
   app.add_option("--out", out, "Output folder");
   app.add_flag("--robot", robot,
                "Also drive the UR10e on the --online rows (scan time, push-backs, transits)");

@@ -128,9 +128,10 @@ nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth
   metrics["path_length_mm"] = s.path.pathLength;
   metrics["rearrangements"] = s.path.rearrangements;
   metrics["rearrangement_length_mm"] = s.path.rearrangementLength;
-  // The shortest order's saddle rows (planner/csfa.h): only when there were any, so that the files of
-  // other scans stay as they were.
+  // The shortest order's saddle rows and turned rows (planner/csfa.h): only when there were any, so
+  // that the files of other scans stay as they were.
   if (s.scan.sectionRowPoints > 0) metrics["saddle_row_points"] = s.scan.sectionRowPoints;
+  if (s.scan.rowsTurned) metrics["rows_turned"] = true;
   metrics["retries"] = retryMetrics(s.scan);
   if (s.robot) metrics["robot"] = robotMetrics(s);
   const auto stats = [](const ErrorStats& e) {

@@ -347,7 +347,7 @@ TEST(ProbeOrder, ShortestRowsKeepToPlaneSectionsOnASaddle) {
 TEST(ProbeOrder, SaddleRowsAreOffOnGroundWithoutCurvaturesOfOppositeSigns) {
   // Bowl and sphere (positive K) and a plate under ten times the default range noise: their rows
   // follow the tangent frame exactly as without the rule. On the pipe (K = 0) only a few points pass
-  // the test (26 of 11 827, on one ring at x = -116 mm). The torus is
+  // the test (5 of 11 868). The torus is
   // saddle-shaped on its inner side only (K < 0 on 37 % of its area, less where the section's tangent
   // is poor).
   for (const char* piece : {"bowl", "sphere"}) {
@@ -362,6 +362,39 @@ TEST(ProbeOrder, SaddleRowsAreOffOnGroundWithoutCurvaturesOfOppositeSigns) {
   const double share = double(torus.scan.sectionRowPoints) / double(torus.scan.points.size());
   EXPECT_GT(share, 0.15);
   EXPECT_LT(share, 0.45);
+}
+
+TEST(ProbeOrder, ShortestRowsTurnOntoACylindersAxis) {
+  // With the UR10e on -X the first row runs round the base (along Y): round the pipe, whose axis is X.
+  // At the first row change the surface measures flatter across the rows (along the axis: 0) than along
+  // them (1/60 mm^-1), so the rows turn to run along the axis; without the rule they stay rings.
+  SimulatedScanOptions o;
+  o.step = 3.0;
+  o.online = true;
+  o.order = ProbeOrder::Shortest;
+  o.robot.model = "ur10e";
+  o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650, 0, -300));
+  const TriangleMesh pipe = meshes::makePiece("pipe_with_hole");
+  const SimulatedScan turned = simulateScan(pipe, o);
+  o.flatterRows = false;
+  const SimulatedScan rings = simulateScan(pipe, o);
+  EXPECT_TRUE(turned.scan.rowsTurned);
+  EXPECT_FALSE(rings.scan.rowsTurned);
+  EXPECT_GT(shareAlong(turned.scan, Eigen::Vector3d::UnitX()), 0.8);
+  EXPECT_LT(shareAlong(rings.scan, Eigen::Vector3d::UnitX()), 0.2);
+  EXPECT_NEAR(turned.coverage.coverage, rings.coverage.coverage, 0.001);
+  // The arm turns its wrist round the pipe once per row change instead of once per ring step.
+  ASSERT_TRUE(turned.robot && rings.robot);
+  EXPECT_LT(turned.robot->totalSeconds(), rings.robot->totalSeconds());
+}
+
+TEST(ProbeOrder, ShortestRowsStayWhereTheGroundBendsAlikeBothWays) {
+  // Plates (no curvature), the bowl and the sphere (the same both ways) and the saddle (the same size,
+  // opposite signs): the rows keep their first direction.
+  for (const char* piece : {"flat_plate", "bowl", "sphere", "saddle"}) {
+    const SimulatedScan s = scanPiece(piece, ProbeOrder::Shortest, true);
+    EXPECT_FALSE(s.scan.rowsTurned) << piece;
+  }
 }
 
 // The shortest order's step as it was first written, over a std::deque: the oracle for the open list.

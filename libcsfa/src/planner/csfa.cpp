@@ -263,10 +263,13 @@ struct CsfaPlanner::State {
   std::vector<Hypothesis> pushed;                    // by the last report() (lastPushed)
   NoDataTargets noData;                              // shortest only
   bool saddleRows = false;                           // the saddle rows apply (CsfaOptions::saddleRows)
+  bool flatterRows = false;                          // CsfaOptions::flatterRows applies
+  bool rowsDecided = false;                          // flatter rows: the rows' direction is decided
   std::vector<Eigen::Vector3d> sections;             // saddle rows' plane normals (RowFrame::section)
   double residualSquares = 0.0;                      // saddle test: the curvature residuals so far
   std::size_t residuals = 0;
   std::size_t sectionPoints = 0;  // ScanResult::sectionRowPoints
+  std::size_t turnedRows = 0;     // ScanResult::rowsTurned
   double cosSharp = 0.0;          // cos(options.retry.sharpDeg): a reading turned further is a sharp turn
 
   void drop(const Eigen::Vector3d& p) {
@@ -275,6 +278,7 @@ struct CsfaPlanner::State {
   }
   void nearestToTop(bool nearTop);
   void measureSaddle(RowFrame& ref, bool rowChange, double curvature);
+  bool turnRowsIfFlatterAcross(RowFrame& ref);
   void pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n);
   void retryAfterNoData(const Hypothesis& h, const std::optional<internal::RetryTag>& tag);
   void noteRetry(const internal::RetryTag& tag);
@@ -368,14 +372,44 @@ void CsfaPlanner::State::measureSaddle(RowFrame& ref, bool rowChange, double cur
                            ? std::sqrt(0.5 * kCurvatureSmoothing * residualSquares / double(residuals))
                            : std::numeric_limits<double>::infinity();
   const double least = std::max(kSaddleCurvature, 3.0 * noise);
-  const bool saddle = double(ref.kAlong) * double(ref.kAcross) < 0.0 && std::abs(ref.kAlong) > least &&
-                      std::abs(ref.kAcross) > least;
+  const bool saddle = saddleRows && double(ref.kAlong) * double(ref.kAcross) < 0.0 &&
+                      std::abs(ref.kAlong) > least && std::abs(ref.kAcross) > least;
   if (!saddle) {
     ref.section = kNoSection;
   } else if (ref.section == kNoSection) {
     ref.section = static_cast<std::int32_t>(sections.size());
     sections.push_back(ref.c);
   }
+}
+
+// Flatter rows (above): at the first row change with the noise known, whether the surface bends less
+// across the rows than along them; if so every row frame so far turns a quarter turn, so that the rows
+// from here on run along the step just taken. `ref` is the new point's inherited frame (its t the old
+// row's travel reversed, its c along the step).
+bool CsfaPlanner::State::turnRowsIfFlatterAcross(RowFrame& ref) {
+  if (residuals < kNoiseSamples || std::isnan(ref.kAlong) || std::isnan(ref.kAcross)) return false;
+  rowsDecided = true;
+  // The across curvature is one step's: its noise is sqrt(1 - a / 2) of a residual's.
+  const double step = std::sqrt((1.0 - 0.5 * kCurvatureSmoothing) * residualSquares / double(residuals));
+  const double least = std::max(kSaddleCurvature, 3.0 * step);
+  if (!sections.empty() || !(std::abs(ref.kAlong) - std::abs(ref.kAcross) > least)) return false;
+  // The old rows' points each start a row of their own across them; the rows to come lie back along
+  // the old rows' travel.
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    RowFrame& r = rows[i];
+    const Eigen::Vector3d t = r.t;
+    r.t = r.c;
+    r.c = -t;
+    std::swap(r.kAlong, r.kAcross);
+    r.row = static_cast<std::uint32_t>(rowStarts.size());
+    rowStarts.push_back({result.points[i], 1});
+  }
+  const Eigen::Vector3d t = ref.t;
+  ref.t = ref.c;
+  ref.c = t;
+  std::swap(ref.kAlong, ref.kAcross);
+  ++turnedRows;
+  return true;
 }
 
 // Lines 17-23. Lifo pushes the paper's UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y. The scanline orders push
@@ -396,13 +430,17 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
     const Eigen::Vector3d move =
         h.parent >= 0 ? Eigen::Vector3d(h.point - result.points[h.parent]) : Eigen::Vector3d::Zero();
     if (h.parent >= 0) ref = inherit(rows[h.parent], move, rowChange);
-    if (saddleRows && h.parent >= 0) measureSaddle(ref, rowChange, result.stepCurvature.back());
+    if ((saddleRows || flatterRows) && h.parent >= 0)
+      measureSaddle(ref, rowChange, result.stepCurvature.back());
+    bool turned = false;  // the rows turned onto the flatter direction at this point
+    if (flatterRows && rowChange && !rowsDecided) turned = turnRowsIfFlatterAcross(ref);
+    if (turned) rowChange = false;  // the step was across the old rows: along the new ones
     const Eigen::Vector3d* section =
         ref.section == kNoSection ? nullptr : &sections[static_cast<std::size_t>(ref.section)];
     if (section && !(std::abs(section->dot(n)) < kSectionMaxNormal)) section = nullptr;
     RowFrame r = rowFrame(n, f, ref, options.prefer, section);
     if (section) ++sectionPoints;
-    if (h.parent < 0 || rowChange) {
+    if (h.parent < 0 || rowChange || turned) {
       r.row = static_cast<std::uint32_t>(rowStarts.size());
       rowStarts.push_back({p, 0});
     } else {
@@ -463,6 +501,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
       options.memory == MemoryBackend::Proximity ? options.exclusionRadius : options.leafWidth;
   s.saddleRows = options.saddleRows && options.order == ProbeOrder::Shortest && !options.prefer &&
                  consumed >= (kLatticeCellPerStep - 1e-9) * options.step;
+  s.flatterRows = options.flatterRows && options.order == ProbeOrder::Shortest && !options.prefer;
   s.open.deriveFrom(s.result.points, s.result.normals, options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
   const double cell = balls ? options.exclusionRadius : options.leafWidth;
@@ -599,6 +638,7 @@ ScanResult CsfaPlanner::takeResult() {
   State& s = *state_;
   s.result.occupiedLeaves = s.memory->occupiedLeaves() + (s.retries ? s.retries->poseBalls() : 0);
   s.result.sectionRowPoints = s.sectionPoints;
+  s.result.rowsTurned = s.turnedRows > 0;
   s.result.memoryBytes = s.memory->bytes();
   if (!s.open.empty() && s.budget != 0 && s.result.probeCount() >= s.budget) s.result.budgetExhausted = true;
   return std::move(s.result);

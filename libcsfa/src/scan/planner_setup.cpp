@@ -142,6 +142,7 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.order = o.order;
   c.prefer = o.prefer;
   c.saddleRows = o.saddleRows;
+  c.flatterRows = o.flatterRows;
   c.retry.enabled = o.creaseRetry == "on" || (o.creaseRetry == "auto" && o.online);
   c.retry.halvings = o.creaseHalvings;
   c.retry.tiltDeg = o.creaseTilt;

@@ -156,6 +156,11 @@ struct CsfaOptions {
                              // override takes no candidate more than d/2 ahead across the row
                              // (planner/csfa.cpp, "Saddle rows"); ScanResult::sectionRowPoints counts the
                              // points; default on (false: the rows follow the tangent frame everywhere)
+  bool flatterRows = true;   // shortest without prefer: at the first row change (once the curvature
+                             // noise is known), when the surface bends less across the rows than along
+                             // them by more than 1/500 mm^-1 and three times a step's noise, the rows
+                             // turn to run across (along a cylinder's axis, along a wing's span);
+                             // ScanResult::rowsTurned; default on
   CreaseRetryOptions retry;  // crease retries; default off
 };
 void validate(const CsfaOptions& options);  // throws ParameterError naming the option

@@ -165,6 +165,8 @@ struct ScanResult {
                                          // the parent's (CreaseRetryOptions::sharpDeg)
   std::size_t sectionRowPoints = 0;      // shortest order: points whose rows kept to a plane section on
                                          // saddle-shaped ground (planner/csfa.h)
+  bool rowsTurned = false;               // shortest order: the rows turned onto the flatter direction
+                                         // at the first row change (CsfaOptions::flatterRows)
 
   // The probe records, rebuilt from probeList (their measured points from `points`, derived poses from
   // `normals`).
