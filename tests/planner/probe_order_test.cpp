@@ -137,7 +137,8 @@ INSTANTIATE_TEST_SUITE_P(Pieces, EveryOrder,
                                            PieceCase{"plate_with_cutout", false},
                                            PieceCase{"aerofoil", false}, PieceCase{"aerofoil", true},
                                            PieceCase{"plate_with_voids", true},
-                                           PieceCase{"saddle", true}),  // shortest: saddle rows
+                                           PieceCase{"saddle", true},           // shortest: saddle rows
+                                           PieceCase{"pipe_with_hole", true}),  // shortest: turned rows
                          [](const auto& info) {
                            return info.param.piece + (info.param.online ? "_online" : "_leaf");
                          });
