@@ -106,7 +106,9 @@ enum class ProbeOrder {
              // start (a closed row): then the new row runs back at once. The first row runs as
              // CsfaOptions::rowsAcross says. On saddle-shaped ground (the normal curvatures measured
              // along and across the rows of opposite signs) rows keep to plane sections and the
-             // override takes no candidate more than d/2 ahead across the row (CsfaOptions::saddleRows)
+             // override takes no candidate more than d/2 ahead across the row (CsfaOptions::saddleRows);
+             // where the surface bends less across the first row than along it, the rows turn a
+             // quarter turn at the first row change (CsfaOptions::flatterRows)
 };
 ProbeOrder parseProbeOrder(
     const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError
