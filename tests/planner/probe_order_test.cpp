@@ -217,14 +217,23 @@ TEST(ProbeOrder, ShortestRowsRunAcrossTheGivenDirection) {
   }
 }
 
-TEST(ProbeOrder, WithARobotTheShortestRowsRunAroundItsBase) {
-  // The base joint sweeps rows normal to the horizontal direction from the base to the part: a base on
-  // -X gives rows along Y, a base on -Y rows along X, and --prefer still decides when given.
+// The shortest order online at d = 3 mm, with the UR10e at `base` when one is given.
+SimulatedScanOptions shortestOnline(std::optional<Eigen::Vector3d> base = std::nullopt) {
   SimulatedScanOptions o;
   o.step = 3.0;
   o.online = true;
   o.order = ProbeOrder::Shortest;
-  o.robot.model = "ur10e";
+  if (base) {
+    o.robot.model = "ur10e";
+    o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(*base));
+  }
+  return o;
+}
+
+TEST(ProbeOrder, WithARobotTheShortestRowsRunAroundItsBase) {
+  // The base joint sweeps rows normal to the horizontal direction from the base to the part: a base on
+  // -X gives rows along Y, a base on -Y rows along X, and --prefer still decides when given.
+  SimulatedScanOptions o = shortestOnline(Eigen::Vector3d::Zero());  // base set per case below
   const TriangleMesh plate = meshes::makePiece("flat_plate");
   for (const auto& [base, rows] : {std::pair{Eigen::Vector3d(-650, 0, -300), Eigen::Vector3d::UnitY()},
                                    std::pair{Eigen::Vector3d(0, -700, -300), Eigen::Vector3d::UnitX()}}) {
@@ -315,10 +324,7 @@ double rowStepsOnSections(const ScanResult& r, const Eigen::Vector3d& rows, cons
 }
 
 SimulatedScan saddleScan(const TriangleMesh& mesh, bool saddleRows, double noise = 0.01) {
-  SimulatedScanOptions o;
-  o.step = 3.0;
-  o.online = true;
-  o.order = ProbeOrder::Shortest;
+  SimulatedScanOptions o = shortestOnline();
   o.saddleRows = saddleRows;
   o.sensor.beams.noiseSigma = noise;
   return simulateScan(mesh, o);
@@ -369,12 +375,7 @@ TEST(ProbeOrder, ShortestRowsTurnOntoACylindersAxis) {
   // With the UR10e on -X the first row runs round the base (along Y): round the pipe, whose axis is X.
   // At the first row change the surface measures flatter across the rows (along the axis: 0) than along
   // them (1/60 mm^-1), so the rows turn to run along the axis; without the rule they stay rings.
-  SimulatedScanOptions o;
-  o.step = 3.0;
-  o.online = true;
-  o.order = ProbeOrder::Shortest;
-  o.robot.model = "ur10e";
-  o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650, 0, -300));
+  SimulatedScanOptions o = shortestOnline(Eigen::Vector3d(-650, 0, -300));
   const TriangleMesh pipe = meshes::makePiece("pipe_with_hole");
   const SimulatedScan turned = simulateScan(pipe, o);
   o.flatterRows = false;

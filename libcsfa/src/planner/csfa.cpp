@@ -268,8 +268,8 @@ struct CsfaPlanner::State {
   std::vector<Eigen::Vector3d> sections;             // saddle rows' plane normals (RowFrame::section)
   double residualSquares = 0.0;                      // saddle test: the curvature residuals so far
   std::size_t residuals = 0;
+  double residualMeanSquare() const { return residualSquares / double(residuals); }
   std::size_t sectionPoints = 0;  // ScanResult::sectionRowPoints
-  std::size_t turnedRows = 0;     // ScanResult::rowsTurned
   double cosSharp = 0.0;          // cos(options.retry.sharpDeg): a reading turned further is a sharp turn
 
   void drop(const Eigen::Vector3d& p) {
@@ -277,7 +277,7 @@ struct CsfaPlanner::State {
     if (options.recordDropped) result.dropped.push_back(p);
   }
   void nearestToTop(bool nearTop);
-  void measureSaddle(RowFrame& ref, bool rowChange, double curvature);
+  void measureRows(RowFrame& ref, bool rowChange, double curvature);
   bool turnRowsIfFlatterAcross(RowFrame& ref);
   void pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n);
   void retryAfterNoData(const Hypothesis& h, const std::optional<internal::RetryTag>& tag);
@@ -353,9 +353,9 @@ void CsfaPlanner::State::nearestToTop(bool nearTop) {
   open.moveBestNearToTop(last, (top - last).norm(), kNearSlackPerStep * d, taken, fewerThanTop);
 }
 
-// Saddle rows (above): folds the step's curvature into the frame the new point inherits, and starts or
-// ends its plane section.
-void CsfaPlanner::State::measureSaddle(RowFrame& ref, bool rowChange, double curvature) {
+// Saddle and flatter rows (above): folds the step's curvature into the frame the new point inherits
+// (and into the noise estimate), and with the saddle rows starts or ends its plane section.
+void CsfaPlanner::State::measureRows(RowFrame& ref, bool rowChange, double curvature) {
   if (!std::isfinite(curvature)) return;
   float& smoothed = rowChange ? ref.kAcross : ref.kAlong;
   if (std::isnan(smoothed)) {
@@ -366,14 +366,15 @@ void CsfaPlanner::State::measureSaddle(RowFrame& ref, bool rowChange, double cur
     ++residuals;
     smoothed = static_cast<float>((1.0 - kCurvatureSmoothing) * smoothed + kCurvatureSmoothing * curvature);
   }
+  if (!saddleRows) return;  // ref.section stays kNoSection, as every frame's does
   // The smoothed value's noise is sqrt(a / 2) of a residual's (a the smoothing weight; a residual is
   // the new step's noise and the smoothed value's together).
   const double noise = residuals >= kNoiseSamples
-                           ? std::sqrt(0.5 * kCurvatureSmoothing * residualSquares / double(residuals))
+                           ? std::sqrt(0.5 * kCurvatureSmoothing * residualMeanSquare())
                            : std::numeric_limits<double>::infinity();
   const double least = std::max(kSaddleCurvature, 3.0 * noise);
-  const bool saddle = saddleRows && double(ref.kAlong) * double(ref.kAcross) < 0.0 &&
-                      std::abs(ref.kAlong) > least && std::abs(ref.kAcross) > least;
+  const bool saddle = double(ref.kAlong) * double(ref.kAcross) < 0.0 && std::abs(ref.kAlong) > least &&
+                      std::abs(ref.kAcross) > least;
   if (!saddle) {
     ref.section = kNoSection;
   } else if (ref.section == kNoSection) {
@@ -390,7 +391,7 @@ bool CsfaPlanner::State::turnRowsIfFlatterAcross(RowFrame& ref) {
   if (residuals < kNoiseSamples || std::isnan(ref.kAlong) || std::isnan(ref.kAcross)) return false;
   rowsDecided = true;
   // The across curvature is one step's: its noise is sqrt(1 - a / 2) of a residual's.
-  const double step = std::sqrt((1.0 - 0.5 * kCurvatureSmoothing) * residualSquares / double(residuals));
+  const double step = std::sqrt((1.0 - 0.5 * kCurvatureSmoothing) * residualMeanSquare());
   const double least = std::max(kSaddleCurvature, 3.0 * step);
   if (!sections.empty() || !(std::abs(ref.kAlong) - std::abs(ref.kAcross) > least)) return false;
   // The old rows' points each start a row of their own across them; the rows to come lie back along
@@ -408,7 +409,7 @@ bool CsfaPlanner::State::turnRowsIfFlatterAcross(RowFrame& ref) {
   ref.t = ref.c;
   ref.c = t;
   std::swap(ref.kAlong, ref.kAcross);
-  ++turnedRows;
+  result.rowsTurned = true;
   return true;
 }
 
@@ -431,7 +432,7 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
         h.parent >= 0 ? Eigen::Vector3d(h.point - result.points[h.parent]) : Eigen::Vector3d::Zero();
     if (h.parent >= 0) ref = inherit(rows[h.parent], move, rowChange);
     if ((saddleRows || flatterRows) && h.parent >= 0)
-      measureSaddle(ref, rowChange, result.stepCurvature.back());
+      measureRows(ref, rowChange, result.stepCurvature.back());
     bool turned = false;  // the rows turned onto the flatter direction at this point
     if (flatterRows && rowChange && !rowsDecided) turned = turnRowsIfFlatterAcross(ref);
     if (turned) rowChange = false;  // the step was across the old rows: along the new ones
@@ -638,7 +639,6 @@ ScanResult CsfaPlanner::takeResult() {
   State& s = *state_;
   s.result.occupiedLeaves = s.memory->occupiedLeaves() + (s.retries ? s.retries->poseBalls() : 0);
   s.result.sectionRowPoints = s.sectionPoints;
-  s.result.rowsTurned = s.turnedRows > 0;
   s.result.memoryBytes = s.memory->bytes();
   if (!s.open.empty() && s.budget != 0 && s.result.probeCount() >= s.budget) s.result.budgetExhausted = true;
   return std::move(s.result);
