@@ -7,7 +7,8 @@
 // follows the probes). With --seeds N the robot rows are scanned again with sensor seeds 2..N: the
 // noise moves every normal a little and the path follows, so one seed's scan time is one sample; the
 // mean, least and most over seeds 1..N go in their own columns, and for scanline and shortest the
-// number of seeds at which the order was faster than lifo (paired by seed).
+// number of seeds at which the order was faster than lifo (paired by seed). --orders shortest_parallel
+// adds the shortest order with --parallel-rows on the --online rows.
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
 // Command (from the build folder; under a minute):
@@ -47,7 +48,11 @@ struct Row {
   long fasterThanLifo = -1;
 };
 
-csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, csfa::ProbeOrder order,
+// The orders' names in --orders and in the table: lifo, scanline, shortest, and shortest_parallel (the
+// shortest order with CsfaOptions::parallelRows, --online rows only).
+constexpr const char* kParallel = "shortest_parallel";
+
+csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, const std::string& order,
                                        bool robot) {
   csfa::SimulatedScanOptions o;
   o.step = 3.0;
@@ -55,7 +60,8 @@ csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, cs
     o.online = true;
   else
     o.kappa = csfa::meshes::pieceInfo(piece).kappaMax;
-  o.order = order;
+  o.order = csfa::parseProbeOrder(order == kParallel ? "shortest" : order);
+  o.parallelRows = order == kParallel;
   if (robot) {
     o.robot.model = "ur10e";
     o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650.0, 0.0, -300.0));
@@ -63,11 +69,11 @@ csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, cs
   return o;
 }
 
-Row run(const std::string& piece, bool online, csfa::ProbeOrder order, bool robot, std::uint64_t seeds) {
+Row run(const std::string& piece, bool online, const std::string& order, bool robot, std::uint64_t seeds) {
   csfa::SimulatedScanOptions o = scanOptions(piece, online, order, robot);
   const csfa::TriangleMesh mesh = csfa::meshes::makePiece(piece);
   const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
-  Row r{piece, online ? "online" : "eq3", csfa::toString(order)};
+  Row r{piece, online ? "online" : "eq3", order};
   r.probes = s.path.probes;
   r.pathPerProbe = s.path.pathLength / (double(s.path.probes) * o.step);
   r.rearrangements = s.path.rearrangements;
@@ -142,9 +148,11 @@ int main(int argc, char** argv) {
                "Also drive the UR10e on the --online rows (scan time, push-backs, transits)");
   app.add_option("--pieces", pieces, "Pieces to scan")->delimiter(',');
   std::vector<std::string> orders{"lifo", "scanline", "shortest"};
-  app.add_option("--orders", orders, "Probe orders to run (lifo, scanline, shortest)")
+  app.add_option("--orders", orders,
+                 "Probe orders to run (lifo, scanline, shortest; shortest_parallel: shortest with "
+                 "--parallel-rows, on the --online rows)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"lifo", "scanline", "shortest"}));
+      ->check(CLI::IsMember({"lifo", "scanline", "shortest", kParallel}));
   std::vector<std::string> memories{"eq3", "online"};
   app.add_option("--memories", memories, "Memories to run (eq3: the Eq. (3) leaf, online)")
       ->delimiter(',')
@@ -162,8 +170,8 @@ int main(int argc, char** argv) {
     for (bool online : {false, true}) {
       if (std::find(memories.begin(), memories.end(), online ? "online" : "eq3") == memories.end()) continue;
       for (const std::string& name : orders) {
-        const csfa::ProbeOrder order = csfa::parseProbeOrder(name);
-        rows.push_back(run(piece, online, order, robot && online, seeds));
+        if (name == kParallel && !online) continue;  // the Eq. (3) leaf keeps no lattice of rows
+        rows.push_back(run(piece, online, name, robot && online, seeds));
         const Row& r = rows.back();
         std::cerr << piece << " " << r.memory << " " << r.order << ": " << r.pathPerProbe << " x probes·d, "
                   << 100 * r.rearrangementShare << " % in moves > 2d, coverage " << 100 * r.coverage

@@ -399,6 +399,69 @@ TEST(ProbeOrder, ShortestRowsStayWhereTheGroundBendsAlikeBothWays) {
   }
 }
 
+SimulatedScan parallelScan(const std::string& piece, bool parallelRows,
+                           std::optional<Eigen::Vector3d> base = std::nullopt) {
+  SimulatedScanOptions o = shortestOnline(base);
+  o.parallelRows = parallelRows;
+  return simulateScan(meshes::makePiece(piece), o);
+}
+
+TEST(ProbeOrder, ParallelRowsLeaveFewerProbesOnABowlWithTheSameCoverage) {
+  // The bowl's rows follow the tangent frame's axes without the rule, turn with them and crowd where
+  // they meet: the crowded rows are cut short and their leftovers probed again beside them. Parallel
+  // to the first row, they lie a step apart over the whole bowl.
+  const SimulatedScan parallel = parallelScan("bowl", true), frame = parallelScan("bowl", false);
+  // Measured: 14 681 against 15 228 probes.
+  EXPECT_LT(double(parallel.scan.probeCount()), 0.97 * double(frame.scan.probeCount()));
+  EXPECT_NEAR(parallel.coverage.coverage, frame.coverage.coverage, 0.001);
+}
+
+TEST(ProbeOrder, ParallelRowsKeepTheFramesAxisOnFlatGround) {
+  // Within 2 degrees of the frame's axis the axis is kept: the plates scan probe for probe as without
+  // the rule.
+  for (const char* piece : {"flat_plate", "plate_with_voids"}) {
+    const SimulatedScan parallel = parallelScan(piece, true), frame = parallelScan(piece, false);
+    ASSERT_EQ(parallel.scan.probeCount(), frame.scan.probeCount()) << piece;
+    for (std::size_t i = 0; i < parallel.scan.probeCount(); ++i)
+      ASSERT_EQ(parallel.scan.probe(i).target, frame.scan.probe(i).target) << piece << " probe " << i;
+  }
+}
+
+TEST(ProbeOrder, ParallelRowsShortenTheRobotsScanOfABowl) {
+  // With the UR10e on -X: fewer probes and level rows across the bowl.
+  const Eigen::Vector3d base(-650, 0, -300);
+  const SimulatedScan parallel = parallelScan("bowl", true, base), frame = parallelScan("bowl", false, base);
+  ASSERT_TRUE(parallel.robot && frame.robot);
+  // Measured: 2810 s against 2951 s.
+  EXPECT_LT(parallel.robot->totalSeconds(), 0.98 * frame.robot->totalSeconds());
+  EXPECT_NEAR(parallel.coverage.coverage, frame.coverage.coverage, 0.001);
+}
+
+TEST(ProbeOrder, ParallelRowsNeedTheShortestOrderWithoutPreferAndALatticeCell) {
+  const TriangleMesh plate = meshes::makePiece("flat_plate");
+  const auto rejects = [&](SimulatedScanOptions o, const std::string& why) {
+    o.parallelRows = true;
+    try {
+      simulateScan(plate, o);
+      ADD_FAILURE() << why << ": accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.option(), "parallel_rows") << why;
+    }
+  };
+  SimulatedScanOptions o = shortestOnline();
+  o.order = ProbeOrder::Lifo;
+  rejects(o, "lifo");
+  o.order = ProbeOrder::Scanline;
+  rejects(o, "scanline");
+  o = shortestOnline();
+  o.prefer = Eigen::Vector3d::UnitX();
+  rejects(o, "prefer");
+  o = shortestOnline();
+  o.online = false;
+  o.leafWidth = 1.0;  // below d / sqrt(2) = 2.12 mm
+  rejects(o, "a 1 mm leaf");
+}
+
 // The shortest order's step as it was first written, over a std::deque: the oracle for the open list.
 std::vector<Hypothesis> referenceNearestToTop(std::deque<Hypothesis>& open, const Eigen::Vector3d& last,
                                               const std::function<bool(const Eigen::Vector3d&)>& occupied) {

@@ -58,6 +58,12 @@ void checkCell(const std::string& key, const std::string& what, double cell, dou
 }
 }  // namespace
 
+// The saddle and the parallel rows keep to a lattice of rows: only where each probe consumes at least a
+// square of it, a leaf or ball of d / sqrt(2) or more (the --online default). A smaller leaf (Eq. (3)'s
+// on curved parts, 1.7 mm for the saddle at d = 3) keeps two to three readings per d x d square; its
+// rows are no lattice to keep consistent.
+constexpr double kLatticeCellPerStep = 0.70710678118654752;
+
 void validate(const CsfaOptions& o) {
   if (!(o.step > 0.0 && o.step <= 1000.0))
     throw ParameterError("step", "must be in (0, 1000] mm, got " + formatNumber(o.step));
@@ -73,6 +79,17 @@ void validate(const CsfaOptions& o) {
     throw ParameterError("prefer", "must be a finite non-zero direction");
   if (o.rowsAcross && (!o.rowsAcross->allFinite() || !(o.rowsAcross->norm() > 0.0)))
     throw ParameterError("rows_across", "must be a finite non-zero direction");
+  if (o.parallelRows && o.order != ProbeOrder::Shortest)
+    throw ParameterError("parallel_rows", "applies to --order shortest, not " + toString(o.order));
+  if (o.parallelRows && o.prefer)
+    throw ParameterError("parallel_rows", "the rows already keep to --prefer; give one of the two");
+  if (o.parallelRows) {
+    const double cell = o.memory == MemoryBackend::Proximity ? o.exclusionRadius : o.leafWidth;
+    if (cell < (kLatticeCellPerStep - 1e-9) * o.step)
+      throw ParameterError("parallel_rows",
+                           "needs a leaf or exclusion radius of at least d/sqrt(2) (--online's), got " +
+                               formatNumber(cell) + " mm at d = " + formatNumber(o.step) + " mm");
+  }
   validate(o.retry);
 }
 
@@ -119,10 +136,7 @@ constexpr double kSaddleCurvature = 1.0 / 500;  // 1/mm: flatter is not worth a 
 constexpr std::size_t kNoiseSamples = 32;
 constexpr double kSectionMaxNormal = 0.9;  // |section . n| beyond which the section's tangent is poor
 constexpr double kAheadPerStep = 0.5;      // the override's bound ahead across a saddle row, steps
-// Only where each probe consumes at least a square of the rows' lattice: a leaf or ball of d / sqrt(2)
-// or more (the --online default). A smaller leaf (Eq. (3)'s on curved parts, 1.7 mm for the saddle at
-// d = 3) keeps two to three readings per d x d square; its rows are no lattice to keep consistent.
-constexpr double kLatticeCellPerStep = 0.70710678118654752;
+// Only with a leaf or ball of at least kLatticeCellPerStep d (above).
 
 // The scanline orders' row directions at a point: t along the row (the direction of travel) and
 // c = +-(n x t) across it, towards the rows still to come.
@@ -207,6 +221,15 @@ constexpr double kDegree = 0.017453292519943295;  // rad
 // The shortest order looks for a nearer open hypothesis whenever the top of the stack is more than one
 // step away (d, with 1 % for chords on curved parts), and chooses among those within d/4 of the nearest.
 constexpr double kOneStepPerStep = 1.01;
+// Parallel rows (CsfaOptions::parallelRows). Each row's travel is the tangent frame axis nearest its
+// parent's, so on curved ground the rows turn with the frame and drift towards one another; where they
+// meet, rows are cut short and the leftovers fetched later. With parallel rows every row instead runs
+// along the first row's travel t0 projected into its tangent plane (the field --prefer gives, with t0
+// for the direction), and the rows stay apart. Not where |t0 . n| >= kSectionMaxNormal: there the
+// projection is short and the reading's noise would turn it. Not within 2 degrees of the frame axis
+// either (flat ground): there the frame's axis is kept, as without the rule, so that plates scan as
+// before. With a robot t0 is made level, and the turned rows (flatterRows) take the turned travel.
+constexpr double kParallelSnap = 0.99939082701909576;  // cos 2 deg
 constexpr double kNearSlackPerStep = 0.25;
 constexpr double kKeepTop = 5.0;  // above any count of the four neighbours
 // A row closes on its start when the step after its last point lands within a step of its first and it
@@ -264,6 +287,8 @@ struct CsfaPlanner::State {
   NoDataTargets noData;                              // shortest only
   bool saddleRows = false;                           // the saddle rows apply (CsfaOptions::saddleRows)
   bool flatterRows = false;                          // CsfaOptions::flatterRows applies
+  bool parallelRows = false;                         // CsfaOptions::parallelRows applies
+  std::optional<Eigen::Vector3d> rowReference;       // parallel rows: the first (or turned) row's travel
   bool rowsDecided = false;                          // flatter rows: the rows' direction is decided
   std::vector<Eigen::Vector3d> sections;             // saddle rows' plane normals (RowFrame::section)
   double residualSquares = 0.0;                      // saddle test: the curvature residuals so far
@@ -440,6 +465,17 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
         ref.section == kNoSection ? nullptr : &sections[static_cast<std::size_t>(ref.section)];
     if (section && !(std::abs(section->dot(n)) < kSectionMaxNormal)) section = nullptr;
     RowFrame r = rowFrame(n, f, ref, options.prefer, section);
+    // Parallel rows (above): the reference is none until the first row's frame, and none again at the
+    // turn until the turned row's. A saddle's plane section goes first.
+    if (turned) rowReference.reset();
+    if (rowReference && !section && std::abs(rowReference->dot(n)) < kSectionMaxNormal) {
+      const RowFrame parallel = rowFrame(n, f, ref, rowReference, nullptr);
+      if (!(std::abs(parallel.t.dot(r.t)) >= kParallelSnap)) r = parallel;
+    }
+    if (parallelRows && !rowReference) {
+      const Eigen::Vector3d level(r.t.x(), r.t.y(), 0.0);  // with a robot (rowsAcross): made level
+      rowReference = options.rowsAcross && level.norm() > 1e-6 ? Eigen::Vector3d(level.normalized()) : r.t;
+    }
     if (section) ++sectionPoints;
     if (h.parent < 0 || rowChange || turned) {
       r.row = static_cast<std::uint32_t>(rowStarts.size());
@@ -503,6 +539,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
   s.saddleRows = options.saddleRows && options.order == ProbeOrder::Shortest && !options.prefer &&
                  consumed >= (kLatticeCellPerStep - 1e-9) * options.step;
   s.flatterRows = options.flatterRows && options.order == ProbeOrder::Shortest && !options.prefer;
+  s.parallelRows = options.parallelRows;  // validate(): shortest, no prefer, a cell of the lattice
   s.open.deriveFrom(s.result.points, s.result.normals, options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
   const double cell = balls ? options.exclusionRadius : options.leafWidth;

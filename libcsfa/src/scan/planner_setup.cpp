@@ -143,6 +143,7 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.prefer = o.prefer;
   c.saddleRows = o.saddleRows;
   c.flatterRows = o.flatterRows;
+  c.parallelRows = o.parallelRows;
   c.retry.enabled = o.creaseRetry == "on" || (o.creaseRetry == "auto" && o.online);
   c.retry.halvings = o.creaseHalvings;
   c.retry.tiltDeg = o.creaseTilt;

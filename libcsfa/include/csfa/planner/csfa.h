@@ -152,18 +152,29 @@ struct CsfaOptions {
                                               // lifo's stack runs. A scan with a robot sets it to the
                                               // horizontal direction from the base to the start, so that
                                               // the base joint sweeps the rows; non-zero, finite
-  bool saddleRows = true;    // shortest without prefer, and a leaf or ball of at least d / sqrt(2): on
-                             // saddle-shaped ground each row keeps to the plane section normal to the
-                             // across direction where the ground first measured so, and the one-step
-                             // override takes no candidate more than d/2 ahead across the row
-                             // (planner/csfa.cpp, "Saddle rows"); ScanResult::sectionRowPoints counts the
-                             // points; default on (false: the rows follow the tangent frame everywhere)
-  bool flatterRows = true;   // shortest without prefer: at the first row change (once the curvature
-                             // noise is known), when the surface bends less across the rows than along
-                             // them by more than 1/500 mm^-1 and three times a step's noise, the rows
-                             // turn to run across (along a cylinder's axis, along a wing's span);
-                             // ScanResult::rowsTurned; default on
-  CreaseRetryOptions retry;  // crease retries; default off
+  bool saddleRows = true;     // shortest without prefer, and a leaf or ball of at least d / sqrt(2): on
+                              // saddle-shaped ground each row keeps to the plane section normal to the
+                              // across direction where the ground first measured so, and the one-step
+                              // override takes no candidate more than d/2 ahead across the row
+                              // (planner/csfa.cpp, "Saddle rows"); ScanResult::sectionRowPoints counts the
+                              // points; default on (false: the rows follow the tangent frame everywhere)
+  bool flatterRows = true;    // shortest without prefer: at the first row change (once the curvature
+                              // noise is known), when the surface bends less across the rows than along
+                              // them by more than 1/500 mm^-1 and three times a step's noise, the rows
+                              // turn to run across (along a cylinder's axis, along a wing's span);
+                              // ScanResult::rowsTurned; default on
+  bool parallelRows = false;  // shortest without prefer, and a leaf or ball of at least d / sqrt(2): rows
+                              // keep parallel to the first row (to the turned one when the rows turn),
+                              // its travel projected into each tangent plane as --prefer's is, where it
+                              // lies well out of the normal (|t0 . n| < 0.9), is more than 2 degrees off
+                              // the tangent frame's axis (flat ground keeps the axis) and no plane
+                              // section (saddleRows) applies; with a robot (rowsAcross) the first row's
+                              // travel made level. Rows on curved ground then do not drift and crowd
+                              // (fewer probes, a shorter robot scan on the bowl and the sphere), but on a
+                              // closed part they converge where the reference meets the normal, and
+                              // the path per probe grows (planner/csfa.cpp, "Parallel rows"); default
+                              // off (CLI --parallel-rows)
+  CreaseRetryOptions retry;   // crease retries; default off
 };
 void validate(const CsfaOptions& options);  // throws ParameterError naming the option
 

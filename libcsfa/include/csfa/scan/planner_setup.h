@@ -51,16 +51,18 @@ struct PlannerSetup {
   std::size_t probeBudget = CsfaOptions().probeBudget;  // stop after this many probes; 0 = none
                                                         // (default; literal: 2e7)
   bool recordDropped = false;                           // keep aliased hypotheses (diagnostics, tests)
-  ProbeOrder order = CsfaOptions().order;        // lifo (default), scanline or shortest (planner/csfa.h)
-  std::optional<Eigen::Vector3d> prefer;         // row direction for scanline/shortest; default none
-  bool saddleRows = CsfaOptions().saddleRows;    // shortest: plane-section rows on saddle-shaped ground
-                                                 // (CsfaOptions::saddleRows); default on
-  bool flatterRows = CsfaOptions().flatterRows;  // shortest: rows turned onto the flatter direction
-                                                 // (CsfaOptions::flatterRows); default on
-  std::string creaseRetry = "off";               // crease retries (planner/csfa.h): off (default), on, or
-                                                 // auto (on with online, off otherwise). Off by default: on
-                                                 // parts with rims every rim probe starts a ladder, whose
-                                                 // tilted rungs move the sensor far (path 3-5 x longer)
+  ProbeOrder order = CsfaOptions().order;          // lifo (default), scanline or shortest (planner/csfa.h)
+  std::optional<Eigen::Vector3d> prefer;           // row direction for scanline/shortest; default none
+  bool saddleRows = CsfaOptions().saddleRows;      // shortest: plane-section rows on saddle-shaped ground
+                                                   // (CsfaOptions::saddleRows); default on
+  bool flatterRows = CsfaOptions().flatterRows;    // shortest: rows turned onto the flatter direction
+                                                   // (CsfaOptions::flatterRows); default on
+  bool parallelRows = CsfaOptions().parallelRows;  // shortest: rows parallel to the first row
+                                                   // (CsfaOptions::parallelRows); default off
+  std::string creaseRetry = "off";                 // crease retries (planner/csfa.h): off (default), on, or
+                                                   // auto (on with online, off otherwise). Off by default: on
+                                                   // parts with rims every rim probe starts a ladder, whose
+                                                   // tilted rungs move the sensor far (path 3-5 x longer)
   std::size_t creaseHalvings = CreaseRetryOptions{}.halvings;  // H, shorter retries; default 2; [0, 6]
   double creaseTilt = CreaseRetryOptions{}.tiltDeg;       // tilt step of the tilted retries, deg; default 30;
                                                           // [0, 80]
@@ -100,6 +102,8 @@ void describeFields(PlannerSetup& o, Fields&& f) {
     "Probe order: lifo (Algorithm 2's stack, default), scanline (boustrophedon rows) or shortest (rows "
     "following the frontier; with --robot and no --prefer they run around the robot's base)");
   f("prefer", o.prefer, "DX,DY,DZ: row direction for scanline/shortest, projected into each tangent plane");
+  f("parallel_rows", o.parallelRows,
+    "Shortest without --prefer: rows kept parallel to the first row on curved ground (level with --robot)");
   f("crease_retry", o.creaseRetry,
     "Retry steps with no data shorter, then tilted (creases): off (default), on, or auto (on with --online)");
   f("crease_halvings", o.creaseHalvings, "Crease retries at d/2 ... d/2^N before the tilted ones; [0, 6]");
