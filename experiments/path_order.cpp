@@ -1,4 +1,4 @@
-// Beyond the paper: the path each probe order drives (issue "Scanline variant, preferred direction ...").
+// Beyond the paper: the path each probe order drives.
 // For every piece and order (lifo, scanline, shortest) and memory (the Eq. (3) leaf from the piece's
 // analytic kappa, and --online), one scan at d = 3 mm: probes, path length over probes x d, the
 // re-arrangements (moves longer than 2 d) and their share of the path, coverage, and with --robot the

@@ -199,9 +199,9 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
   }
 }
 
-// ----- issue 12 -----
+// ----- bad input: paths, subcommands, what scan refuses -----
 
-TEST_F(Cli, Issue12_NonUtf8PathIsRefusedBeforeAnyWork) {
+TEST_F(Cli, NonUtf8PathIsRefusedBeforeAnyWork) {
   // Regression: "internal error" (exit 1) from the JSON writer, after the whole scan had run.
   const fs::path plate = dir_ / "plate.stl";
   writeStl(testing::gridPlane(50, 10), plate);
@@ -227,7 +227,7 @@ TEST_F(Cli, Issue12_NonUtf8PathIsRefusedBeforeAnyWork) {
   }
 }
 
-TEST_F(Cli, Issue12_UnknownSubcommandIsNamed) {
+TEST_F(Cli, UnknownSubcommandIsNamed) {
   // Regression: "A subcommand is required".
   const CliRun r = csfa("scna --piece bowl", dir_);
   EXPECT_EQ(r.code, 2);
@@ -236,7 +236,7 @@ TEST_F(Cli, Issue12_UnknownSubcommandIsNamed) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
-TEST_F(Cli, Issue12_EvalAndCurvatureRefuseWhatScanRefuses) {
+TEST_F(Cli, EvalAndCurvatureRefuseWhatScanRefuses) {
   // Regression: eval took --gt-seed -1, --step 1e9, --rim-band 1e9 (coverage 0, gap 0) and --samples 1
   // (coverage 1); curvature --step 400 exited 0 with a null leaf.
   const fs::path plate = dir_ / "plate.stl";

@@ -1,6 +1,6 @@
 // The output folder under concurrent runs and signals, as a user meets it: the real binary, started in
-// the background and interrupted (issue 12, findings 1 and 8); checkpoint and resume of an interrupted
-// scan (--checkpoint-every, --resume); `csfa mesh --out` all-or-nothing.
+// the background and interrupted (a second run into the same folder, an interrupt); checkpoint and resume of
+// an interrupted scan (--checkpoint-every, --resume); `csfa mesh --out` all-or-nothing.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -104,8 +104,8 @@ std::vector<std::string> longScan(const fs::path& out, const std::string& step =
           "--step", step,      "--quiet", "--out",   out.string()};
 }
 
-TEST(OutputFolder, Issue12_SecondRunIntoTheSameOutRefusesAndTheFirstPublishesOneConsistentFolder) {
-  const fs::path dir = testing::freshTempDir("issue12_concurrent");
+TEST(OutputFolder, SecondRunIntoTheSameOutRefusesAndTheFirstPublishesOneConsistentFolder) {
+  const fs::path dir = testing::freshTempDir("concurrent");
   const fs::path out = dir / "scans" / "torus";
   const pid_t first = start(longScan(out, "1.5"), dir, "first");
   ASSERT_TRUE(
@@ -124,8 +124,8 @@ TEST(OutputFolder, Issue12_SecondRunIntoTheSameOutRefusesAndTheFirstPublishesOne
   EXPECT_EQ(entriesBeside(out), std::vector<std::string>{"torus"});  // no staging, no lock left
 }
 
-TEST(OutputFolder, Issue12_SigintStopsWithinASecondAndLeavesThePreviousFolderAndNoStaging) {
-  const fs::path dir = testing::freshTempDir("issue12_sigint");
+TEST(OutputFolder, SigintStopsWithinASecondAndLeavesThePreviousFolderAndNoStaging) {
+  const fs::path dir = testing::freshTempDir("sigint");
   const fs::path out = dir / "scans" / "torus";
   ASSERT_EQ(finish(start(longScan(out, "6"), dir, "earlier")), 0) << slurp(dir / "earlier.err");
   const auto before = contents(out);

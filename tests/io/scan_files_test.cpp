@@ -42,10 +42,10 @@ TEST(ReadPointCloud, RejectsLyingHeadersAndNonNumbers) {
   EXPECT_EQ(readPointCloud(dir / "ok.ply"), pts);
 }
 
-TEST(ReadPointCloud, Issue12_DataLinesMustMatchTheHeader) {
+TEST(ReadPointCloud, DataLinesMustMatchTheHeader) {
   // Regression: eight values per line under a six-property header were read as shifted vertices, and a
   // header claiming 10 vertices over 950 data lines evaluated 10 points; both exited 0.
-  const fs::path dir = testing::freshTempDir("issue12_read_cloud");
+  const fs::path dir = testing::freshTempDir("read_cloud_rows");
   const std::string header6 =
       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
       "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
@@ -77,8 +77,8 @@ TEST(ReadPointCloud, Issue12_DataLinesMustMatchTheHeader) {
   EXPECT_EQ(readPointCloud(dir / "mesh.ply").size(), 3u);
 }
 
-TEST(ReadPointCloud, Issue12_BinaryVertexCountMustMatchTheData) {
-  const fs::path dir = testing::freshTempDir("issue12_read_cloud_binary");
+TEST(ReadPointCloud, BinaryVertexCountMustMatchTheData) {
+  const fs::path dir = testing::freshTempDir("read_cloud_binary");
   const std::string header =
       "ply\nformat binary_little_endian 1.0\nelement vertex 200000000\nproperty float x\n"
       "property float y\nproperty float z\nend_header\n";

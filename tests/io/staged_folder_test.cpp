@@ -65,9 +65,9 @@ TEST(StagedFolder, UncommittedLeavesNothingAndForeignFoldersAreRefused) {
   EXPECT_THROW(StagedFolder(dir / "file"), InputError);
 }
 
-TEST(StagedFolder, Issue12_ASecondWriterIsRefusedWhileTheFirstHoldsTheFolder) {
+TEST(StagedFolder, ASecondWriterIsRefusedWhileTheFirstHoldsTheFolder) {
   // Regression: both runs staged in the same .NAME.partial and the folder published mixed their files.
-  const fs::path dir = testing::freshTempDir("issue12_staged_lock");
+  const fs::path dir = testing::freshTempDir("staged_lock");
   const fs::path out = dir / "scan";
   {
     StagedFolder first(out);
@@ -95,9 +95,9 @@ TEST(StagedFolder, Issue12_ASecondWriterIsRefusedWhileTheFirstHoldsTheFolder) {
     EXPECT_EQ(e.path().filename(), "scan");  // no lock, no staging
 }
 
-TEST(StagedFolder, Issue12_AUsersFolderNamedLikeTheOldStagingIsNeverDeleted) {
+TEST(StagedFolder, AUsersFolderNamedLikeTheOldStagingIsNeverDeleted) {
   // Regression: csfa removed ".scan.partial" with everything in it, whoever had made it.
-  const fs::path dir = testing::freshTempDir("issue12_staged_users");
+  const fs::path dir = testing::freshTempDir("staged_users");
   const fs::path out = dir / "scan";
   for (const std::string name : {".scan.partial", ".scan.1-0.partial"}) {
     fs::create_directories(dir / name);

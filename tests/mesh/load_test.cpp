@@ -435,9 +435,9 @@ TEST(MeshValidate, Defects) {
       {"1 non-manifold edge", "(0, 0, 0)-(1, 0, 0)"});
 }
 
-// ----- issue 12: hostile files -----
+// ----- hostile files -----
 
-TEST_F(MeshLoad, Issue12_InflatedHeaderCountsFailAtOnce) {
+TEST_F(MeshLoad, InflatedHeaderCountsFailAtOnce) {
   // Regression: a 230-byte ASCII PLY claiming 2e8 vertices and faces ran past 120 s at 2.4 GB, an 83-byte
   // OFF took 26 s and 5.5 GB, a binary PLY header 10 s and 2.4 GB.
   const std::string claim = "200000000";
@@ -464,13 +464,13 @@ TEST_F(MeshLoad, Issue12_InflatedHeaderCountsFailAtOnce) {
   }
 }
 
-TEST_F(MeshLoad, Issue12_OffFaceWithNegativeIndexIsNamed) {
+TEST_F(MeshLoad, OffFaceWithNegativeIndexIsNamed) {
   // Regression: the face was dropped and the mesh reported as having a "degenerate" face.
   expectLoadError(write("negative.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 -1 2\n"),
                   {"face 1", "negative vertex index -1"});
 }
 
-TEST_F(MeshLoad, Issue12_MalformedFilesSayWhatIsWrong) {
+TEST_F(MeshLoad, MalformedFilesSayWhatIsWrong) {
   // Regression: "vertex index out of range" for a bad vertex line, "Failed to determine STL storage
   // representation" for truncated and compressed STL, and a 284-character line with '?' for newlines.
   expectLoadError(write("word.obj", "v 0 0 0\nv 1 0 0\nv 1 2 abc\nf 1 2 3\n"),
@@ -493,7 +493,7 @@ TEST_F(MeshLoad, Issue12_MalformedFilesSayWhatIsWrong) {
   }
 }
 
-TEST_F(MeshLoad, Issue12_OffCountsMustBeThreeIntegersAloneOnTheirLine) {
+TEST_F(MeshLoad, OffCountsMustBeThreeIntegersAloneOnTheirLine) {
   // Regression (found by fuzz_mesh_off): assimp read the rest of the counts line as the first vertex,
   // clamped the bad face indices and crashed (SEGV) inside the importer.
   expectLoadError(write("crash.off", std::string("OFF 1 1 0 0 0 1\xe0 2\n3 1  2 1 0 0 0  255 0 255\n"
@@ -521,7 +521,7 @@ TEST_F(MeshLoad, Issue12_OffCountsMustBeThreeIntegersAloneOnTheirLine) {
   }
 }
 
-TEST_F(MeshLoad, Issue12_PlyWithControlCharactersFailsAtOnce) {
+TEST_F(MeshLoad, PlyWithControlCharactersFailsAtOnce) {
   // Found by fuzz_mesh_ply: "end_header" followed by a vertical tab made assimp 5.2 read forever.
   const std::string body = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
   const std::string header = plyHeader(4, 2);
