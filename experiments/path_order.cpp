@@ -8,7 +8,8 @@
 // noise moves every normal a little and the path follows, so one seed's scan time is one sample; the
 // mean, least and most over seeds 1..N go in their own columns, and for scanline and shortest the
 // number of seeds at which the order was faster than lifo (paired by seed). --orders shortest_parallel
-// adds the shortest order with --parallel-rows on the --online rows.
+// and shortest_no_arm_rows add the shortest order with --parallel-rows, or without the arm rows, on the
+// --online rows.
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
 // Command (from the build folder; under a minute):
@@ -17,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -46,11 +48,17 @@ struct Row {
   // Seeds at which this order's robot scan was faster than lifo's on the same piece and memory (paired
   // by seed; the noise is the same for both); -1 without a lifo row.
   long fasterThanLifo = -1;
+  // This order's scan time less lifo's, paired by seed: mean and its standard error (with two or more
+  // seeds), s; NaN without a lifo row.
+  double pairedDifference = std::nan(""), pairedError = std::nan("");
 };
 
-// The orders' names in --orders and in the table: lifo, scanline, shortest, and shortest_parallel (the
-// shortest order with CsfaOptions::parallelRows, --online rows only).
-constexpr const char* kParallel = "shortest_parallel";
+// The orders' names in --orders and in the table: lifo, scanline, shortest, and on the --online rows
+// shortest_parallel (with CsfaOptions::parallelRows) and shortest_no_arm_rows (CsfaOptions::armRows
+// off; the same as shortest without --robot).
+const std::vector<std::string> kOrders{"lifo", "scanline", "shortest", "shortest_parallel",
+                                       "shortest_no_arm_rows"};
+bool withRules(const std::string& order) { return order.rfind("shortest_", 0) == 0; }
 
 csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, const std::string& order,
                                        bool robot) {
@@ -60,8 +68,9 @@ csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, co
     o.online = true;
   else
     o.kappa = csfa::meshes::pieceInfo(piece).kappaMax;
-  o.order = csfa::parseProbeOrder(order == kParallel ? "shortest" : order);
-  o.parallelRows = order == kParallel;
+  o.order = csfa::parseProbeOrder(withRules(order) ? "shortest" : order);
+  o.parallelRows = order.find("parallel") != std::string::npos;
+  o.armRows = order != "shortest_no_arm_rows";
   if (robot) {
     o.robot.model = "ur10e";
     o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650.0, 0.0, -300.0));
@@ -73,7 +82,10 @@ Row run(const std::string& piece, bool online, const std::string& order, bool ro
   csfa::SimulatedScanOptions o = scanOptions(piece, online, order, robot);
   const csfa::TriangleMesh mesh = csfa::meshes::makePiece(piece);
   const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
-  Row r{piece, online ? "online" : "eq3", order};
+  Row r;
+  r.piece = piece;
+  r.memory = online ? "online" : "eq3";
+  r.order = order;
   r.probes = s.path.probes;
   r.pathPerProbe = s.path.pathLength / (double(s.path.probes) * o.step);
   r.rearrangements = s.path.rearrangements;
@@ -104,32 +116,36 @@ void write(const std::vector<Row>& rows, const std::filesystem::path& out, std::
   std::ofstream md(out / "path_order.md");
   csv << "piece,memory,order,probes,path_per_probe_d,rearrangements,rearrangement_share,coverage,"
          "robot_scan_time_s,push_backs,transits,robot_seeds,robot_scan_time_mean_s,robot_scan_time_min_s,"
-         "robot_scan_time_max_s,robot_faster_than_lifo_seeds\n";
+         "robot_scan_time_max_s,robot_faster_than_lifo_seeds,robot_minus_lifo_mean_s,robot_minus_lifo_se_s\n";
   md << "| piece | memory | order | probes | path / probes·d | moves > 2d | their share | coverage | robot s "
         "| push-backs | transits | robot s, seeds 1-"
-     << seeds << ": mean (least-most) | faster than lifo at |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << seeds << ": mean (least-most) | faster than lifo at | less lifo's, paired: mean ± s.e. |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   const auto whole = [](double v) { return std::to_string(static_cast<long>(v + 0.5)); };
   for (const Row& r : rows) {
     const bool robot = r.scanSeconds >= 0;
-    std::snprintf(line, sizeof line, "%s,%s,%s,%zu,%.4f,%zu,%.4f,%.6f,%.1f,%zu,%zu,%llu,%.1f,%.1f,%.1f,%ld\n",
+    std::snprintf(line, sizeof line,
+                  "%s,%s,%s,%zu,%.4f,%zu,%.4f,%.6f,%.1f,%zu,%zu,%llu,%.1f,%.1f,%.1f,%ld,%.1f,%.1f\n",
                   r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe,
                   r.rearrangements, r.rearrangementShare, r.coverage, r.scanSeconds, r.pushBacks, r.transits,
                   robot ? static_cast<unsigned long long>(seeds) : 0ull, r.meanSeconds, r.minSeconds,
-                  r.maxSeconds, r.fasterThanLifo);
+                  r.maxSeconds, r.fasterThanLifo, r.pairedDifference, r.pairedError);
     csv << line;
+    char paired[64] = "-";
+    if (std::isfinite(r.pairedDifference) && std::isfinite(r.pairedError))
+      std::snprintf(paired, sizeof paired, "%.1f ± %.1f", r.pairedDifference, r.pairedError);
     const std::string spread =
         robot ? whole(r.meanSeconds) + " (" + whole(r.minSeconds) + "-" + whole(r.maxSeconds) + ")" : "-";
     const std::string faster =
         r.fasterThanLifo >= 0 ? std::to_string(r.fasterThanLifo) + " of " + std::to_string(seeds) : "-";
     std::snprintf(line, sizeof line,
-                  "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s | %s | %s | %s | %s |\n",
+                  "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s | %s | %s | %s | %s | %s |\n",
                   r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe,
                   r.rearrangements, 100 * r.rearrangementShare, 100 * r.coverage,
                   robot ? whole(r.scanSeconds).c_str() : "-",
                   robot ? std::to_string(r.pushBacks).c_str() : "-",
-                  robot ? std::to_string(r.transits).c_str() : "-", spread.c_str(), faster.c_str());
+                  robot ? std::to_string(r.transits).c_str() : "-", spread.c_str(), faster.c_str(), paired);
     md << line;
   }
 }
@@ -149,10 +165,11 @@ int main(int argc, char** argv) {
   app.add_option("--pieces", pieces, "Pieces to scan")->delimiter(',');
   std::vector<std::string> orders{"lifo", "scanline", "shortest"};
   app.add_option("--orders", orders,
-                 "Probe orders to run (lifo, scanline, shortest; shortest_parallel: shortest with "
-                 "--parallel-rows, on the --online rows)")
+                 "Probe orders to run (lifo, scanline, shortest; on the --online rows also "
+                 "shortest_parallel: with --parallel-rows, and shortest_no_arm_rows: without the arm "
+                 "rows)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"lifo", "scanline", "shortest", kParallel}));
+      ->check(CLI::IsMember(kOrders));
   std::vector<std::string> memories{"eq3", "online"};
   app.add_option("--memories", memories, "Memories to run (eq3: the Eq. (3) leaf, online)")
       ->delimiter(',')
@@ -170,7 +187,7 @@ int main(int argc, char** argv) {
     for (bool online : {false, true}) {
       if (std::find(memories.begin(), memories.end(), online ? "online" : "eq3") == memories.end()) continue;
       for (const std::string& name : orders) {
-        if (name == kParallel && !online) continue;  // the Eq. (3) leaf keeps no lattice of rows
+        if (withRules(name) && !online) continue;  // the Eq. (3) leaf keeps no lattice of rows
         rows.push_back(run(piece, online, name, robot && online, seeds));
         const Row& r = rows.back();
         std::cerr << piece << " " << r.memory << " " << r.order << ": " << r.pathPerProbe << " x probes·d, "
@@ -184,6 +201,15 @@ int main(int argc, char** argv) {
       if (lifo.order == "lifo" && lifo.piece == r.piece && lifo.memory == r.memory &&
           lifo.seedSeconds.size() == r.seedSeconds.size()) {
         r.fasterThanLifo = 0;
+        std::vector<double> d;
+        for (std::size_t i = 0; i < r.seedSeconds.size(); ++i)
+          d.push_back(r.seedSeconds[i] - lifo.seedSeconds[i]);
+        double mean = 0.0;
+        for (const double v : d) mean += v / double(d.size());
+        double squares = 0.0;
+        for (const double v : d) squares += (v - mean) * (v - mean);
+        r.pairedDifference = mean;
+        if (d.size() >= 2) r.pairedError = std::sqrt(squares / double(d.size() - 1) / double(d.size()));
         for (std::size_t i = 0; i < r.seedSeconds.size(); ++i)
           r.fasterThanLifo += r.seedSeconds[i] < lifo.seedSeconds[i];
       }

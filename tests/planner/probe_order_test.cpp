@@ -379,6 +379,7 @@ TEST(ProbeOrder, ShortestRowsTurnOntoACylindersAxis) {
   const TriangleMesh pipe = meshes::makePiece("pipe_with_hole");
   const SimulatedScan turned = simulateScan(pipe, o);
   o.flatterRows = false;
+  o.armRows = false;  // the arm rows alone turn them too (ArmRowsTurnWhereTheStepAcrossCostTheArmLess)
   const SimulatedScan rings = simulateScan(pipe, o);
   EXPECT_TRUE(turned.scan.rowsTurned);
   EXPECT_FALSE(rings.scan.rowsTurned);
@@ -397,6 +398,34 @@ TEST(ProbeOrder, ShortestRowsStayWhereTheGroundBendsAlikeBothWays) {
     const SimulatedScan s = scanPiece(piece, ProbeOrder::Shortest, true);
     EXPECT_FALSE(s.scan.rowsTurned) << piece;
   }
+}
+
+SimulatedScan armScan(const std::string& piece, bool armRows, bool robot) {
+  SimulatedScanOptions o = robot ? shortestOnline(Eigen::Vector3d(-650, 0, -300)) : shortestOnline();
+  o.armRows = armRows;
+  o.flatterRows = false;  // so that only the arm rows can turn the rows
+  return simulateScan(meshes::makePiece(piece), o);
+}
+
+TEST(ProbeOrder, ArmRowsTurnWhereTheStepAcrossCostTheArmLess) {
+  // UR10e on -X. The bowl's first row runs from its bottom up the wall at +Y, where the tool's axis
+  // nears the wrist's joint axes: each step up there tilts the tool about the axis the wrist turns
+  // slowly about, and the step across along the rim cost the arm half of the row's mean step. The
+  // pipe's first row runs round it: the wrist turns at every step, the step along the axis does not
+  // turn it. On the plate the two cost the arm alike, and without a robot nothing is timed.
+  for (const char* piece : {"bowl", "pipe_with_hole"}) {
+    EXPECT_TRUE(armScan(piece, true, true).scan.rowsTurned) << piece;
+    EXPECT_FALSE(armScan(piece, false, true).scan.rowsTurned) << piece;
+    EXPECT_FALSE(armScan(piece, true, false).scan.rowsTurned) << piece;
+  }
+  EXPECT_FALSE(armScan("flat_plate", true, true).scan.rowsTurned);
+  // The pipe turned onto its axis: the arm no longer turns its wrist round it at every step.
+  const SimulatedScan pipe = armScan("pipe_with_hole", true, true);
+  EXPECT_GT(shareAlong(pipe.scan, Eigen::Vector3d::UnitX()), 0.8);
+  const SimulatedScan rings = armScan("pipe_with_hole", false, true);
+  ASSERT_TRUE(pipe.robot && rings.robot);
+  EXPECT_LT(pipe.robot->totalSeconds(), rings.robot->totalSeconds());
+  EXPECT_NEAR(pipe.coverage.coverage, rings.coverage.coverage, 0.001);
 }
 
 SimulatedScan parallelScan(const std::string& piece, bool parallelRows,

@@ -230,6 +230,14 @@ constexpr double kOneStepPerStep = 1.01;
 // either (flat ground): there the frame's axis is kept, as without the rule, so that plates scan as
 // before. With a robot t0 is made level, and the turned rows (flatterRows) take the turned travel.
 constexpr double kParallelSnap = 0.99939082701909576;  // cos 2 deg
+// Arm rows (CsfaOptions::armRows). With a robot in the loop, the arm's motion time of each step is
+// known (noteMove). At the first row change the step across the rows, just taken, is compared with the
+// first row's steps: when it cost the arm less than kArmCheaper of their mean (over at least kArmMoves
+// of them), every row frame turns a quarter turn, as the flatter rows turn them, so that the rows run
+// the way the arm moves faster (on a bowl with the arm on one side, up its walls the wrist passes
+// near its singularity; round them it does not).
+constexpr double kArmCheaper = 0.8;
+constexpr std::size_t kArmMoves = 8;
 constexpr double kNearSlackPerStep = 0.25;
 constexpr double kKeepTop = 5.0;  // above any count of the four neighbours
 // A row closes on its start when the step after its last point lands within a step of its first and it
@@ -290,8 +298,13 @@ struct CsfaPlanner::State {
   bool parallelRows = false;                         // CsfaOptions::parallelRows applies
   std::optional<Eigen::Vector3d> rowReference;       // parallel rows: the first (or turned) row's travel
   bool rowsDecided = false;                          // flatter rows: the rows' direction is decided
-  std::vector<Eigen::Vector3d> sections;             // saddle rows' plane normals (RowFrame::section)
-  double residualSquares = 0.0;                      // saddle test: the curvature residuals so far
+  bool armRows = false;                              // CsfaOptions::armRows applies
+  bool armChecked = false;                           // arm rows: the first row change has been seen
+  double moveSeconds = std::numeric_limits<double>::quiet_NaN();  // noteMove(), for this report()
+  double alongSeconds = 0.0;  // arm rows: the first row's steps' motion time
+  std::size_t alongMoves = 0;
+  std::vector<Eigen::Vector3d> sections;  // saddle rows' plane normals (RowFrame::section)
+  double residualSquares = 0.0;           // saddle test: the curvature residuals so far
   std::size_t residuals = 0;
   double residualMeanSquare() const { return residualSquares / double(residuals); }
   std::size_t sectionPoints = 0;  // ScanResult::sectionRowPoints
@@ -304,6 +317,8 @@ struct CsfaPlanner::State {
   void nearestToTop(bool nearTop);
   void measureRows(RowFrame& ref, bool rowChange, double curvature);
   bool turnRowsIfFlatterAcross(RowFrame& ref);
+  bool armCheaperAcross();
+  void turnRows(RowFrame& ref);
   void pushNeighbours(const Hypothesis& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n);
   void retryAfterNoData(const Hypothesis& h, const std::optional<internal::RetryTag>& tag);
   void noteRetry(const internal::RetryTag& tag);
@@ -419,6 +434,21 @@ bool CsfaPlanner::State::turnRowsIfFlatterAcross(RowFrame& ref) {
   const double step = std::sqrt((1.0 - 0.5 * kCurvatureSmoothing) * residualMeanSquare());
   const double least = std::max(kSaddleCurvature, 3.0 * step);
   if (!sections.empty() || !(std::abs(ref.kAlong) - std::abs(ref.kAcross) > least)) return false;
+  turnRows(ref);
+  return true;
+}
+
+// Arm rows (above): whether the step across, just taken at the first row change, cost the arm less
+// than kArmCheaper of the first row's mean step; asked once.
+bool CsfaPlanner::State::armCheaperAcross() {
+  if (armChecked) return false;
+  armChecked = true;
+  return alongMoves >= kArmMoves && std::isfinite(moveSeconds) && sections.empty() &&
+         moveSeconds < kArmCheaper * alongSeconds / double(alongMoves);
+}
+
+// Every row frame so far turns a quarter turn (flatter or arm rows).
+void CsfaPlanner::State::turnRows(RowFrame& ref) {
   // The old rows' points each start a row of their own across them; the rows to come lie back along
   // the old rows' travel.
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -435,7 +465,6 @@ bool CsfaPlanner::State::turnRowsIfFlatterAcross(RowFrame& ref) {
   ref.c = t;
   std::swap(ref.kAlong, ref.kAcross);
   result.rowsTurned = true;
-  return true;
 }
 
 // Lines 17-23. Lifo pushes the paper's UP, DOWN, LEFT, RIGHT = -x, +x, -y, +y. The scanline orders push
@@ -458,8 +487,16 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
     if (h.parent >= 0) ref = inherit(rows[h.parent], move, rowChange);
     if ((saddleRows || flatterRows) && h.parent >= 0)
       measureRows(ref, rowChange, result.stepCurvature.back());
-    bool turned = false;  // the rows turned onto the flatter direction at this point
-    if (flatterRows && rowChange && !rowsDecided) turned = turnRowsIfFlatterAcross(ref);
+    if (armRows && !armChecked && h.parent >= 0 && !rowChange && std::isfinite(moveSeconds)) {
+      alongSeconds += moveSeconds;
+      ++alongMoves;
+    }
+    bool turned = false;  // the rows turned onto the flatter (or the arm's cheaper) direction here
+    if (armRows && rowChange && !rowsDecided && armCheaperAcross()) {
+      turnRows(ref);
+      turned = rowsDecided = true;
+    }
+    if (!turned && flatterRows && rowChange && !rowsDecided) turned = turnRowsIfFlatterAcross(ref);
     if (turned) rowChange = false;  // the step was across the old rows: along the new ones
     const Eigen::Vector3d* section =
         ref.section == kNoSection ? nullptr : &sections[static_cast<std::size_t>(ref.section)];
@@ -540,6 +577,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
                  consumed >= (kLatticeCellPerStep - 1e-9) * options.step;
   s.flatterRows = options.flatterRows && options.order == ProbeOrder::Shortest && !options.prefer;
   s.parallelRows = options.parallelRows;  // validate(): shortest, no prefer, a cell of the lattice
+  s.armRows = options.armRows && options.order == ProbeOrder::Shortest && !options.prefer;
   s.open.deriveFrom(s.result.points, s.result.normals, options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
   const double cell = balls ? options.exclusionRadius : options.leafWidth;
@@ -614,9 +652,15 @@ void CsfaPlanner::putBack(const std::vector<Hypothesis>& aside) {
   }
 }
 
+void CsfaPlanner::noteMove(double seconds) { state_->moveSeconds = seconds; }
+
 void CsfaPlanner::report(const Hypothesis& h, const SensorPose& pose,
                          const std::optional<Measurement>& reading) {
   State& s = *state_;
+  struct Forget {  // noteMove() holds for this report only
+    double& seconds;
+    ~Forget() { seconds = std::numeric_limits<double>::quiet_NaN(); }
+  } forget{s.moveSeconds};
   s.pushed.clear();
   const std::optional<internal::RetryTag> tag = s.retries ? s.retries->take(h) : std::nullopt;
   const bool consuming = s.options.rule == AliasRule::Consuming;

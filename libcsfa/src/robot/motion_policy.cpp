@@ -180,6 +180,7 @@ void MotionPolicy::move(const JointVector& to, MoveKind kind, std::int64_t probe
   if (unwinds(q, to)) ++report_.unwinds;
   report_.weightedTravel += mv.cost;
   report_.motionSeconds += mv.seconds;
+  pickSeconds_ += mv.seconds;
   robot_.execute(mv);
   report_.moves.push_back(mv);
 }
@@ -327,6 +328,7 @@ void MotionPolicy::transit(Candidate& pick) {
 }
 
 std::optional<MotionPolicy::Pick> MotionPolicy::next(Planner& planner) {
+  pickSeconds_ = 0.0;
   std::vector<Candidate> aside;
   std::optional<Candidate> pick = popCandidates(planner, aside);
   const auto hypotheses = [](const std::vector<Candidate>& cs) {

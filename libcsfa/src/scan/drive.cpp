@@ -78,6 +78,7 @@ DriveResult drive(Planner& planner, Sensor& sensor, const Hypothesis& start, con
     }
     if (!pick) break;
     const std::optional<Measurement> m = sensor.measure(pick->pose);
+    if (policy) planner.noteMove(policy->lastPickSeconds());
     planner.report(pick->target, pick->pose, m);
     if (avoiding) avoiding->expect(planner.lastPushed());
     if (policy) policy->measured(*pick, m.has_value());

@@ -108,7 +108,8 @@ enum class ProbeOrder {
              // along and across the rows of opposite signs) rows keep to plane sections and the
              // override takes no candidate more than d/2 ahead across the row (CsfaOptions::saddleRows);
              // where the surface bends less across the first row than along it, the rows turn a
-             // quarter turn at the first row change (CsfaOptions::flatterRows)
+             // quarter turn at the first row change (CsfaOptions::flatterRows), and with a robot also
+             // where the step across cost the arm less (CsfaOptions::armRows)
 };
 ProbeOrder parseProbeOrder(
     const std::string& name);  // "lifo" | "scanline" | "shortest"; throws ParameterError
@@ -163,6 +164,11 @@ struct CsfaOptions {
                               // them by more than 1/500 mm^-1 and three times a step's noise, the rows
                               // turn to run across (along a cylinder's axis, along a wing's span);
                               // ScanResult::rowsTurned; default on
+  bool armRows = true;        // shortest without prefer, with a robot (Planner::noteMove): at the first row
+                              // change, when the step across cost the arm less than 0.8 of the first row's
+                              // mean step (8 or more of them), the rows turn a quarter turn as the flatter
+                              // rows turn them (planner/csfa.cpp, "Arm rows"); ScanResult::rowsTurned;
+                              // default on
   bool parallelRows = false;  // shortest without prefer, and a leaf or ball of at least d / sqrt(2): rows
                               // keep parallel to the first row (to the turned one when the rows turn),
                               // its travel projected into each tangent plane as --prefer's is, where it
@@ -197,6 +203,7 @@ class CsfaPlanner final : public Planner {
               const std::optional<Measurement>& reading) override;
   std::size_t openTargets() const override;
   std::span<const Hypothesis> lastPushed() const override;
+  void noteMove(double seconds) override;  // CsfaOptions::armRows
   const ScanResult& result() const override;
   ScanResult takeResult() override;
   void streamProbes(const ProbeStreamOptions& options) override;

@@ -235,6 +235,9 @@ class Planner {
   // The reading taken at `pose` for target `h` (nothing = no data: ambient space or out of reach).
   virtual void report(const Hypothesis& h, const SensorPose& pose,
                       const std::optional<Measurement>& reading) = 0;
+  // A robot's scan: the arm's motion time to the target about to be reported, s (called just before
+  // report(); default: ignored).
+  virtual void noteMove(double /*seconds*/) {}
   virtual std::size_t openTargets() const = 0;  // targets still waiting (for progress reports)
   // The targets the last report() put on the open list, in push order (a hint for Sensor::prefetch;
   // default: none). Valid until the next call of any other method.

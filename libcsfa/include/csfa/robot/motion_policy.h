@@ -201,6 +201,8 @@ class MotionPolicy {
   // After the sensor measured `pick` (the planner already told): a fallback pose that read nothing is
   // kept to be revisited once the open list is empty (MotionOptions::revisitTilt).
   void measured(const Pick& pick, bool withData);
+  // The motion time of every move the last next() made (to its pick), s.
+  double lastPickSeconds() const { return pickSeconds_; }
   // Ends the scan: the report with the dwell time added.
   RobotScanReport finish();
 
@@ -233,6 +235,7 @@ class MotionPolicy {
   bool admissible(const Candidate& c);
   // The neighbours of a skipped target (MotionOptions::refusedSteps), put back on the open list.
   void hypothesiseBeyond(Planner& planner, const Hypothesis& h);
+  double pickSeconds_ = 0.0;  // lastPickSeconds()
   void move(const JointVector& to, MoveKind kind, std::int64_t probe);
   // Pops up to K candidates: the first within the limit, or nothing with `aside` holding the rest.
   std::optional<Candidate> popCandidates(Planner& planner, std::vector<Candidate>& aside);

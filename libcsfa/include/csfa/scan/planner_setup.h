@@ -51,12 +51,14 @@ struct PlannerSetup {
   std::size_t probeBudget = CsfaOptions().probeBudget;  // stop after this many probes; 0 = none
                                                         // (default; literal: 2e7)
   bool recordDropped = false;                           // keep aliased hypotheses (diagnostics, tests)
-  ProbeOrder order = CsfaOptions().order;          // lifo (default), scanline or shortest (planner/csfa.h)
-  std::optional<Eigen::Vector3d> prefer;           // row direction for scanline/shortest; default none
-  bool saddleRows = CsfaOptions().saddleRows;      // shortest: plane-section rows on saddle-shaped ground
-                                                   // (CsfaOptions::saddleRows); default on
-  bool flatterRows = CsfaOptions().flatterRows;    // shortest: rows turned onto the flatter direction
-                                                   // (CsfaOptions::flatterRows); default on
+  ProbeOrder order = CsfaOptions().order;        // lifo (default), scanline or shortest (planner/csfa.h)
+  std::optional<Eigen::Vector3d> prefer;         // row direction for scanline/shortest; default none
+  bool saddleRows = CsfaOptions().saddleRows;    // shortest: plane-section rows on saddle-shaped ground
+                                                 // (CsfaOptions::saddleRows); default on
+  bool flatterRows = CsfaOptions().flatterRows;  // shortest: rows turned onto the flatter direction
+                                                 // (CsfaOptions::flatterRows); default on
+  bool armRows = CsfaOptions().armRows;          // shortest with a robot: rows turned onto the arm's cheaper
+                                                 // direction (CsfaOptions::armRows); default on
   bool parallelRows = CsfaOptions().parallelRows;  // shortest: rows parallel to the first row
                                                    // (CsfaOptions::parallelRows); default off
   std::string creaseRetry = "off";                 // crease retries (planner/csfa.h): off (default), on, or
