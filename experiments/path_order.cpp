@@ -2,14 +2,13 @@
 // For every piece and order (lifo, scanline, shortest) and memory (the Eq. (3) leaf from the piece's
 // analytic kappa, and --online), one scan at d = 3 mm: probes, path length over probes x d, the
 // re-arrangements (moves longer than 2 d) and their share of the path, coverage, and with --robot the
-// UR10e's scan time, push-backs and transits (base at (-650, 0, -300), the tests' placement) on the
-// --online rows (the Eq. (3) rows over-sample 2.5-3.4 times on the curved pieces, and the robot's time
-// follows the probes). With --seeds N the robot rows are scanned again with sensor seeds 2..N: the
-// noise moves every normal a little and the path follows, so one seed's scan time is one sample; the
-// mean, least and most over seeds 1..N go in their own columns, and for scanline and shortest the
+// UR10e's scan time, push-backs and transits (base at --base, default (-650, 0, -300), the tests'
+// placement) on the --online rows (the Eq. (3) rows over-sample 2.5-3.4 times on the curved pieces, and
+// the robot's time follows the probes). With --seeds N the robot rows are scanned again with sensor
+// seeds 2..N: the noise moves every normal a little and the path follows, so one seed's scan time is one
+// sample; the mean, least and most over seeds 1..N go in their own columns, and for scanline and shortest the
 // number of seeds at which the order was faster than lifo (paired by seed). --orders shortest_parallel
-// and shortest_no_arm_rows add the shortest order with --parallel-rows, or without the arm rows, on the
-// --online rows.
+// and shortest_arm add the shortest order with --parallel-rows or with --arm-rows on the --online rows.
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
 // Command (from the build folder; under a minute):
@@ -54,11 +53,13 @@ struct Row {
 };
 
 // The orders' names in --orders and in the table: lifo, scanline, shortest, and on the --online rows
-// shortest_parallel (with CsfaOptions::parallelRows) and shortest_no_arm_rows (CsfaOptions::armRows
-// off; the same as shortest without --robot).
-const std::vector<std::string> kOrders{"lifo", "scanline", "shortest", "shortest_parallel",
-                                       "shortest_no_arm_rows"};
+// shortest_parallel (with CsfaOptions::parallelRows) and shortest_arm (with CsfaOptions::armRows; the
+// same as shortest without --robot).
+const std::vector<std::string> kOrders{"lifo", "scanline", "shortest", "shortest_parallel", "shortest_arm"};
 bool withRules(const std::string& order) { return order.rfind("shortest_", 0) == 0; }
+
+// The UR10e's base with --robot (--base; default (-650, 0, -300), the tests' placement), mm.
+Eigen::Vector3d robotBase(-650.0, 0.0, -300.0);
 
 csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, const std::string& order,
                                        bool robot) {
@@ -70,10 +71,10 @@ csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, co
     o.kappa = csfa::meshes::pieceInfo(piece).kappaMax;
   o.order = csfa::parseProbeOrder(withRules(order) ? "shortest" : order);
   o.parallelRows = order.find("parallel") != std::string::npos;
-  o.armRows = order != "shortest_no_arm_rows";
+  o.armRows = order == "shortest_arm";
   if (robot) {
     o.robot.model = "ur10e";
-    o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(-650.0, 0.0, -300.0));
+    o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(robotBase));
   }
   return o;
 }
@@ -162,12 +163,16 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Output folder");
   app.add_flag("--robot", robot,
                "Also drive the UR10e on the --online rows (scan time, push-backs, transits)");
+  std::vector<double> base{robotBase.x(), robotBase.y(), robotBase.z()};
+  app.add_option("--base", base, "X,Y,Z: the UR10e's base with --robot, mm (default -650,0,-300)")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(CLI::Range(-1e4, 1e4));
   app.add_option("--pieces", pieces, "Pieces to scan")->delimiter(',');
   std::vector<std::string> orders{"lifo", "scanline", "shortest"};
   app.add_option("--orders", orders,
                  "Probe orders to run (lifo, scanline, shortest; on the --online rows also "
-                 "shortest_parallel: with --parallel-rows, and shortest_no_arm_rows: without the arm "
-                 "rows)")
+                 "shortest_parallel: with --parallel-rows, and shortest_arm: with --arm-rows)")
       ->delimiter(',')
       ->check(CLI::IsMember(kOrders));
   std::vector<std::string> memories{"eq3", "online"};
@@ -180,6 +185,11 @@ int main(int argc, char** argv) {
                  "most over seeds 1..N")
       ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
+  robotBase = Eigen::Vector3d(base[0], base[1], base[2]);
+  if (!robotBase.allFinite()) {
+    std::cerr << "path_order: --base: must be three finite numbers, mm\n";
+    return 2;
+  }
   if (!csfa::experiments::knownPieces(pieces, "path_order")) return 2;
   std::filesystem::create_directories(out);
   std::vector<Row> rows;

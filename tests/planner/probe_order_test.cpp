@@ -379,7 +379,7 @@ TEST(ProbeOrder, ShortestRowsTurnOntoACylindersAxis) {
   const TriangleMesh pipe = meshes::makePiece("pipe_with_hole");
   const SimulatedScan turned = simulateScan(pipe, o);
   o.flatterRows = false;
-  o.armRows = false;  // the arm rows alone turn them too (ArmRowsTurnWhereTheStepAcrossCostTheArmLess)
+  o.armRows = false;  // (the default) the arm rows alone turn them too (ArmRowsTurnWhere...)
   const SimulatedScan rings = simulateScan(pipe, o);
   EXPECT_TRUE(turned.scan.rowsTurned);
   EXPECT_FALSE(rings.scan.rowsTurned);

@@ -164,11 +164,13 @@ struct CsfaOptions {
                               // them by more than 1/500 mm^-1 and three times a step's noise, the rows
                               // turn to run across (along a cylinder's axis, along a wing's span);
                               // ScanResult::rowsTurned; default on
-  bool armRows = true;        // shortest without prefer, with a robot (Planner::noteMove): at the first row
+  bool armRows = false;       // shortest without prefer, with a robot (Planner::noteMove): at the first row
                               // change, when the step across cost the arm less than 0.8 of the first row's
                               // mean step (8 or more of them), the rows turn a quarter turn as the flatter
-                              // rows turn them (planner/csfa.cpp, "Arm rows"); ScanResult::rowsTurned;
-                              // default on
+                              // rows turn them (planner/csfa.cpp, "Arm rows"); ScanResult::rowsTurned. One
+                              // step across, where the first row ends, decides for the whole part: with
+                              // the UR10e on -X it shortens the bowl's scan, on -Y it lengthens it;
+                              // default off (CLI --arm-rows)
   bool parallelRows = false;  // shortest without prefer, and a leaf or ball of at least d / sqrt(2): rows
                               // keep parallel to the first row (to the turned one when the rows turn),
                               // its travel projected into each tangent plane as --prefer's is, where it

@@ -58,7 +58,7 @@ struct PlannerSetup {
   bool flatterRows = CsfaOptions().flatterRows;  // shortest: rows turned onto the flatter direction
                                                  // (CsfaOptions::flatterRows); default on
   bool armRows = CsfaOptions().armRows;          // shortest with a robot: rows turned onto the arm's cheaper
-                                                 // direction (CsfaOptions::armRows); default on
+                                                 // direction (CsfaOptions::armRows); default off
   bool parallelRows = CsfaOptions().parallelRows;  // shortest: rows parallel to the first row
                                                    // (CsfaOptions::parallelRows); default off
   std::string creaseRetry = "off";                 // crease retries (planner/csfa.h): off (default), on, or
@@ -104,6 +104,8 @@ void describeFields(PlannerSetup& o, Fields&& f) {
     "Probe order: lifo (Algorithm 2's stack, default), scanline (boustrophedon rows) or shortest (rows "
     "following the frontier; with --robot and no --prefer they run around the robot's base)");
   f("prefer", o.prefer, "DX,DY,DZ: row direction for scanline/shortest, projected into each tangent plane");
+  f("arm_rows", o.armRows,
+    "Shortest with --robot: rows turn at the first row change when the step across cost the arm less");
   f("parallel_rows", o.parallelRows,
     "Shortest without --prefer: rows kept parallel to the first row on curved ground (level with --robot)");
   f("crease_retry", o.creaseRetry,
