@@ -71,7 +71,7 @@ csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, co
     o.kappa = csfa::meshes::pieceInfo(piece).kappaMax;
   o.order = csfa::parseProbeOrder(withRules(order) ? "shortest" : order);
   o.parallelRows = order.find("parallel") != std::string::npos;
-  o.armRows = order == "shortest_arm";
+  o.armRows = order == "shortest_arm" && robot;  // needs the robot; without it, as shortest
   if (robot) {
     o.robot.model = "ur10e";
     o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(robotBase));

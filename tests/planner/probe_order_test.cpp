@@ -400,8 +400,8 @@ TEST(ProbeOrder, ShortestRowsStayWhereTheGroundBendsAlikeBothWays) {
   }
 }
 
-SimulatedScan armScan(const std::string& piece, bool armRows, bool robot) {
-  SimulatedScanOptions o = robot ? shortestOnline(Eigen::Vector3d(-650, 0, -300)) : shortestOnline();
+SimulatedScan armScan(const std::string& piece, bool armRows) {
+  SimulatedScanOptions o = shortestOnline(Eigen::Vector3d(-650, 0, -300));
   o.armRows = armRows;
   o.flatterRows = false;  // so that only the arm rows can turn the rows
   return simulateScan(meshes::makePiece(piece), o);
@@ -412,17 +412,16 @@ TEST(ProbeOrder, ArmRowsTurnWhereTheStepAcrossCostTheArmLess) {
   // nears the wrist's joint axes: each step up there tilts the tool about the axis the wrist turns
   // slowly about, and the step across along the rim cost the arm half of the row's mean step. The
   // pipe's first row runs round it: the wrist turns at every step, the step along the axis does not
-  // turn it. On the plate the two cost the arm alike, and without a robot nothing is timed.
+  // turn it. On the plate the two cost the arm alike.
   for (const char* piece : {"bowl", "pipe_with_hole"}) {
-    EXPECT_TRUE(armScan(piece, true, true).scan.rowsTurned) << piece;
-    EXPECT_FALSE(armScan(piece, false, true).scan.rowsTurned) << piece;
-    EXPECT_FALSE(armScan(piece, true, false).scan.rowsTurned) << piece;
+    EXPECT_TRUE(armScan(piece, true).scan.rowsTurned) << piece;
+    EXPECT_FALSE(armScan(piece, false).scan.rowsTurned) << piece;
   }
-  EXPECT_FALSE(armScan("flat_plate", true, true).scan.rowsTurned);
+  EXPECT_FALSE(armScan("flat_plate", true).scan.rowsTurned);
   // The pipe turned onto its axis: the arm no longer turns its wrist round it at every step.
-  const SimulatedScan pipe = armScan("pipe_with_hole", true, true);
+  const SimulatedScan pipe = armScan("pipe_with_hole", true);
   EXPECT_GT(shareAlong(pipe.scan, Eigen::Vector3d::UnitX()), 0.8);
-  const SimulatedScan rings = armScan("pipe_with_hole", false, true);
+  const SimulatedScan rings = armScan("pipe_with_hole", false);
   ASSERT_TRUE(pipe.robot && rings.robot);
   EXPECT_LT(pipe.robot->totalSeconds(), rings.robot->totalSeconds());
   EXPECT_NEAR(pipe.coverage.coverage, rings.coverage.coverage, 0.001);
@@ -464,6 +463,26 @@ TEST(ProbeOrder, ParallelRowsShortenTheRobotsScanOfABowl) {
   // Measured: 2810 s against 2951 s.
   EXPECT_LT(parallel.robot->totalSeconds(), 0.98 * frame.robot->totalSeconds());
   EXPECT_NEAR(parallel.coverage.coverage, frame.coverage.coverage, 0.001);
+}
+
+TEST(ProbeOrder, ArmRowsNeedTheShortestOrderWithoutPreferAndARobot) {
+  const TriangleMesh plate = meshes::makePiece("flat_plate");
+  const auto rejects = [&](SimulatedScanOptions o, const std::string& why) {
+    o.armRows = true;
+    try {
+      simulateScan(plate, o);
+      ADD_FAILURE() << why << ": accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.option(), "arm_rows") << why;
+    }
+  };
+  SimulatedScanOptions o = shortestOnline(Eigen::Vector3d(-650, 0, -300));
+  o.order = ProbeOrder::Lifo;
+  rejects(o, "lifo");
+  o = shortestOnline(Eigen::Vector3d(-650, 0, -300));
+  o.prefer = Eigen::Vector3d::UnitX();
+  rejects(o, "prefer");
+  rejects(shortestOnline(), "no robot");
 }
 
 TEST(ProbeOrder, ParallelRowsNeedTheShortestOrderWithoutPreferAndALatticeCell) {

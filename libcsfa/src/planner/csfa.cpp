@@ -79,6 +79,10 @@ void validate(const CsfaOptions& o) {
     throw ParameterError("prefer", "must be a finite non-zero direction");
   if (o.rowsAcross && (!o.rowsAcross->allFinite() || !(o.rowsAcross->norm() > 0.0)))
     throw ParameterError("rows_across", "must be a finite non-zero direction");
+  if (o.armRows && o.order != ProbeOrder::Shortest)
+    throw ParameterError("arm_rows", "applies to --order shortest, not " + toString(o.order));
+  if (o.armRows && o.prefer)
+    throw ParameterError("arm_rows", "the rows keep to --prefer and do not turn; give one of the two");
   if (o.parallelRows && o.order != ProbeOrder::Shortest)
     throw ParameterError("parallel_rows", "applies to --order shortest, not " + toString(o.order));
   if (o.parallelRows && o.prefer)
@@ -577,7 +581,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
                  consumed >= (kLatticeCellPerStep - 1e-9) * options.step;
   s.flatterRows = options.flatterRows && options.order == ProbeOrder::Shortest && !options.prefer;
   s.parallelRows = options.parallelRows;  // validate(): shortest, no prefer, a cell of the lattice
-  s.armRows = options.armRows && options.order == ProbeOrder::Shortest && !options.prefer;
+  s.armRows = options.armRows;            // validate(): shortest, no prefer
   s.open.deriveFrom(s.result.points, s.result.normals, options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
   const double cell = balls ? options.exclusionRadius : options.leafWidth;

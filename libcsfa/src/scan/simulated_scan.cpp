@@ -136,6 +136,8 @@ namespace {
 ResolvedPlanner withRobotRows(const ResolvedPlanner& resolved, const RobotSetup& robot,
                               const Hypothesis& start) {
   ResolvedPlanner r = resolved;
+  if (r.options.armRows && !robot.enabled())
+    throw ParameterError("arm_rows", "needs --robot: the rule compares the arm's motion times");
   if (!robot.enabled() || r.options.order != ProbeOrder::Shortest || r.options.prefer || r.options.rowsAcross)
     return r;
   const Eigen::Isometry3d base = ur10eOptions(robot).base;
