@@ -465,16 +465,20 @@ TEST(ProbeOrder, ParallelRowsShortenTheRobotsScanOfABowl) {
   EXPECT_NEAR(parallel.coverage.coverage, frame.coverage.coverage, 0.001);
 }
 
+// A scan of the flat plate with `o` is refused, naming `option`.
+void expectRefused(const SimulatedScanOptions& o, const std::string& option, const std::string& why) {
+  try {
+    simulateScan(meshes::makePiece("flat_plate"), o);
+    ADD_FAILURE() << why << ": accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.option(), option) << why;
+  }
+}
+
 TEST(ProbeOrder, ArmRowsNeedTheShortestOrderWithoutPreferAndARobot) {
-  const TriangleMesh plate = meshes::makePiece("flat_plate");
-  const auto rejects = [&](SimulatedScanOptions o, const std::string& why) {
+  const auto rejects = [](SimulatedScanOptions o, const std::string& why) {
     o.armRows = true;
-    try {
-      simulateScan(plate, o);
-      ADD_FAILURE() << why << ": accepted";
-    } catch (const ParameterError& e) {
-      EXPECT_EQ(e.option(), "arm_rows") << why;
-    }
+    expectRefused(o, "arm_rows", why);
   };
   SimulatedScanOptions o = shortestOnline(Eigen::Vector3d(-650, 0, -300));
   o.order = ProbeOrder::Lifo;
@@ -486,15 +490,9 @@ TEST(ProbeOrder, ArmRowsNeedTheShortestOrderWithoutPreferAndARobot) {
 }
 
 TEST(ProbeOrder, ParallelRowsNeedTheShortestOrderWithoutPreferAndALatticeCell) {
-  const TriangleMesh plate = meshes::makePiece("flat_plate");
-  const auto rejects = [&](SimulatedScanOptions o, const std::string& why) {
+  const auto rejects = [](SimulatedScanOptions o, const std::string& why) {
     o.parallelRows = true;
-    try {
-      simulateScan(plate, o);
-      ADD_FAILURE() << why << ": accepted";
-    } catch (const ParameterError& e) {
-      EXPECT_EQ(e.option(), "parallel_rows") << why;
-    }
+    expectRefused(o, "parallel_rows", why);
   };
   SimulatedScanOptions o = shortestOnline();
   o.order = ProbeOrder::Lifo;

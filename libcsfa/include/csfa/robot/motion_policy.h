@@ -235,7 +235,6 @@ class MotionPolicy {
   bool admissible(const Candidate& c);
   // The neighbours of a skipped target (MotionOptions::refusedSteps), put back on the open list.
   void hypothesiseBeyond(Planner& planner, const Hypothesis& h);
-  double pickSeconds_ = 0.0;  // lastPickSeconds()
   void move(const JointVector& to, MoveKind kind, std::int64_t probe);
   // Pops up to K candidates: the first within the limit, or nothing with `aside` holding the rest.
   std::optional<Candidate> popCandidates(Planner& planner, std::vector<Candidate>& aside);
@@ -258,6 +257,7 @@ class MotionPolicy {
   Eigen::Vector3d safeOrigin_;
   std::optional<SensorPose> at_;  // the pose of the last target (or the start): the convex rule's "from"
   RobotScanReport report_;
+  double pickSeconds_ = 0.0;        // lastPickSeconds()
   std::vector<Hypothesis> misses_;  // skipped targets and those whose fallback pose read nothing, to revisit
 };
 
