@@ -6,8 +6,9 @@
 // placement) on the --online rows (the Eq. (3) rows over-sample 2.5-3.4 times on the curved pieces, and
 // the robot's time follows the probes). With --seeds N the robot rows are scanned again with sensor
 // seeds 2..N: the noise moves every normal a little and the path follows, so one seed's scan time is one
-// sample; the mean, least and most over seeds 1..N go in their own columns, and for scanline and shortest the
-// number of seeds at which the order was faster than lifo (paired by seed). --orders shortest_parallel
+// sample; the mean, least and most over seeds 1..N go in their own columns, and for scanline and
+// shortest the number of seeds at which the order was faster than lifo and the difference from lifo's
+// time with its standard error (paired by seed). --orders shortest_parallel
 // and shortest_arm add the shortest order with --parallel-rows or with --arm-rows on the --online rows.
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
@@ -58,11 +59,9 @@ struct Row {
 const std::vector<std::string> kOrders{"lifo", "scanline", "shortest", "shortest_parallel", "shortest_arm"};
 bool withRules(const std::string& order) { return order.rfind("shortest_", 0) == 0; }
 
-// The UR10e's base with --robot (--base; default (-650, 0, -300), the tests' placement), mm.
-Eigen::Vector3d robotBase(-650.0, 0.0, -300.0);
-
+// `base`: the UR10e's with `robot` (--base), mm.
 csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, const std::string& order,
-                                       bool robot) {
+                                       bool robot, const Eigen::Vector3d& base) {
   csfa::SimulatedScanOptions o;
   o.step = 3.0;
   if (online)
@@ -70,17 +69,18 @@ csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, co
   else
     o.kappa = csfa::meshes::pieceInfo(piece).kappaMax;
   o.order = csfa::parseProbeOrder(withRules(order) ? "shortest" : order);
-  o.parallelRows = order.find("parallel") != std::string::npos;
+  o.parallelRows = order == "shortest_parallel";
   o.armRows = order == "shortest_arm" && robot;  // needs the robot; without it, as shortest
   if (robot) {
     o.robot.model = "ur10e";
-    o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(robotBase));
+    o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(base));
   }
   return o;
 }
 
-Row run(const std::string& piece, bool online, const std::string& order, bool robot, std::uint64_t seeds) {
-  csfa::SimulatedScanOptions o = scanOptions(piece, online, order, robot);
+Row run(const std::string& piece, bool online, const std::string& order, bool robot,
+        const Eigen::Vector3d& base, std::uint64_t seeds) {
+  csfa::SimulatedScanOptions o = scanOptions(piece, online, order, robot, base);
   const csfa::TriangleMesh mesh = csfa::meshes::makePiece(piece);
   const csfa::SimulatedScan s = csfa::simulateScan(mesh, o);
   Row r;
@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Output folder");
   app.add_flag("--robot", robot,
                "Also drive the UR10e on the --online rows (scan time, push-backs, transits)");
-  std::vector<double> base{robotBase.x(), robotBase.y(), robotBase.z()};
+  std::vector<double> base{-650.0, 0.0, -300.0};  // the tests' placement
   app.add_option("--base", base, "X,Y,Z: the UR10e's base with --robot, mm (default -650,0,-300)")
       ->delimiter(',')
       ->expected(3)
@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
                  "most over seeds 1..N")
       ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
-  robotBase = Eigen::Vector3d(base[0], base[1], base[2]);
+  const Eigen::Vector3d robotBase(base[0], base[1], base[2]);
   if (!robotBase.allFinite()) {
     std::cerr << "path_order: --base: must be three finite numbers, mm\n";
     return 2;
@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
       if (std::find(memories.begin(), memories.end(), online ? "online" : "eq3") == memories.end()) continue;
       for (const std::string& name : orders) {
         if (withRules(name) && !online) continue;  // the Eq. (3) leaf keeps no lattice of rows
-        rows.push_back(run(piece, online, name, robot && online, seeds));
+        rows.push_back(run(piece, online, name, robot && online, robotBase, seeds));
         const Row& r = rows.back();
         std::cerr << piece << " " << r.memory << " " << r.order << ": " << r.pathPerProbe << " x probes·d, "
                   << 100 * r.rearrangementShare << " % in moves > 2d, coverage " << 100 * r.coverage
