@@ -8,8 +8,9 @@
 // seeds 2..N: the noise moves every normal a little and the path follows, so one seed's scan time is one
 // sample; the mean, least and most over seeds 1..N go in their own columns, and for scanline and
 // shortest the number of seeds at which the order was faster than lifo and the difference from lifo's
-// time with its standard error (paired by seed). --orders shortest_parallel
-// and shortest_arm add the shortest order with --parallel-rows or with --arm-rows on the --online rows.
+// time with its standard error (paired by seed). --orders shortest_parallel, shortest_arm and
+// shortest_stagger add the shortest order with --parallel-rows, --arm-rows or --stagger-rows on the
+// --online rows.
 // Outputs in --out (default notebooks-exports/path-order): path_order.csv, one row per piece, memory and
 // order, and path_order.md, the same as a table.
 // Command (from the build folder; under a minute):
@@ -54,9 +55,10 @@ struct Row {
 };
 
 // The orders' names in --orders and in the table: lifo, scanline, shortest, and on the --online rows
-// shortest_parallel (with CsfaOptions::parallelRows) and shortest_arm (with CsfaOptions::armRows; the
-// same as shortest without --robot).
-const std::vector<std::string> kOrders{"lifo", "scanline", "shortest", "shortest_parallel", "shortest_arm"};
+// shortest_parallel (with CsfaOptions::parallelRows), shortest_arm (with CsfaOptions::armRows; the
+// same as shortest without --robot) and shortest_stagger (with CsfaOptions::staggerRows).
+const std::vector<std::string> kOrders{"lifo",         "scanline",        "shortest", "shortest_parallel",
+                                       "shortest_arm", "shortest_stagger"};
 bool withRules(const std::string& order) { return order.rfind("shortest_", 0) == 0; }
 
 // `base`: the UR10e's with `robot` (--base), mm.
@@ -71,6 +73,7 @@ csfa::SimulatedScanOptions scanOptions(const std::string& piece, bool online, co
   o.order = csfa::parseProbeOrder(withRules(order) ? "shortest" : order);
   o.parallelRows = order == "shortest_parallel";
   o.armRows = order == "shortest_arm" && robot;  // needs the robot; without it, as shortest
+  o.staggerRows = order == "shortest_stagger";
   if (robot) {
     o.robot.model = "ur10e";
     o.robot.base = Eigen::Isometry3d(Eigen::Translation3d(base));
@@ -170,9 +173,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-1e4, 1e4));
   app.add_option("--pieces", pieces, "Pieces to scan")->delimiter(',');
   std::vector<std::string> orders{"lifo", "scanline", "shortest"};
-  app.add_option("--orders", orders,
-                 "Probe orders to run (lifo, scanline, shortest; on the --online rows also "
-                 "shortest_parallel: with --parallel-rows, and shortest_arm: with --arm-rows)")
+  app.add_option(
+         "--orders", orders,
+         "Probe orders to run (lifo, scanline, shortest; on the --online rows also "
+         "shortest_parallel: with --parallel-rows, shortest_arm: with --arm-rows, and shortest_stagger: with "
+         "--stagger-rows)")
       ->delimiter(',')
       ->check(CLI::IsMember(kOrders));
   std::vector<std::string> memories{"eq3", "online"};

@@ -130,6 +130,16 @@ TEST_P(EveryOrder, KeepsTheTerminationBoundAndTheCoverageOfLifo) {
     EXPECT_LE(s.scan.probeCount(), s.scan.occupiedLeaves) << toString(order);  // every probe took a free cell
     EXPECT_NEAR(s.coverage.coverage, lifo.coverage.coverage, 0.001) << toString(order);
   }
+  if (!c.online) return;  // the staggered rows need the lattice's cell
+  SimulatedScanOptions o;
+  o.step = 3.0;
+  o.online = true;
+  o.order = ProbeOrder::Shortest;
+  o.staggerRows = true;
+  const SimulatedScan s = simulateScan(meshes::makePiece(c.piece), o);
+  EXPECT_FALSE(s.scan.budgetExhausted);
+  EXPECT_LE(s.scan.probeCount(), s.scan.occupiedLeaves) << "staggered";
+  EXPECT_NEAR(s.coverage.coverage, lifo.coverage.coverage, 0.001) << "staggered";
 }
 
 INSTANTIATE_TEST_SUITE_P(Pieces, EveryOrder,
@@ -465,6 +475,63 @@ TEST(ProbeOrder, ParallelRowsShortenTheRobotsScanOfABowl) {
   EXPECT_NEAR(parallel.coverage.coverage, frame.coverage.coverage, 0.001);
 }
 
+SimulatedScan staggerScan(const std::string& piece, bool staggerRows,
+                          std::optional<Eigen::Vector3d> base = std::nullopt) {
+  SimulatedScanOptions o = shortestOnline(base);
+  o.staggerRows = staggerRows;
+  return simulateScan(meshes::makePiece(piece), o);
+}
+
+// How many of the points within `inner` mm of the plate's middle (in x and y) have exactly `along`
+// others within 1.05 d and `across` others between 1.25 d and 1.35 d, as a share of those points.
+double shareWithNeighbours(const ScanResult& r, double inner, std::size_t along, std::size_t across) {
+  const double d = 3.0;
+  std::size_t inside = 0, matching = 0;
+  for (const Eigen::Vector3d& p : r.points) {
+    if (std::abs(p.x()) > inner || std::abs(p.y()) > inner) continue;
+    ++inside;
+    std::size_t nearer = 0, beside = 0;
+    for (const Eigen::Vector3d& q : r.points) {
+      const double distance = (q - p).norm();
+      if (distance > 0.0 && distance <= 1.05 * d) ++nearer;
+      if (distance >= 1.25 * d && distance <= 1.35 * d) ++beside;
+    }
+    if (nearer == along && beside == across) ++matching;
+  }
+  return inside ? double(matching) / double(inside) : 0.0;
+}
+
+TEST(ProbeOrder, StaggeredRowsLieOnAStaggeredLatticeOnFlatGround) {
+  // Away from the edges every point has its two row neighbours a step away and four in the rows beside
+  // it sqrt(1.2^2 + 1/4) d = 1.30 d away; on lifo's d x d lattice it has four a step away and none there.
+  const SimulatedScan staggered = staggerScan("flat_plate", true), square = staggerScan("flat_plate", false);
+  EXPECT_GT(shareWithNeighbours(staggered.scan, 60.0, 2, 4), 0.9);
+  EXPECT_LT(shareWithNeighbours(square.scan, 60.0, 2, 4), 0.1);
+}
+
+TEST(ProbeOrder, StaggeredRowsTakeFewerProbesForTheSameCoverageOnFlatGround) {
+  // The staggered lattice holds 1 / 1.2 of the square one's points per area; between its rows no point
+  // lies farther than 0.704 d from a probe (the square's 0.707 d). Beside an edge along the rows the
+  // last row can stop up to 1.2 d short (the next one read nothing): there the gap is wider (measured on
+  // the cut-out plate: 2.97 mm against 2.47 mm at d = 3 mm), within the coverage's reach of d.
+  for (const char* piece : {"flat_plate", "plate_with_cutout"}) {
+    const SimulatedScan staggered = staggerScan(piece, true), square = staggerScan(piece, false);
+    EXPECT_LT(double(staggered.scan.probeCount()), 0.9 * double(square.scan.probeCount())) << piece;
+    EXPECT_NEAR(staggered.coverage.coverage, square.coverage.coverage, 0.001) << piece;
+  }
+}
+
+TEST(ProbeOrder, StaggeredRowsShortenTheRobotsScan) {
+  // The robot's time follows its probes: each is a small move and a dwell.
+  const Eigen::Vector3d base(-650, 0, -300);
+  for (const char* piece : {"flat_plate", "bowl"}) {
+    const SimulatedScan staggered = staggerScan(piece, true, base), square = staggerScan(piece, false, base);
+    ASSERT_TRUE(staggered.robot && square.robot) << piece;
+    EXPECT_LT(staggered.robot->totalSeconds(), 0.95 * square.robot->totalSeconds()) << piece;
+    EXPECT_NEAR(staggered.coverage.coverage, square.coverage.coverage, 0.001) << piece;
+  }
+}
+
 // A scan of the flat plate with `o` is refused, naming `option`.
 void expectRefused(const SimulatedScanOptions& o, const std::string& option, const std::string& why) {
   try {
@@ -506,6 +573,25 @@ TEST(ProbeOrder, ParallelRowsNeedTheShortestOrderWithoutPreferAndALatticeCell) {
   o.online = false;
   o.leafWidth = 1.0;  // below d / sqrt(2) = 2.12 mm
   rejects(o, "a 1 mm leaf");
+}
+
+TEST(ProbeOrder, StaggeredRowsNeedTheShortestOrderAndALatticeCell) {
+  const auto rejects = [](SimulatedScanOptions o, const std::string& why) {
+    o.staggerRows = true;
+    expectRefused(o, "stagger_rows", why);
+  };
+  SimulatedScanOptions o = shortestOnline();
+  o.order = ProbeOrder::Lifo;
+  rejects(o, "lifo");
+  o.order = ProbeOrder::Scanline;
+  rejects(o, "scanline");
+  o = shortestOnline();
+  o.online = false;
+  o.leafWidth = 1.0;  // below d / sqrt(2) = 2.12 mm
+  rejects(o, "a 1 mm leaf");
+  o = shortestOnline();
+  o.creaseRetry = "on";
+  rejects(o, "crease retries");
 }
 
 // The shortest order's step as it was first written, over a std::deque: the oracle for the open list.

@@ -94,6 +94,19 @@ void validate(const CsfaOptions& o) {
                            "needs a leaf or exclusion radius of at least d/sqrt(2) (--online's), got " +
                                formatNumber(cell) + " mm at d = " + formatNumber(o.step) + " mm");
   }
+  if (o.staggerRows && o.order != ProbeOrder::Shortest)
+    throw ParameterError("stagger_rows", "applies to --order shortest, not " + toString(o.order));
+  if (o.staggerRows && o.retry.enabled)
+    throw ParameterError("stagger_rows",
+                         "not with crease retries: their shorter and tilted readings seed points off the "
+                         "staggered lattice, and the scan takes more probes, not fewer");
+  if (o.staggerRows) {
+    const double cell = o.memory == MemoryBackend::Proximity ? o.exclusionRadius : o.leafWidth;
+    if (cell < (kLatticeCellPerStep - 1e-9) * o.step)
+      throw ParameterError("stagger_rows",
+                           "needs a leaf or exclusion radius of at least d/sqrt(2) (--online's), got " +
+                               formatNumber(cell) + " mm at d = " + formatNumber(o.step) + " mm");
+  }
   validate(o.retry);
 }
 
@@ -242,6 +255,20 @@ constexpr double kParallelSnap = 0.99939082701909576;  // cos 2 deg
 // near its singularity; round them it does not).
 constexpr double kArmCheaper = 0.8;
 constexpr std::size_t kArmMoves = 8;
+// Staggered rows (CsfaOptions::staggerRows). The rows lie kStaggerAcross d apart rather than d, and each
+// row's points sit half a step along from the last row's: a point's targets across are
+// p +- kStaggerAcross d c + d/2 t. Whichever way t points, those land on the same staggered lattice, so
+// rows reached from either side agree. Its triangles (d along, kStaggerAcross d across, half a step
+// shifted) have a circumradius of 0.704 d, under the d/sqrt(2) of the d x d square's centre: no surface
+// point between the rows lies farther from a probe than on lifo's lattice, with 1/kStaggerAcross of its
+// probes. Beside an edge along the rows the last row may stop up to kStaggerAcross d short of it (the
+// next one read nothing), a wider strip than the square lattice's d. The step across is
+// sqrt(kStaggerAcross^2 + 1/4) d = 1.30 d, which the one-step override counts as one step. Not with
+// crease retries (validate()): their shorter and tilted readings seed points off the lattice, whose
+// own staggered targets are then free beside it, and the scan takes more probes, not fewer.
+constexpr double kStaggerAcross = 1.2;
+constexpr double kStaggerStepPerStep = 1.3127;  // sqrt(1.2^2 + 1/4) = 1.2997 steps across, with 1 % for
+                                                // chords (kOneStepPerStep)
 constexpr double kNearSlackPerStep = 0.25;
 constexpr double kKeepTop = 5.0;  // above any count of the four neighbours
 // A row closes on its start when the step after its last point lands within a step of its first and it
@@ -300,6 +327,7 @@ struct CsfaPlanner::State {
   bool saddleRows = false;                           // the saddle rows apply (CsfaOptions::saddleRows)
   bool flatterRows = false;                          // CsfaOptions::flatterRows applies
   bool parallelRows = false;                         // CsfaOptions::parallelRows applies
+  bool staggerRows = false;                          // CsfaOptions::staggerRows applies
   std::optional<Eigen::Vector3d> rowReference;       // parallel rows: the first (or turned) row's travel
   bool rowsDecided = false;                          // flatter rows: the rows' direction is decided
   bool armRows = false;                              // CsfaOptions::armRows applies
@@ -482,6 +510,7 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
   open.knownFrame(parent, f.x, f.y);
   Eigen::Vector3d directions[4] = {-f.x, f.x, -f.y, f.y};
   bool extension = false;
+  Eigen::Vector3d along = Eigen::Vector3d::Zero();  // the row's travel (scanline and shortest)
   if (options.order != ProbeOrder::Lifo) {
     bool rowChange = false;
     RowFrame ref{f.x, n.cross(f.x)};
@@ -539,6 +568,7 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
     }();
     directions[0] = -r.c;
     directions[1] = r.c;
+    along = r.t;
     directions[2] = rowChange && !runBackFirst ? r.t : Eigen::Vector3d(-r.t);
     directions[3] = rowChange && !runBackFirst ? Eigen::Vector3d(-r.t) : r.t;
     extension = r.extension;
@@ -546,6 +576,8 @@ void CsfaPlanner::State::pushNeighbours(const Hypothesis& h, const Eigen::Vector
   const double d = options.step;
   Eigen::Vector3d targets[4];
   for (int k = 0; k < 4; ++k) targets[k] = p + d * directions[k];
+  if (staggerRows)  // the rows across: kStaggerAcross d away, half a step along (see kStaggerAcross)
+    for (int k = 0; k < 2; ++k) targets[k] = p + kStaggerAcross * d * directions[k] + 0.5 * d * along;
   bool occupied[4];
   memory->occupiedMany(targets, occupied);  // nothing is inserted between the four look-ups
   for (int k = 0; k < 4; ++k) {
@@ -581,6 +613,7 @@ CsfaPlanner::CsfaPlanner(const CsfaOptions& options) : state_(std::make_unique<S
                  consumed >= (kLatticeCellPerStep - 1e-9) * options.step;
   s.flatterRows = options.flatterRows && options.order == ProbeOrder::Shortest && !options.prefer;
   s.parallelRows = options.parallelRows;  // validate(): shortest, no prefer, a cell of the lattice
+  s.staggerRows = options.staggerRows;    // validate(): shortest, a cell of the lattice
   s.armRows = options.armRows;            // validate(): shortest, no prefer
   s.open.deriveFrom(s.result.points, s.result.normals, options.step);
   const bool balls = options.memory == MemoryBackend::Proximity;
@@ -633,7 +666,8 @@ std::optional<Hypothesis> CsfaPlanner::next() {
       return std::nullopt;
     }
     if (s.options.order == ProbeOrder::Shortest && s.haveLast)
-      s.nearestToTop((s.open.back().point - s.last).norm() <= kOneStepPerStep * s.options.step);
+      s.nearestToTop((s.open.back().point - s.last).norm() <=
+                     (s.staggerRows ? kStaggerStepPerStep : kOneStepPerStep) * s.options.step);
     if (s.open.empty()) break;
     Hypothesis h = s.open.back();  // Algorithm 2, line 8: the open list is a stack
     s.open.pop_back();

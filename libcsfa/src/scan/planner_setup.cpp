@@ -144,6 +144,7 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.saddleRows = o.saddleRows;
   c.flatterRows = o.flatterRows;
   c.parallelRows = o.parallelRows;
+  c.staggerRows = o.staggerRows;
   c.armRows = o.armRows;
   c.retry.enabled = o.creaseRetry == "on" || (o.creaseRetry == "auto" && o.online);
   c.retry.halvings = o.creaseHalvings;

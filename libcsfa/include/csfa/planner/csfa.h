@@ -182,6 +182,12 @@ struct CsfaOptions {
                               // closed part they converge where the reference meets the normal, and
                               // the path per probe grows (planner/csfa.cpp, "Parallel rows"); default
                               // off (CLI --parallel-rows)
+  bool staggerRows = false;   // shortest, a leaf or ball of at least d / sqrt(2), no crease retries: rows
+                              // 1.2 d apart, each half a step along from the last, so that between the
+                              // rows no surface point lies farther from a probe than on the d x d
+                              // lattice (0.704 d against d / sqrt(2)), with 1/1.2 of its probes; beside
+                              // an edge along the rows the last row may stop up to 1.2 d short
+                              // (planner/csfa.cpp, "Staggered rows"); default off (CLI --stagger-rows)
   CreaseRetryOptions retry;   // crease retries; default off
 };
 void validate(const CsfaOptions& options);  // throws ParameterError naming the option

@@ -61,6 +61,8 @@ struct PlannerSetup {
                                                  // direction (CsfaOptions::armRows); default off
   bool parallelRows = CsfaOptions().parallelRows;  // shortest: rows parallel to the first row
                                                    // (CsfaOptions::parallelRows); default off
+  bool staggerRows = CsfaOptions().staggerRows;    // shortest: staggered rows 1.2 d apart
+                                                   // (CsfaOptions::staggerRows); default off
   std::string creaseRetry = "off";                 // crease retries (planner/csfa.h): off (default), on, or
                                                    // auto (on with online, off otherwise). Off by default: on
                                                    // parts with rims every rim probe starts a ladder, whose
@@ -108,6 +110,9 @@ void describeFields(PlannerSetup& o, Fields&& f) {
     "Shortest with --robot: rows turn at the first row change when the step across cost the arm less");
   f("parallel_rows", o.parallelRows,
     "Shortest without --prefer: rows kept parallel to the first row on curved ground (level with --robot)");
+  f("stagger_rows", o.staggerRows,
+    "Shortest: rows 1.2 d apart, each half a step along from the last (no wider gap between rows, a sixth "
+    "fewer probes)");
   f("crease_retry", o.creaseRetry,
     "Retry steps with no data shorter, then tilted (creases): off (default), on, or auto (on with --online)");
   f("crease_halvings", o.creaseHalvings, "Crease retries at d/2 ... d/2^N before the tilted ones; [0, 6]");
