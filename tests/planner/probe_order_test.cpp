@@ -114,6 +114,9 @@ SimulatedScan scanPiece(const std::string& piece, ProbeOrder order, bool online,
   return simulateScan(meshes::makePiece(piece), o);
 }
 
+// d = 3 mm, --online, the shortest order; with the UR10e at `base` when given (defined below).
+SimulatedScanOptions shortestOnline(std::optional<Eigen::Vector3d> base = std::nullopt);
+
 struct PieceCase {
   std::string piece;
   bool online;
@@ -131,10 +134,7 @@ TEST_P(EveryOrder, KeepsTheTerminationBoundAndTheCoverageOfLifo) {
     EXPECT_NEAR(s.coverage.coverage, lifo.coverage.coverage, 0.001) << toString(order);
   }
   if (!c.online) return;  // the staggered rows need the lattice's cell
-  SimulatedScanOptions o;
-  o.step = 3.0;
-  o.online = true;
-  o.order = ProbeOrder::Shortest;
+  SimulatedScanOptions o = shortestOnline();
   o.staggerRows = true;
   const SimulatedScan s = simulateScan(meshes::makePiece(c.piece), o);
   EXPECT_FALSE(s.scan.budgetExhausted);
@@ -228,7 +228,7 @@ TEST(ProbeOrder, ShortestRowsRunAcrossTheGivenDirection) {
 }
 
 // The shortest order online at d = 3 mm, with the UR10e at `base` when one is given.
-SimulatedScanOptions shortestOnline(std::optional<Eigen::Vector3d> base = std::nullopt) {
+SimulatedScanOptions shortestOnline(std::optional<Eigen::Vector3d> base) {
   SimulatedScanOptions o;
   o.step = 3.0;
   o.online = true;

@@ -56,13 +56,21 @@ void checkCell(const std::string& key, const std::string& what, double cell, dou
     throw ParameterError(key, what + " " + formatNumber(cell) + " mm is absurd for step " +
                                   formatNumber(step) + " mm (more than 100 steps)");
 }
-}  // namespace
 
-// The saddle and the parallel rows keep to a lattice of rows: only where each probe consumes at least a
-// square of it, a leaf or ball of d / sqrt(2) or more (the --online default). A smaller leaf (Eq. (3)'s
-// on curved parts, 1.7 mm for the saddle at d = 3) keeps two to three readings per d x d square; its
-// rows are no lattice to keep consistent.
+// The saddle, parallel and staggered rows keep to a lattice of rows: only where each probe consumes at
+// least a square of it, a leaf or ball of d / sqrt(2) or more (the --online default). A smaller leaf
+// (Eq. (3)'s on curved parts, 1.7 mm for the saddle at d = 3) keeps two to three readings per d x d
+// square; its rows are no lattice to keep consistent.
 constexpr double kLatticeCellPerStep = 0.70710678118654752;
+
+// A rule that keeps the rows on a lattice (`option`) needs its cell: a leaf or ball of at least d/sqrt(2).
+void requireLatticeCell(const CsfaOptions& o, const std::string& option) {
+  const double cell = o.memory == MemoryBackend::Proximity ? o.exclusionRadius : o.leafWidth;
+  if (cell < (kLatticeCellPerStep - 1e-9) * o.step)
+    throw ParameterError(option, "needs a leaf or exclusion radius of at least d/sqrt(2) (--online's), got " +
+                                     formatNumber(cell) + " mm at d = " + formatNumber(o.step) + " mm");
+}
+}  // namespace
 
 void validate(const CsfaOptions& o) {
   if (!(o.step > 0.0 && o.step <= 1000.0))
@@ -87,26 +95,14 @@ void validate(const CsfaOptions& o) {
     throw ParameterError("parallel_rows", "applies to --order shortest, not " + toString(o.order));
   if (o.parallelRows && o.prefer)
     throw ParameterError("parallel_rows", "the rows already keep to --prefer; give one of the two");
-  if (o.parallelRows) {
-    const double cell = o.memory == MemoryBackend::Proximity ? o.exclusionRadius : o.leafWidth;
-    if (cell < (kLatticeCellPerStep - 1e-9) * o.step)
-      throw ParameterError("parallel_rows",
-                           "needs a leaf or exclusion radius of at least d/sqrt(2) (--online's), got " +
-                               formatNumber(cell) + " mm at d = " + formatNumber(o.step) + " mm");
-  }
+  if (o.parallelRows) requireLatticeCell(o, "parallel_rows");
   if (o.staggerRows && o.order != ProbeOrder::Shortest)
     throw ParameterError("stagger_rows", "applies to --order shortest, not " + toString(o.order));
   if (o.staggerRows && o.retry.enabled)
     throw ParameterError("stagger_rows",
                          "not with crease retries: their shorter and tilted readings seed points off the "
                          "staggered lattice, and the scan takes more probes, not fewer");
-  if (o.staggerRows) {
-    const double cell = o.memory == MemoryBackend::Proximity ? o.exclusionRadius : o.leafWidth;
-    if (cell < (kLatticeCellPerStep - 1e-9) * o.step)
-      throw ParameterError("stagger_rows",
-                           "needs a leaf or exclusion radius of at least d/sqrt(2) (--online's), got " +
-                               formatNumber(cell) + " mm at d = " + formatNumber(o.step) + " mm");
-  }
+  if (o.staggerRows) requireLatticeCell(o, "stagger_rows");
   validate(o.retry);
 }
 
