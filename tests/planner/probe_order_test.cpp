@@ -556,10 +556,13 @@ TEST(ProbeOrder, ArmRowsNeedTheShortestOrderWithoutPreferAndARobot) {
   rejects(shortestOnline(), "no robot");
 }
 
-TEST(ProbeOrder, ParallelRowsNeedTheShortestOrderWithoutPreferAndALatticeCell) {
-  const auto rejects = [](SimulatedScanOptions o, const std::string& why) {
-    o.parallelRows = true;
-    expectRefused(o, "parallel_rows", why);
+// A rule of the shortest order on the lattice of rows, switched on by `on`, is refused naming `option`
+// with lifo, with scanline and with a leaf under d / sqrt(2); and with each of `alsoRefused`.
+void expectLatticeRuleRefused(const std::function<void(SimulatedScanOptions&)>& on, const std::string& option,
+                              const std::vector<std::pair<std::string, SimulatedScanOptions>>& alsoRefused) {
+  const auto rejects = [&](SimulatedScanOptions o, const std::string& why) {
+    on(o);
+    expectRefused(o, option, why);
   };
   SimulatedScanOptions o = shortestOnline();
   o.order = ProbeOrder::Lifo;
@@ -567,31 +570,24 @@ TEST(ProbeOrder, ParallelRowsNeedTheShortestOrderWithoutPreferAndALatticeCell) {
   o.order = ProbeOrder::Scanline;
   rejects(o, "scanline");
   o = shortestOnline();
-  o.prefer = Eigen::Vector3d::UnitX();
-  rejects(o, "prefer");
-  o = shortestOnline();
   o.online = false;
   o.leafWidth = 1.0;  // below d / sqrt(2) = 2.12 mm
   rejects(o, "a 1 mm leaf");
+  for (const auto& [why, refused] : alsoRefused) rejects(refused, why);
 }
 
-TEST(ProbeOrder, StaggeredRowsNeedTheShortestOrderAndALatticeCell) {
-  const auto rejects = [](SimulatedScanOptions o, const std::string& why) {
-    o.staggerRows = true;
-    expectRefused(o, "stagger_rows", why);
-  };
-  SimulatedScanOptions o = shortestOnline();
-  o.order = ProbeOrder::Lifo;
-  rejects(o, "lifo");
-  o.order = ProbeOrder::Scanline;
-  rejects(o, "scanline");
-  o = shortestOnline();
-  o.online = false;
-  o.leafWidth = 1.0;  // below d / sqrt(2) = 2.12 mm
-  rejects(o, "a 1 mm leaf");
-  o = shortestOnline();
-  o.creaseRetry = "on";
-  rejects(o, "crease retries");
+TEST(ProbeOrder, ParallelRowsNeedTheShortestOrderWithoutPreferAndALatticeCell) {
+  SimulatedScanOptions prefer = shortestOnline();
+  prefer.prefer = Eigen::Vector3d::UnitX();
+  expectLatticeRuleRefused([](SimulatedScanOptions& o) { o.parallelRows = true; }, "parallel_rows",
+                           {{"prefer", prefer}});
+}
+
+TEST(ProbeOrder, StaggeredRowsNeedTheShortestOrderALatticeCellAndNoCreaseRetries) {
+  SimulatedScanOptions retries = shortestOnline();
+  retries.creaseRetry = "on";
+  expectLatticeRuleRefused([](SimulatedScanOptions& o) { o.staggerRows = true; }, "stagger_rows",
+                           {{"crease retries", retries}});
 }
 
 // The shortest order's step as it was first written, over a std::deque: the oracle for the open list.
