@@ -16,7 +16,9 @@
 // Usage: csfa-bench-report [--quick] [--scale]   (--quick: smaller sizes, for a smoke run)
 //        csfa-bench-report --scan      (the scan and memory sections alone, memory fills at 1e5 cells)
 //        csfa-bench-report --sweep     (the sweep section alone)
+//        csfa-bench-report --order     (the order section alone)
 //        csfa-bench-report --scale-run FOLDER [SIDE_MM STEP_MM]   (the scale section alone, into FOLDER)
+// Anything else is one line on stderr and exit 2 (--help: the usage line on stdout).
 #include <fcntl.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -570,8 +572,33 @@ nlohmann::json scaleSection(const std::string& folder, double side, double step)
 }  // namespace
 }  // namespace csfa::bench
 
+namespace {
+constexpr const char* kUsage =
+    "usage: csfa-bench-report [--quick] [--scale] | --scan | --sweep | --order | --scale-run FOLDER [SIDE_MM "
+    "STEP_MM]";
+
+// Whether the arguments are one of the forms of kUsage.
+bool knownArguments(int argc, char** argv) {
+  const std::vector<std::string> a(argv + 1, argv + argc);
+  if (a.empty()) return true;
+  if (a[0] == "--scale-run") return a.size() == 2 || a.size() == 4;
+  if (a.size() == 1)
+    return a[0] == "--quick" || a[0] == "--scale" || a[0] == "--scan" || a[0] == "--sweep" ||
+           a[0] == "--order";
+  return a.size() == 2 && a[0] == "--quick" && a[1] == "--scale";
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace csfa::bench;
+  if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::cout << kUsage << "\n";
+    return 0;
+  }
+  if (!knownArguments(argc, argv)) {  // before a minute of measuring, not after
+    std::cerr << "csfa-bench-report: unknown arguments (" << kUsage << ")\n";
+    return 2;
+  }
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;  // [--quick] [--scale]
   if (argc > 2 && std::strcmp(argv[1], "--scale-run") == 0) {
     nlohmann::json r = {{"scale", scaleSection(argv[2], argc > 3 ? std::atof(argv[3]) : 3200.0,

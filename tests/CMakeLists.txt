@@ -51,6 +51,13 @@ if(NOT CSFA_SANITIZE)
 endif()
 
 # Python-driven tests run on CSFA_PYTHON (top-level CMakeLists.txt), standard library only.
+# csfa-bench-report's arguments: --help shows the usage, anything unknown is one line and exit 2 at once.
+if(CSFA_BUILD_BENCH)
+  add_test(NAME BenchReport.UnknownArgumentsAreOneLineAndExit2
+    COMMAND ${CSFA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/report_arguments_test.py
+      $<TARGET_FILE:csfa_bench_report>)
+  set_tests_properties(BenchReport.UnknownArgumentsAreOneLineAndExit2 PROPERTIES TIMEOUT 120)
+endif()
 # The experiments' --pieces check (experiments/known_pieces.h): an unknown piece is one line and exit 2.
 set(csfa_piece_experiments)
 foreach(experiment path_order creases csfa_vs_spline sensor_study robot_study reach_study)
