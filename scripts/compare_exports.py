@@ -45,8 +45,21 @@ def report_table(path):
     return ["|".join(r[i].strip() for i in keep) for r in rows]
 
 
+USAGE = "usage: compare_exports.py NEW_DIR COMMITTED_DIR | --report NEW.md COMMITTED.md"
+
+
 def main():
-    if sys.argv[1:2] == ["--report"]:
+    args = sys.argv[1:]
+    report = args[:1] == ["--report"]
+    if len(args) != (3 if report else 2) or (not report and any(a.startswith("-") for a in args)):
+        print(f"compare_exports.py: expected two paths ({USAGE})", file=sys.stderr)
+        return 2
+    paths = args[1:] if report else args
+    missing = [p for p in paths if not os.path.exists(p)]
+    if missing:
+        print(f"compare_exports.py: {missing[0]}: no such file or folder", file=sys.stderr)
+        return 2
+    if report:
         a, b = report_table(sys.argv[2]), report_table(sys.argv[3])
         diff, total = differing_rows(a, b)
         print(f"stale: {sys.argv[3]}: {diff} of {total} table rows differ" if diff else f"current: {sys.argv[3]}")
