@@ -3,6 +3,10 @@
 # that differ and fails (CI runs the check). Needs Debian's clang-format (installed if missing).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+if [ $# -gt 1 ] || { [ $# -eq 1 ] && [ "$1" != "--check" ]; }; then
+  echo "usage: scripts/format.sh [--check]" >&2
+  exit 2
+fi
 if ! command -v clang-format >/dev/null 2>&1; then
   sudo=""
   if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi

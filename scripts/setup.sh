@@ -5,6 +5,10 @@
 # build (scripts/fuzz.sh builds its own way).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+if [ $# -gt 1 ] || { [ $# -eq 1 ] && [ "$1" != "--packages-only" ]; }; then
+  echo "usage: bash scripts/setup.sh [--packages-only]" >&2
+  exit 2
+fi
 
 packages=(
   cmake ninja-build g++ pkg-config ccache
