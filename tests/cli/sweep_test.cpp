@@ -112,6 +112,9 @@ TEST(CliSweep, BadSpecsAreOneLineExitTwoAndWriteNothing) {
       {R"({"pieces": ["flat_plate"], "online": [1]})", "online: a flag takes true or false"},
       {R"({"pieces": ["flat_plate"], "format": ["bin"]})", "format: 'bin'"},
       {R"(["flat_plate"])", "not a JSON object"},
+      // A case whose options refuse one another (here: staggered rows need the shortest order).
+      {R"({"pieces": ["flat_plate"], "online": [true], "stagger_rows": [true]})",
+       "stagger_rows: applies to --order shortest"},
   };
   for (const auto& [spec, message] : cases) {
     put(dir / "spec.json", spec);

@@ -72,6 +72,25 @@ void requireLatticeCell(const CsfaOptions& o, const std::string& option) {
 }
 }  // namespace
 
+void validate(const RowRules& r) {
+  if (r.prefer && r.order == ProbeOrder::Lifo)
+    throw ParameterError("prefer", "applies to --order scanline or shortest, not lifo");
+  if (r.armRows && r.order != ProbeOrder::Shortest)
+    throw ParameterError("arm_rows", "applies to --order shortest, not " + toString(r.order));
+  if (r.armRows && r.prefer)
+    throw ParameterError("arm_rows", "the rows keep to --prefer and do not turn; give one of the two");
+  if (r.parallelRows && r.order != ProbeOrder::Shortest)
+    throw ParameterError("parallel_rows", "applies to --order shortest, not " + toString(r.order));
+  if (r.parallelRows && r.prefer)
+    throw ParameterError("parallel_rows", "the rows already keep to --prefer; give one of the two");
+  if (r.staggerRows && r.order != ProbeOrder::Shortest)
+    throw ParameterError("stagger_rows", "applies to --order shortest, not " + toString(r.order));
+  if (r.staggerRows && r.retries)
+    throw ParameterError("stagger_rows",
+                         "not with crease retries: their shorter and tilted readings seed points off the "
+                         "staggered lattice, and the scan takes more probes, not fewer");
+}
+
 void validate(const CsfaOptions& o) {
   if (!(o.step > 0.0 && o.step <= 1000.0))
     throw ParameterError("step", "must be in (0, 1000] mm, got " + formatNumber(o.step));
@@ -81,27 +100,13 @@ void validate(const CsfaOptions& o) {
     checkCell("leaf", "the leaf width", o.leafWidth, o.step);
   if (o.workspace.empty() || !o.workspace.min.allFinite() || !o.workspace.max.allFinite())
     throw ParameterError("reach", "the workspace box is empty or not finite");
-  if (o.prefer && o.order == ProbeOrder::Lifo)
-    throw ParameterError("prefer", "applies to --order scanline or shortest, not lifo");
   if (o.prefer && (!o.prefer->allFinite() || !(o.prefer->norm() > 0.0)))
     throw ParameterError("prefer", "must be a finite non-zero direction");
   if (o.rowsAcross && (!o.rowsAcross->allFinite() || !(o.rowsAcross->norm() > 0.0)))
     throw ParameterError("rows_across", "must be a finite non-zero direction");
-  if (o.armRows && o.order != ProbeOrder::Shortest)
-    throw ParameterError("arm_rows", "applies to --order shortest, not " + toString(o.order));
-  if (o.armRows && o.prefer)
-    throw ParameterError("arm_rows", "the rows keep to --prefer and do not turn; give one of the two");
-  if (o.parallelRows && o.order != ProbeOrder::Shortest)
-    throw ParameterError("parallel_rows", "applies to --order shortest, not " + toString(o.order));
-  if (o.parallelRows && o.prefer)
-    throw ParameterError("parallel_rows", "the rows already keep to --prefer; give one of the two");
+  validate(
+      RowRules{o.order, o.prefer.has_value(), o.armRows, o.parallelRows, o.staggerRows, o.retry.enabled});
   if (o.parallelRows) requireLatticeCell(o, "parallel_rows");
-  if (o.staggerRows && o.order != ProbeOrder::Shortest)
-    throw ParameterError("stagger_rows", "applies to --order shortest, not " + toString(o.order));
-  if (o.staggerRows && o.retry.enabled)
-    throw ParameterError("stagger_rows",
-                         "not with crease retries: their shorter and tilted readings seed points off the "
-                         "staggered lattice, and the scan takes more probes, not fewer");
   if (o.staggerRows) requireLatticeCell(o, "stagger_rows");
   validate(o.retry);
 }

@@ -84,6 +84,12 @@ void validateSpline(const PlannerSetup& o) {
 
 }  // namespace
 
+namespace {
+bool retriesOn(const PlannerSetup& o) {
+  return o.creaseRetry == "on" || (o.creaseRetry == "auto" && o.online);
+}
+}  // namespace
+
 void validate(const PlannerSetup& o) {
   if (!(o.step > 0.0 && o.step <= 1000.0))
     throw ParameterError("step", "must be in (0, 1000] mm, got " + formatNumber(o.step));
@@ -103,6 +109,7 @@ void validate(const PlannerSetup& o) {
   if (!o.online && !o.leafWidth && !o.kappa && !o.autoLeaf)
     throw ParameterError(
         "kappa", "give kappa (max principal curvature, 1/mm), auto_leaf, leaf (leaf width, mm) or online");
+  validate(RowRules{o.order, o.prefer.has_value(), o.armRows, o.parallelRows, o.staggerRows, retriesOn(o)});
 }
 
 ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) {
@@ -146,7 +153,7 @@ ResolvedPlanner resolvePlanner(const PlannerSetup& o, const TriangleMesh* mesh) 
   c.parallelRows = o.parallelRows;
   c.staggerRows = o.staggerRows;
   c.armRows = o.armRows;
-  c.retry.enabled = o.creaseRetry == "on" || (o.creaseRetry == "auto" && o.online);
+  c.retry.enabled = retriesOn(o);
   c.retry.halvings = o.creaseHalvings;
   c.retry.tiltDeg = o.creaseTilt;
   c.retry.aperture = o.creaseAperture;

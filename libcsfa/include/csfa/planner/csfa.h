@@ -192,6 +192,17 @@ struct CsfaOptions {
 };
 void validate(const CsfaOptions& options);  // throws ParameterError naming the option
 
+// The rules of the rows that need no leaf width to check: which order each applies to, --prefer, and
+// the crease retries. validate(CsfaOptions) checks them; a scan's set-up checks them before it loads
+// the mesh (scan/planner_setup.h), and a sweep before it writes its folder.
+struct RowRules {
+  ProbeOrder order = ProbeOrder::Lifo;
+  bool prefer = false;  // a --prefer direction is given
+  bool armRows = false, parallelRows = false, staggerRows = false;
+  bool retries = false;  // crease retries are on
+};
+void validate(const RowRules& rules);  // throws ParameterError naming the option
+
 // The planner lives across a scan: open list, memory and result. The drive loop (scan/drive.h) runs it
 // against a sensor, with or without a robot.
 class CsfaPlanner final : public Planner {
