@@ -187,8 +187,8 @@ void runFresh(ScanCommand& c, CLI::App& sub) {
   if (c.out.empty()) throw InputError("--out is required (or --resume DIR)");
   if (sub.get_option("--checkpoint-every")->count() > 0 && c.checkpoint.every == 0)
     throw ParameterError("checkpoint_every", "must be a whole number of probes >= 1, got 0");
-  validate(static_cast<const PlannerSetup&>(c.options));  // what needs no mesh, before loading it
-  StagedFolder folder(c.out);                             // checks --out before the work starts
+  validate(c.options);         // what needs no mesh, before loading it
+  StagedFolder folder(c.out);  // checks --out before the work starts
   const TriangleMesh mesh = c.mesh.load();
   progress("scan: " + c.mesh.describe() + ": " + std::to_string(mesh.faces.size()) + " faces");
   if (c.checkpoint.every == 0) return scanAndPublish(c, folder, mesh, nullptr, {});

@@ -132,7 +132,7 @@ SpecCase makeCase(const std::vector<Axis>& axes, std::size_t index) {
       applySetting(c, c.settings.back());
     }
   }
-  validate(static_cast<const PlannerSetup&>(c.options));
+  validate(c.options);
   c.folder = folderName(c);
   return c;
 }

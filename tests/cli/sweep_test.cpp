@@ -115,6 +115,9 @@ TEST(CliSweep, BadSpecsAreOneLineExitTwoAndWriteNothing) {
       // A case whose options refuse one another (here: staggered rows need the shortest order).
       {R"({"pieces": ["flat_plate"], "online": [true], "stagger_rows": [true]})",
        "stagger_rows: applies to --order shortest"},
+      {R"({"pieces": ["flat_plate"], "online": [true], "robot": ["ur10e"]})", "base: is required"},
+      {R"({"pieces": ["flat_plate"], "online": [true], "order": ["shortest"], "arm_rows": [true]})",
+       "arm_rows: needs --robot"},
   };
   for (const auto& [spec, message] : cases) {
     put(dir / "spec.json", spec);

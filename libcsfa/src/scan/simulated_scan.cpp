@@ -130,14 +130,19 @@ Hypothesis resolveStart(const TriangleMesh& mesh, const SimulatedScanOptions& o)
 }
 
 namespace {
+// Arm rows compare the arm's motion times: without a robot there are none.
+void requireRobotForArmRows(bool armRows, const RobotSetup& robot) {
+  if (armRows && !robot.enabled())
+    throw ParameterError("arm_rows", "needs --robot: the rule compares the arm's motion times");
+}
+
 // The shortest order's rows across the robot's reach (CsfaOptions::rowsAcross): the horizontal direction
 // (normal to the base's z axis) from the base to the start, so the base joint sweeps the rows, which costs
 // the arm the least motion per step. Not with --prefer, which sets the rows itself.
 ResolvedPlanner withRobotRows(const ResolvedPlanner& resolved, const RobotSetup& robot,
                               const Hypothesis& start) {
   ResolvedPlanner r = resolved;
-  if (r.options.armRows && !robot.enabled())
-    throw ParameterError("arm_rows", "needs --robot: the rule compares the arm's motion times");
+  requireRobotForArmRows(r.options.armRows, robot);
   if (!robot.enabled() || r.options.order != ProbeOrder::Shortest || r.options.prefer || r.options.rowsAcross)
     return r;
   const Eigen::Isometry3d base = ur10eOptions(robot).base;
@@ -199,10 +204,16 @@ SimulatedScan scanWith(Sensor& sensor, const Hypothesis& start, const SimulatedS
   return out;
 }
 
-SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o) {
-  if (mesh.faces.empty()) throw InputError("the mesh has no faces");
+void validate(const SimulatedScanOptions& o) {
+  validate(static_cast<const PlannerSetup&>(o));
   validate(o.sensor);
   validate(o.robot);
+  requireRobotForArmRows(o.armRows, o.robot);
+}
+
+SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions& o) {
+  if (mesh.faces.empty()) throw InputError("the mesh has no faces");
+  validate(o);
   const ResolvedPlanner resolved = resolvePlanner(o, &mesh);
   const Hypothesis start = resolveStart(mesh, o);
   checkSize(mesh, o, resolved.cell);

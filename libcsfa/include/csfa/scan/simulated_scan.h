@@ -96,6 +96,12 @@ struct SimulatedScan {
   double evalSeconds = 0.0;                                  // metrics wall time
 };
 
+// The checks that need no mesh: the planner's set-up (validate(PlannerSetup)), the sensor's, the
+// robot's, and the rules that need a robot. simulateScan() makes them first; `csfa scan` before it loads
+// the mesh, `csfa sweep` for every case before it writes its folder. Throws ParameterError naming the
+// option.
+void validate(const SimulatedScanOptions& options);
+
 // Throws ParameterError / InputError for bad options or a start point that sees no surface. A
 // cancelled scan is not evaluated (its caller publishes nothing).
 SimulatedScan simulateScan(const TriangleMesh& mesh, const SimulatedScanOptions& options);
