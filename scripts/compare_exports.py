@@ -60,11 +60,11 @@ def main():
         print(f"compare_exports.py: {missing[0]}: no such file or folder", file=sys.stderr)
         return 2
     if report:
-        a, b = report_table(sys.argv[2]), report_table(sys.argv[3])
-        diff, total = differing_rows(a, b)
-        print(f"stale: {sys.argv[3]}: {diff} of {total} table rows differ" if diff else f"current: {sys.argv[3]}")
+        new, committed = paths
+        diff, total = differing_rows(report_table(new), report_table(committed))
+        print(f"stale: {committed}: {diff} of {total} table rows differ" if diff else f"current: {committed}")
         return 1 if diff else 0
-    return 1 if csv_tables(sys.argv[1], sys.argv[2]) else 0
+    return 1 if csv_tables(*paths) else 0
 
 
 if __name__ == "__main__":

@@ -82,12 +82,11 @@ void validateSpline(const PlannerSetup& o) {
   validate(s);
 }
 
-}  // namespace
-
-namespace {
+// Whether the crease retries are on (CreaseRetryOptions::enabled): on, or auto with online.
 bool retriesOn(const PlannerSetup& o) {
   return o.creaseRetry == "on" || (o.creaseRetry == "auto" && o.online);
 }
+
 }  // namespace
 
 void validate(const PlannerSetup& o) {
