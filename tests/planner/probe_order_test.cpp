@@ -437,11 +437,16 @@ TEST(ProbeOrder, ArmRowsTurnWhereTheStepAcrossCostTheArmLess) {
   EXPECT_NEAR(pipe.coverage.coverage, rings.coverage.coverage, 0.001);
 }
 
-SimulatedScan parallelScan(const std::string& piece, bool parallelRows,
-                           std::optional<Eigen::Vector3d> base = std::nullopt) {
+// The shortest order's --online scan of `piece` with the row rule `rule` set to `on` (the UR10e at `base`
+// when given).
+SimulatedScan ruleScan(bool PlannerSetup::*rule, const std::string& piece, bool on,
+                       std::optional<Eigen::Vector3d> base = std::nullopt) {
   SimulatedScanOptions o = shortestOnline(base);
-  o.parallelRows = parallelRows;
+  o.*rule = on;
   return simulateScan(meshes::makePiece(piece), o);
+}
+SimulatedScan parallelScan(const std::string& piece, bool on, std::optional<Eigen::Vector3d> base = {}) {
+  return ruleScan(&PlannerSetup::parallelRows, piece, on, base);
 }
 
 TEST(ProbeOrder, ParallelRowsLeaveFewerProbesOnABowlWithTheSameCoverage) {
@@ -475,11 +480,8 @@ TEST(ProbeOrder, ParallelRowsShortenTheRobotsScanOfABowl) {
   EXPECT_NEAR(parallel.coverage.coverage, frame.coverage.coverage, 0.001);
 }
 
-SimulatedScan staggerScan(const std::string& piece, bool staggerRows,
-                          std::optional<Eigen::Vector3d> base = std::nullopt) {
-  SimulatedScanOptions o = shortestOnline(base);
-  o.staggerRows = staggerRows;
-  return simulateScan(meshes::makePiece(piece), o);
+SimulatedScan staggerScan(const std::string& piece, bool on, std::optional<Eigen::Vector3d> base = {}) {
+  return ruleScan(&PlannerSetup::staggerRows, piece, on, base);
 }
 
 // How many of the points within `inner` mm of the plate's middle (in x and y) have exactly `along`
