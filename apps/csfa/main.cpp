@@ -9,6 +9,7 @@
 #include "command.h"
 #include "csfa/error.h"
 #include "csfa/io/interrupt.h"
+#include "csfa/io/versions.h"
 #include "option_binding.h"
 
 namespace csfa::cli {
@@ -54,6 +55,14 @@ int main(int argc, char** argv) {
 
   CLI::App app{"csfa: Complete-Surface-Finding Algorithm toolkit (Poole et al., Sensors 2021)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", [] {
+    // "csfa 0.1.0 (CGAL 5.5.1, PCL 1.13.0, ...)": the toolkit's version and the libraries it was built with.
+    const auto versions = csfa::libraryVersions();
+    std::string line = versions.front().first + " " + versions.front().second + " (";
+    for (std::size_t i = 1; i < versions.size(); ++i)
+      line += (i > 1 ? ", " : "") + versions[i].first + " " + versions[i].second;
+    return line + ")";
+  });
   std::function<void()> action;
   std::string names;
   bool known = argc < 2 || argv[1][0] == '-';
@@ -73,6 +82,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "csfa: error: " << e.what() << "\n";

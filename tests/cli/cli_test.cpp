@@ -236,6 +236,22 @@ TEST_F(Cli, UnknownSubcommandIsNamed) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
+TEST_F(Cli, VersionNamesTheToolkitAndTheLibrariesRunJsonRecords) {
+  // `csfa --version`: one line on stdout, exit 0, the same versions a scan writes into run.json.
+  const CliRun v = csfa("--version", dir_);
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_TRUE(v.err.empty()) << v.err;
+  EXPECT_EQ(std::count(v.out.begin(), v.out.end(), '\n'), 1) << v.out;
+  ASSERT_EQ(csfa("scan --piece flat_plate --step 20 --kappa 0 --quiet --out " + (dir_ / "v").string(), dir_).code, 0);
+  const auto versions = nlohmann::json::parse(slurp(dir_ / "v" / "run.json")).at("versions");
+  std::string expected = "csfa " + versions.at("csfa").get<std::string>() + " (";
+  for (const char* lib : {"CGAL", "PCL", "Embree", "assimp", "Eigen", "compiler"})
+    expected += std::string(lib == std::string("CGAL") ? "" : ", ") + lib + " " + versions.at(lib).get<std::string>();
+  EXPECT_EQ(v.out, expected + ")\n");
+  // Only the top level takes it.
+  EXPECT_EQ(csfa("scan --version", dir_).code, 2);
+}
+
 TEST_F(Cli, EvalAndCurvatureRefuseWhatScanRefuses) {
   // Regression: eval took --gt-seed -1, --step 1e9, --rim-band 1e9 (coverage 0, gap 0) and --samples 1
   // (coverage 1); curvature --step 400 exited 0 with a null leaf.
