@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "csfa/error.h"
+#include "csfa/io/versions.h"
 #include "csfa/mesh/load.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/metrics/coverage.h"
@@ -250,6 +251,11 @@ PYBIND11_MODULE(csfa, m) {
   bindScanResult(m);
   m.attr("SURFACE") = static_cast<int>(ProbeOutcome::Surface);
   m.attr("BOUNDARY") = static_cast<int>(ProbeOutcome::Boundary);
+  // The toolkit's version and the libraries it was built with, as run.json's "versions".
+  py::dict versions;
+  for (const auto& [name, version] : libraryVersions()) versions[py::str(name)] = version;
+  m.attr("__version__") = versions["csfa"];
+  m.attr("versions") = versions;
 
   m.def(
       "pieces",

@@ -95,6 +95,15 @@ def test_scan_equals_cli_files(tmp_path, plate_scan):
 
 
 @needs_cli
+def test_versions_are_the_clis(tmp_path):
+    out = cli_scan(tmp_path, "--piece", "flat_plate", "--step", "20", "--kappa", "0")
+    assert csfa.versions == json.loads((out / "run.json").read_text())["versions"]
+    assert csfa.__version__ == csfa.versions["csfa"]
+    line = subprocess.run([CLI, "--version"], capture_output=True, text=True, check=True).stdout
+    assert line.startswith("csfa " + csfa.__version__ + " (CGAL " + csfa.versions["CGAL"] + ", ")
+
+
+@needs_cli
 def test_robot_scan_equals_cli(tmp_path, plate):
     base = ",".join(str(x) for x in ROBOT["base"])
     out = cli_scan(tmp_path, "--piece", "flat_plate", "--step", "6", "--kappa", "0", "--robot", "ur10e", "--base", base)
