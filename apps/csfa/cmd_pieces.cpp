@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "csfa/error.h"
 #include "csfa/io/scan_files.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/scan/simulated_scan.h"
@@ -19,24 +20,45 @@ struct PiecesArgs {
   bool quiet = false;
 };
 
+// The scan options of one piece: its own Eq. (3) leaf, or online with crease retries when creased.
+SimulatedScanOptions pieceOptions(const meshes::PieceInfo& info, const PiecesArgs& a) {
+  SimulatedScanOptions o;
+  o.step = a.step;
+  if (info.creased) {
+    o.online = true;
+    o.creaseRetry = "on";
+  } else {
+    o.kappa = info.kappaMax;
+  }
+  o.sensor.beams.seed = a.seed;
+  return o;
+}
+
+// Every piece's options checked before the table starts, so a bad --step prints no half table. A step
+// too large for a piece's own curvature (Eq. (3)) is the step's fault, named with the piece.
+void checkEveryPiece(const PiecesArgs& a) {
+  for (const auto& info : meshes::pieces()) {
+    try {
+      validate(pieceOptions(info, a));
+    } catch (const ParameterError& e) {
+      if (e.option() != "kappa") throw;
+      throw InputError("--step: too large for " + info.name + " (maximum curvature " +
+                       formatNumber(info.kappaMax) + " 1/mm): " + e.detail());
+    }
+  }
+}
+
 void run(const PiecesArgs& a) {
   if (a.quiet) setQuiet(true);
+  checkEveryPiece(a);
   std::optional<StagedFolder> folder;
   if (!a.out.empty()) folder.emplace(a.out);
   std::string csv = "piece,points,coverage,largest_gap_mm,over_sampling,aliased,probes,scan_s,mode\n";
   std::printf("%-24s %9s %9s %8s %9s %9s %9s %8s  %s\n", "piece", "points", "coverage", "gap_mm", "oversamp",
               "aliased", "probes", "time_s", "mode");
   for (const auto& info : meshes::pieces()) {
-    SimulatedScanOptions o;
-    o.step = a.step;
-    if (info.creased) {
-      o.online = true;
-      o.creaseRetry = "on";
-    } else {
-      o.kappa = info.kappaMax;
-    }
+    const SimulatedScanOptions o = pieceOptions(info, a);
     const char* mode = info.creased ? "online+crease-retry" : "eq3";
-    o.sensor.beams.seed = a.seed;
     progress("pieces: scanning " + info.name);
     const SimulatedScan s = simulateScan(meshes::makePiece(info.name), o);
     char row[256];

@@ -242,14 +242,30 @@ TEST_F(Cli, VersionNamesTheToolkitAndTheLibrariesRunJsonRecords) {
   ASSERT_EQ(v.code, 0) << v.err;
   EXPECT_TRUE(v.err.empty()) << v.err;
   EXPECT_EQ(std::count(v.out.begin(), v.out.end(), '\n'), 1) << v.out;
-  ASSERT_EQ(csfa("scan --piece flat_plate --step 20 --kappa 0 --quiet --out " + (dir_ / "v").string(), dir_).code, 0);
+  ASSERT_EQ(
+      csfa("scan --piece flat_plate --step 20 --kappa 0 --quiet --out " + (dir_ / "v").string(), dir_).code,
+      0);
   const auto versions = nlohmann::json::parse(slurp(dir_ / "v" / "run.json")).at("versions");
   std::string expected = "csfa " + versions.at("csfa").get<std::string>() + " (";
   for (const char* lib : {"CGAL", "PCL", "Embree", "assimp", "Eigen", "compiler"})
-    expected += std::string(lib == std::string("CGAL") ? "" : ", ") + lib + " " + versions.at(lib).get<std::string>();
+    expected +=
+        std::string(lib == std::string("CGAL") ? "" : ", ") + lib + " " + versions.at(lib).get<std::string>();
   EXPECT_EQ(v.out, expected + ")\n");
   // Only the top level takes it.
   EXPECT_EQ(csfa("scan --version", dir_).code, 2);
+}
+
+TEST_F(Cli, PiecesRefuseAStepTooLargeForAPieceBeforePrintingAnyRow) {
+  // Regression: `csfa pieces --step 150` printed the header and four rows, then failed at the pipe with
+  // an error naming --kappa, which the command does not take.
+  for (const char* step : {"150", "119", "-3"}) {
+    const CliRun r = csfa(std::string("pieces --quiet --step ") + step, dir_);
+    EXPECT_EQ(r.code, 2) << step;
+    EXPECT_TRUE(r.out.empty()) << step << ": " << r.out;
+    EXPECT_EQ(r.err.rfind("csfa: error: --step: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_NE(csfa("pieces --quiet --step 150", dir_).err.find("pipe_with_hole"), std::string::npos);
 }
 
 TEST_F(Cli, EvalAndCurvatureRefuseWhatScanRefuses) {

@@ -118,6 +118,8 @@ TEST(CliSweep, BadSpecsAreOneLineExitTwoAndWriteNothing) {
       {R"({"pieces": ["flat_plate"], "online": [true], "robot": ["ur10e"]})", "base: is required"},
       {R"({"pieces": ["flat_plate"], "online": [true], "order": ["shortest"], "arm_rows": [true]})",
        "arm_rows: needs --robot"},
+      // A step too large for the curvature given (Eq. (3)): refused before the first case, not at it.
+      {R"({"pieces": ["bowl"], "kappa": [0.0167], "step": [3, 150]})", "kappa: step 150 mm is too large"},
   };
   for (const auto& [spec, message] : cases) {
     put(dir / "spec.json", spec);

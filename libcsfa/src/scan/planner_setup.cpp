@@ -108,6 +108,7 @@ void validate(const PlannerSetup& o) {
   if (!o.online && !o.leafWidth && !o.kappa && !o.autoLeaf)
     throw ParameterError(
         "kappa", "give kappa (max principal curvature, 1/mm), auto_leaf, leaf (leaf width, mm) or online");
+  if (o.kappa && !o.leafWidth) leafFromCurvature(o, *o.kappa, "kappa");  // a step too large for it
   validate(RowRules{o.order, o.prefer.has_value(), o.armRows, o.parallelRows, o.staggerRows, retriesOn(o)});
 }
 
