@@ -3,6 +3,7 @@
 // --prefer (default: the cloud's principal axis), split at holes and cut-outs (planner/raster_path.h).
 // Writes raster.csv, raster.ply and raster.json into --out, all or nothing. --spacing defaults to the
 // step in the scan's run.json; --mesh / --piece adds the raster's coverage of the part.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -54,10 +55,12 @@ nlohmann::json rasterJson(const RasterCommand& c, const RasterPath& r, std::size
   j["rows"] = r.rows;
   j["segments"] = r.segments.size();
   j["parts"] = r.parts;
+  j["charts"] = r.charts;
   j["jumps"] = r.jumps;
   j["jumps_length_mm"] = r.jumpLength;
   j["jump_share"] = r.length > 0 ? r.jumpLength / r.length : 0.0;
   j["max_spacing_mm"] = r.maxRowSpacing;
+  j["points_reached"] = r.pointsReached;
   j["length_over_points_spacing"] = r.length / (double(points) * d);
   j["length_over_waypoints_spacing"] = r.points.empty() ? 0.0 : r.length / (double(r.points.size()) * d);
   j["mesh"] = coverage ? nlohmann::json(c.mesh.describe()) : nlohmann::json();
@@ -70,6 +73,17 @@ nlohmann::json rasterJson(const RasterCommand& c, const RasterPath& r, std::size
   j["command_line"] = commandLine();
   j["versions"] = versionsJson();
   return j;
+}
+
+// Below this share of the scan's points reached (RasterPath::pointsReached) the raster is warned about.
+constexpr double kFewPointsReached = 0.95;
+
+// "(0, 0, 1) (--prefer)", "(0.035, 0.999, 0) (the points' principal axis)".
+std::string describe(const RasterPath& r) {
+  char v[96];
+  std::snprintf(v, sizeof v, "(%.3g, %.3g, %.3g)", r.direction.x(), r.direction.y(), r.direction.z());
+  const std::string source = r.directionSource == "prefer" ? "--prefer" : "the points' " + r.directionSource;
+  return std::string(v) + " (" + source + ")";
 }
 
 void run(RasterCommand& c) {
@@ -107,9 +121,13 @@ void run(RasterCommand& c) {
   progress("raster: " + std::to_string(r.points.size()) + " waypoints in " + std::to_string(r.rows) +
            " rows, " + std::to_string(r.segments.size()) + " segments, " + std::to_string(r.jumps) +
            " jumps");
+  if (r.pointsReached < kFewPointsReached)
+    progress("raster: warning: the rows reach only " + formatNumber(100.0 * r.pointsReached) +
+             " % of the scan's points (within d of a waypoint): the row direction " + describe(r) +
+             " cannot be kept across this surface; try another --prefer");
   nlohmann::json brief;
   for (const char* key : {"waypoints", "length_mm", "rows", "segments", "jumps", "jumps_length_mm",
-                          "max_spacing_mm", "length_over_points_spacing", "coverage"})
+                          "max_spacing_mm", "length_over_points_spacing", "points_reached", "coverage"})
     brief[key] = j[key];
   std::cout << brief.dump() << "\n";
 }

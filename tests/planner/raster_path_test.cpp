@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -118,6 +119,40 @@ TEST(RasterPath, RowsFollowThePreferredDirectionOnTheAerofoil) {
     EXPECT_LE(r.maxRowSpacing, 1.5 * 3.0);
     EXPECT_EQ(r.directionSource, "prefer");
   }
+}
+
+// RasterPath::pointsReached, by brute force: the share of the scan's points within d of a waypoint.
+double reachedByBruteForce(const ScanResult& s, const RasterPath& r) {
+  std::size_t near = 0;
+  for (const Eigen::Vector3d& p : s.points) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& w : r.points) best = std::min(best, (w - p).squaredNorm());
+    if (best <= 9.0) ++near;
+  }
+  return double(near) / double(s.points.size());
+}
+
+// A surface closed round its rows has no one chart: on the sphere and the pipe scanned all round the
+// fitted coordinates tore and the raster reached 5 % and 12 % of the points. The cube-face charts reach
+// them all, every row segment's moves are steps on the surface, and the plate keeps its one chart.
+TEST(RasterPath, ClosedPartsAreRasteredInChartsThatReachEveryPoint) {
+  for (const char* piece : {"sphere", "pipe_with_hole"}) {
+    const ScanResult& s = scanOf(piece);
+    const RasterPath r = rasterOf(piece);
+    EXPECT_GT(r.charts, 1u) << piece;
+    EXPECT_EQ(r.parts, 1u) << piece;
+    EXPECT_NEAR(r.pointsReached, reachedByBruteForce(s, r), 1e-12) << piece;
+    EXPECT_GT(r.pointsReached, 0.99) << piece;
+    EXPECT_LE(r.maxRowSpacing, 1.5 * 3.0) << piece;
+    // About one waypoint per d x d of the part, as on a lattice of pitch d (a pipe's rim rows hold
+    // fewer).
+    const double lattice = surfaceArea(meshes::makePiece(piece)) / 9.0;
+    EXPECT_GT(double(r.points.size()), 0.9 * lattice) << piece;
+    EXPECT_LT(double(r.points.size()), 1.15 * lattice) << piece;
+  }
+  const RasterPath plate = rasterOf("flat_plate");
+  EXPECT_EQ(plate.charts, 1u);
+  EXPECT_EQ(plate.pointsReached, 1.0);
 }
 
 TEST(RasterPath, DefaultDirectionIsThePrincipalAxisOrTheLongestWorldAxis) {

@@ -262,6 +262,22 @@ void order(std::vector<Piece>& pieces, RasterPath& out) {
   }
 }
 
+// RasterPath::pointsReached.
+double reached(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& waypoints,
+               double d) {
+  if (waypoints.empty()) return 0.0;
+  const PointsAdaptor adaptor{waypoints};
+  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(12));
+  std::size_t near = 0;
+  for (const Eigen::Vector3d& p : points) {
+    std::size_t i = 0;
+    double d2 = 0.0;
+    tree.knnSearch(p.data(), 1, &i, &d2);
+    if (d2 <= d * d) ++near;
+  }
+  return double(near) / double(points.size());
+}
+
 void measure(RasterPath& r, double d) {
   for (std::size_t i = 1; i < r.points.size(); ++i) {
     const double move = (r.points[i] - r.points[i - 1]).norm();
@@ -302,6 +318,79 @@ Eigen::Vector3d rasterDirection(const std::vector<Eigen::Vector3d>& points, std:
   return Eigen::Vector3d::Unit(axis);
 }
 
+namespace {
+
+// Row and cross directions of point i for reference `dir`; where `dir` is (nearly) along the normal, the
+// Gram-Schmidt frame's x stands in (counted in `along`).
+void rowFrame(const Eigen::Vector3d& dir, const Eigen::Vector3d& n, Eigen::Vector3d& t, Eigen::Vector3d& c,
+              std::size_t& along) {
+  Eigen::Vector3d a = dir - dir.dot(n) * n;
+  if (a.norm() < 0.1) {
+    ++along;
+    a = tangentFrame(n).x;
+  }
+  t = a.normalized();
+  c = n.cross(t);
+}
+
+// The raster pieces of a cloud whose points carry row and cross directions t, c, over the graph
+// `edges`: each connected part parametrised on its own (fitCoordinates), its rows cut into segments.
+std::vector<Piece> piecesOf(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& n,
+                            const std::vector<Eigen::Vector3d>& t, const std::vector<Eigen::Vector3d>& c,
+                            const std::vector<Edge>& edges, const RasterOptions& options, RasterPath& out) {
+  std::size_t partCount = 0;
+  const std::vector<std::size_t> part = components(points.size(), edges, partCount);
+  out.parts = partCount;
+  std::vector<std::vector<std::size_t>> members(partCount);
+  std::vector<std::size_t> local(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    local[i] = members[part[i]].size();
+    members[part[i]].push_back(i);
+  }
+  std::vector<std::vector<Edge>> partEdges(partCount);
+  for (const auto& [i, j] : edges) partEdges[part[i]].emplace_back(local[i], local[j]);
+
+  std::vector<double> u(points.size()), v(points.size());
+  std::vector<Piece> pieces;
+  for (std::size_t q = 0; q < partCount; ++q) {
+    fitCoordinates(points, t, c, members[q], partEdges[q], u, v);
+    std::size_t rows = 0;
+    std::vector<Piece> more =
+        partSegments(points, n, t, c, members[q], u, v, options.spacing, options.gapRadius, out.rows, rows);
+    out.rows += rows;
+    for (Piece& piece : more) pieces.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
+// The raster of the pieces, ordered and measured.
+void finish(std::vector<Piece>& pieces, const std::vector<Eigen::Vector3d>& points, double d,
+            RasterPath& out) {
+  order(pieces, out);
+  measure(out, d);
+  out.pointsReached = reached(points, out.points, d);
+}
+
+// Cube-face charts: a point's chart is the world axis its normal lies nearest, with the normal's sign
+// (0: +x, 1: -x, 2: +y, ...). Every normal of a chart lies within 54.7 degrees of its axis, so no chart
+// closes round a pipe or a sphere and none holds a point where its row direction runs along the normal:
+// the row direction of the chart of axis e is the reference projected off e (normalised), or, where the
+// reference lies within 30 degrees of e, the first world axis normal to e; it makes at least 35 degrees
+// with every normal of the chart.
+int chartOf(const Eigen::Vector3d& n) {
+  Eigen::Index k = 0;
+  n.cwiseAbs().maxCoeff(&k);
+  return 2 * static_cast<int>(k) + (n[k] < 0.0 ? 1 : 0);
+}
+Eigen::Vector3d chartDirection(int chart, const Eigen::Vector3d& reference) {
+  const Eigen::Vector3d e = Eigen::Vector3d::Unit(chart / 2);
+  const Eigen::Vector3d off = reference - reference.dot(e) * e;
+  if (off.norm() >= 0.5) return off.normalized();
+  return Eigen::Vector3d::Unit(chart / 2 == 0 ? 1 : 0);
+}
+
+}  // namespace
+
 RasterPath rasterPath(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
                       const RasterOptions& options) {
   validate(options);
@@ -321,48 +410,37 @@ RasterPath rasterPath(const std::vector<Eigen::Vector3d>& points, const std::vec
                                  : rasterDirection(points, &out.directionSource);
   if (options.prefer) out.directionSource = "prefer";
 
-  // Row and cross directions per point; where the reference is (nearly) along the normal, the
-  // Gram-Schmidt frame's x stands in.
+  // One chart per connected part: every point's rows along the reference.
   std::vector<Eigen::Vector3d> t(points.size()), c(points.size());
   std::size_t along = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    Eigen::Vector3d a = out.direction - out.direction.dot(n[i]) * n[i];
-    if (a.norm() < 0.1) {
-      ++along;
-      a = tangentFrame(n[i]).x;
-    }
-    t[i] = a.normalized();
-    c[i] = n[i].cross(t[i]);
-  }
+  for (std::size_t i = 0; i < points.size(); ++i) rowFrame(out.direction, n[i], t[i], c[i], along);
   if (options.prefer && along == points.size())
     throw ParameterError("prefer", "lies along the surface normal at every point: no row direction");
-
   const std::vector<Edge> edges = neighbourGraph(points, options.neighbours, options.linkRadius * d);
-  std::size_t partCount = 0;
-  const std::vector<std::size_t> part = components(points.size(), edges, partCount);
-  out.parts = partCount;
-  std::vector<std::vector<std::size_t>> members(partCount);
-  std::vector<std::size_t> local(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    local[i] = members[part[i]].size();
-    members[part[i]].push_back(i);
-  }
-  std::vector<std::vector<Edge>> partEdges(partCount);
-  for (const auto& [i, j] : edges) partEdges[part[i]].emplace_back(local[i], local[j]);
+  std::vector<Piece> pieces = piecesOf(points, n, t, c, edges, options, out);
+  finish(pieces, points, d, out);
+  out.charts = out.parts;
+  if (out.pointsReached == 1.0) return out;
 
-  std::vector<double> u(points.size()), v(points.size());
-  std::vector<Piece> pieces;
-  for (std::size_t q = 0; q < partCount; ++q) {
-    fitCoordinates(points, t, c, members[q], partEdges[q], u, v);
-    std::size_t rows = 0;
-    std::vector<Piece> more =
-        partSegments(points, n, t, c, members[q], u, v, d, options.gapRadius, out.rows, rows);
-    out.rows += rows;
-    for (Piece& piece : more) pieces.push_back(std::move(piece));
+  // Some points not reached (one chart per part tore, or left a strip beside a stretch): the cube-face
+  // charts, each part of each chart parametrised on its own, kept when they reach more of the points.
+  RasterPath charts;
+  charts.direction = out.direction;
+  charts.directionSource = out.directionSource;
+  std::vector<int> chart(points.size());
+  std::size_t unused = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    chart[i] = chartOf(n[i]);
+    rowFrame(chartDirection(chart[i], out.direction), n[i], t[i], c[i], unused);
   }
-  order(pieces, out);
-  measure(out, d);
-  return out;
+  std::vector<Edge> within;
+  for (const Edge& e : edges)
+    if (chart[e.first] == chart[e.second]) within.push_back(e);
+  pieces = piecesOf(points, n, t, c, within, options, charts);
+  finish(pieces, points, d, charts);
+  charts.charts = charts.parts;
+  charts.parts = out.parts;
+  return charts.pointsReached > out.pointsReached ? charts : out;
 }
 
 }  // namespace csfa

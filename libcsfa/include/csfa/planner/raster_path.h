@@ -17,8 +17,12 @@
 // Row segments are driven boustrophedon-wise: from the first row's first segment on, the next is the
 // unvisited segment whose nearer end is nearest (ties: lower row, lower u), entered at that end.
 // Each connected part of the cloud (neighbours within `linkRadius` d) is parametrised on its own, by one
-// chart: a surface closed across the rows (a sphere, a pipe scanned all round) has none, its fitted
-// coordinates collapse and the raster covers only a strip of it.
+// chart. A surface closed across the rows (a sphere, a pipe or a torus scanned all round) has no such
+// chart: its fitted coordinates tear, and the raster reaches only a strip of it (pointsReached). There
+// the cloud is split into cube-face charts instead: each point goes to the world axis its normal lies
+// nearest (with the sign), each chart's parts are parametrised on their own, with rows along the
+// reference projected off the chart's axis, and their segments are driven as one raster. The charts
+// are kept when they reach more of the points; the seams between them cost jumps.
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
@@ -66,10 +70,16 @@ struct RasterPath {
   std::string directionSource;                           // "prefer", "principal axis" or "world axis"
   std::size_t rows = 0;                                  // rows holding at least one waypoint
   std::size_t parts = 0;                                 // connected parts of the cloud
-  double length = 0.0;                                   // path length through all waypoints in order, mm
+  std::size_t charts = 0;      // parametrised patches: the parts, or, where one chart per part tore, the
+                               // parts of the cube-face charts (above)
+  double length = 0.0;         // path length through all waypoints in order, mm
   std::size_t jumps = 0;       // moves between consecutive waypoints longer than 2 d
   double jumpLength = 0.0;     // their total length, mm
   double maxRowSpacing = 0.0;  // largest distance between consecutive waypoints of one segment, mm
+  // Share of the scan's points within d of a waypoint (no mesh needed). A lattice of pitch d reaches
+  // every point within d/sqrt(2); where the rows cannot follow the reference direction (it runs along
+  // the normal across a region, or the fitted coordinates tear round it) the share falls.
+  double pointsReached = 0.0;
 };
 
 // Throws InputError on an empty cloud, sizes that differ, non-finite or zero normals, and
