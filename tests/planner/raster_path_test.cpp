@@ -155,6 +155,36 @@ TEST(RasterPath, ClosedPartsAreRasteredInChartsThatReachEveryPoint) {
   EXPECT_EQ(plate.pointsReached, 1.0);
 }
 
+// A row ends at the discovered region's edge, not at the last lattice column short of it: on a dense
+// strip 31.5 mm long (x) and 6 mm wide at d = 3, the lattice's columns stop at x = 30, and every row is
+// carried on to the strip's end point at 31.5 by a move shorter than d.
+TEST(RasterPath, RowsReachTheRegionsEdge) {
+  std::vector<Eigen::Vector3d> p, n;
+  for (int i = 0; i <= 42; ++i)
+    for (int j = 0; j <= 8; ++j) {
+      p.emplace_back(0.75 * i, 0.75 * j, 0.0);
+      n.emplace_back(Eigen::Vector3d::UnitZ());
+    }
+  RasterOptions o;
+  o.spacing = 3.0;
+  o.prefer = Eigen::Vector3d::UnitX();
+  const RasterPath r = rasterPath(p, n, o);
+  ASSERT_EQ(r.rows, 3u);
+  ASSERT_EQ(r.segments.size(), 3u);
+  for (const RasterSegment& seg : r.segments) {
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t i = seg.first; i < seg.first + seg.count; ++i) {
+      lo = std::min(lo, r.points[i].x());
+      hi = std::max(hi, r.points[i].x());
+    }
+    EXPECT_NEAR(lo, 0.0, 1e-6) << "row " << seg.row;
+    EXPECT_NEAR(hi, 31.5, 1e-6) << "row " << seg.row;
+    EXPECT_EQ(seg.count, 12u) << "row " << seg.row;  // 11 columns, then the edge
+  }
+  EXPECT_LE(r.maxRowSpacing, 3.0 + 1e-6);
+  EXPECT_EQ(r.pointsReached, 1.0);
+}
+
 TEST(RasterPath, DefaultDirectionIsThePrincipalAxisOrTheLongestWorldAxis) {
   std::vector<Eigen::Vector3d> line;
   for (int i = 0; i < 50; ++i) line.emplace_back(0.3 * i, i, 0.01 * (i % 3));

@@ -174,6 +174,31 @@ std::size_t support(const CellGrid& grid, const std::vector<double>& u, const st
   return none;
 }
 
+// Where a row segment ends short of the discovered region's edge (a wall's foot, a hole's rim, the far
+// side of a part whose width is no multiple of d), the discovered point on the row (within d/2 of it
+// across) that lies farthest beyond the segment's end waypoint (uq, vq), by more than d/4 and at most d,
+// in the direction `sign` along u; none (n = u.size()) when there is none.
+std::size_t edgePoint(const CellGrid& grid, const std::vector<double>& u, const std::vector<double>& v,
+                      double uq, double vq, std::int64_t m, std::int64_t k, double d, int sign) {
+  const std::size_t none = u.size();
+  std::size_t best = none;
+  double bestBeyond = 0.25 * d;
+  for (std::int64_t dk = -1; dk <= 1; ++dk)
+    for (std::int64_t dm = 0; dm <= 2; ++dm) {
+      const auto it = grid.find({m + sign * dm, k + dk});
+      if (it == grid.end()) continue;
+      for (const std::size_t i : it->second) {
+        const double beyond = sign * (u[i] - uq);
+        if (std::abs(v[i] - vq) > 0.5 * d || !(beyond <= d)) continue;
+        if (beyond > bestBeyond || (beyond == bestBeyond && best != none && i < best)) {
+          best = i;
+          bestBeyond = beyond;
+        }
+      }
+    }
+  return best;
+}
+
 // One part's row segments in row order, then u order; rows numbered from `rowBase`.
 std::vector<Piece> partSegments(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& n,
                                 const std::vector<Eigen::Vector3d>& t, const std::vector<Eigen::Vector3d>& c,
@@ -197,14 +222,34 @@ std::vector<Piece> partSegments(const std::vector<Eigen::Vector3d>& p, const std
   std::vector<Piece> pieces;
   rowsUsed = 0;
   for (std::int64_t k = 0; k <= kMax; ++k) {
+    const double vq = v0 + k * d;
     Piece open;
     bool rowUsed = false;
+    std::int64_t firstM = 0, lastM = 0;  // the open segment's first and last lattice columns
+    // A segment's ends are carried on to the region's edge (edgePoint) before it is kept.
+    auto extend = [&](std::int64_t at, int sign) {
+      const std::size_t e = edgePoint(grid, u, v, u0 + at * d, vq, at, k, d, sign);
+      if (e == p.size()) return;
+      const Eigen::Vector3d& end = sign > 0 ? open.points.back() : open.points.front();
+      if ((p[e] - end).norm() > kMaxStretch * d) return;
+      if (sign > 0) {
+        open.points.push_back(p[e]);
+        open.normals.push_back(n[e]);
+      } else {
+        open.points.insert(open.points.begin(), p[e]);
+        open.normals.insert(open.normals.begin(), n[e]);
+      }
+    };
     auto close = [&] {
-      if (!open.points.empty()) pieces.push_back(std::move(open));
+      if (!open.points.empty()) {
+        extend(firstM, -1);
+        extend(lastM, +1);
+        pieces.push_back(std::move(open));
+      }
       open = Piece{};
     };
     for (std::int64_t m = 0; m <= mMax; ++m) {
-      const double uq = u0 + m * d, vq = v0 + k * d;
+      const double uq = u0 + m * d;
       const std::size_t best = support(grid, u, v, uq, vq, m, k, d, gap);
       if (best == p.size()) {
         close();
@@ -212,7 +257,11 @@ std::vector<Piece> partSegments(const std::vector<Eigen::Vector3d>& p, const std
       }
       const Eigen::Vector3d w = p[best] + (uq - u[best]) * t[best] + (vq - v[best]) * c[best];
       if (!open.points.empty() && (w - open.points.back()).norm() > kMaxStretch * d) close();
-      if (open.points.empty()) open.row = rowBase + rowsUsed;
+      if (open.points.empty()) {
+        open.row = rowBase + rowsUsed;
+        firstM = m;
+      }
+      lastM = m;
       open.points.push_back(w);
       open.normals.push_back(n[best]);
       rowUsed = true;

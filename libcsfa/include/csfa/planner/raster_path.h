@@ -13,7 +13,9 @@
 // both sides of it, along the row or across it, within `gapRadius` d; its position is the nearest such
 // point moved in its tangent plane by the (u, v) offset, its normal that point's. A row segment is a
 // run of consecutive existing waypoints (and ends where two of them lie more than 1.5 d apart): it
-// never spans a hole or cut-out, and never reaches beyond the discovered region's edge.
+// never spans a hole or cut-out, and never reaches beyond the discovered region's edge. Where its end
+// waypoint stops short of that edge, the discovered point on its row (within d/2 across) farthest
+// beyond the end, by more than d/4 and at most d, is added at that end, so rows run to the edge.
 // Row segments are driven boustrophedon-wise: from the first row's first segment on, the next is the
 // unvisited segment whose nearer end is nearest (ties: lower row, lower u), entered at that end.
 // Each connected part of the cloud (neighbours within `linkRadius` d) is parametrised on its own, by one
