@@ -1,9 +1,11 @@
 include(${PROJECT_SOURCE_DIR}/cmake/csfaWarnings.cmake)
 # The Python module `csfa` (README, "Python"), written to build/python/ so that PYTHONPATH=build/python
-# imports it from the build tree. It takes the CLI's option binding and metrics.json assembly from
-# apps/csfa, so that both front ends accept the same options and report the same metrics.
+# imports it from the build tree. It takes the CLI's option binding and its metrics.json and
+# raster.json assembly from apps/csfa, so that both front ends accept the same options and report the
+# same metrics.
 pybind11_add_module(csfa_python NO_EXTRAS csfa_module.cpp scan_options.cpp
-  ${PROJECT_SOURCE_DIR}/apps/csfa/option_binding.cpp ${PROJECT_SOURCE_DIR}/apps/csfa/scan_metrics.cpp)
+  ${PROJECT_SOURCE_DIR}/apps/csfa/option_binding.cpp ${PROJECT_SOURCE_DIR}/apps/csfa/scan_metrics.cpp
+  ${PROJECT_SOURCE_DIR}/apps/csfa/raster_metrics.cpp)
 set_target_properties(csfa_python PROPERTIES OUTPUT_NAME csfa LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_include_directories(csfa_python PRIVATE ${PROJECT_SOURCE_DIR}/apps/csfa)
 target_link_libraries(csfa_python PRIVATE csfa::csfa csfa::meshes CLI11::CLI11 nlohmann_json::nlohmann_json)

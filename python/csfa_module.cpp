@@ -17,7 +17,9 @@
 #include "csfa/mesh/load.h"
 #include "csfa/meshes/test_pieces.h"
 #include "csfa/metrics/coverage.h"
+#include "csfa/planner/raster_path.h"
 #include "csfa/scan/simulated_scan.h"
+#include "raster_metrics.h"
 #include "scan_metrics.h"
 #include "scan_options.h"
 
@@ -77,9 +79,9 @@ py::object jsonToPython(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
-std::vector<Eigen::Vector3d> pointsFrom(const py::handle& points) {
+std::vector<Eigen::Vector3d> pointsFrom(const py::handle& points, const std::string& name = "points") {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(points);
-  if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InputError("points: expected an N x 3 array of numbers");
+  if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InputError(name + ": expected an N x 3 array of numbers");
   std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(a.shape(0)));
   const double* p = a.data();
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
@@ -129,6 +131,53 @@ py::dict evaluate(const TriangleMesh& mesh, const py::handle& points, double ste
   }
   j["step_mm"] = step;
   return jsonToPython(j);
+}
+
+// N x 3 float64 copy of `v`.
+py::array_t<double> arrayOf(const std::vector<Eigen::Vector3d>& v) {
+  py::array_t<double> out({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
+  double* at = out.mutable_data();
+  for (const Eigen::Vector3d& p : v) at = std::copy(p.data(), p.data() + 3, at);
+  return out;
+}
+
+// What `csfa raster` writes, from arrays: the waypoints, their normals, the row segments and
+// raster.json's figures (the same keys and values; coverage with a mesh).
+py::dict raster(const py::handle& points, const py::handle& normals, double spacing, const py::object& prefer,
+                const py::object& mesh) {
+  const std::vector<Eigen::Vector3d> p = pointsFrom(points), n = pointsFrom(normals, "normals");
+  RasterOptions o;
+  o.spacing = spacing;
+  if (!prefer.is_none()) {
+    const std::vector<double> v = prefer.cast<std::vector<double>>();
+    if (v.size() != 3) throw ParameterError("prefer", "expected 3 numbers DX, DY, DZ");
+    o.prefer = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  const TriangleMesh* part = mesh.is_none() ? nullptr : &mesh.cast<const TriangleMesh&>();
+  RasterPath r;
+  std::optional<CoverageReport> coverage;
+  {
+    py::gil_scoped_release release;
+    r = rasterPath(p, n, o);
+    if (part) {
+      CoverageOptions co;
+      co.step = spacing;
+      coverage = evaluateCoverage(*part, r.points, co);
+    }
+  }
+  py::array_t<std::int64_t> segments({static_cast<py::ssize_t>(r.segments.size()), py::ssize_t{3}});
+  std::int64_t* at = segments.mutable_data();
+  for (const RasterSegment& seg : r.segments) {
+    *at++ = static_cast<std::int64_t>(seg.first);
+    *at++ = static_cast<std::int64_t>(seg.count);
+    *at++ = static_cast<std::int64_t>(seg.row);
+  }
+  py::dict out;
+  out["points"] = arrayOf(r.points);
+  out["normals"] = arrayOf(r.normals);
+  out["segments"] = segments;
+  out["metrics"] = jsonToPython(cli::rasterMetricsJson(r, p.size(), spacing, coverage));
+  return out;
 }
 
 py::dict pieceInfo(const std::string& name) {
@@ -284,4 +333,10 @@ PYBIND11_MODULE(csfa, m) {
   m.def("evaluate", &csfa::python::evaluate, py::arg("mesh"), py::arg("points"), py::arg("step") = 3.0,
         py::arg("rim_band") = 5.0, py::arg("samples") = 0, py::arg("gt_seed") = 1,
         "Coverage, largest gap and over-sampling of N x 3 points against a mesh, as `csfa eval` prints them");
+  m.def("raster", &csfa::python::raster, py::arg("points"), py::arg("normals"), py::arg("spacing") = 3.0,
+        py::kw_only(), py::arg("prefer") = py::none(), py::arg("mesh") = py::none(),
+        "The raster path for the NDT pass through N x 3 points with N x 3 normals, as `csfa raster` makes "
+        "it: a dict of points and normals (W x 3, the waypoints in driving order), segments (K x 3: "
+        "first waypoint, count, row) and metrics (raster.json's figures; coverage needs mesh). spacing: "
+        "the pitch d, mm; prefer: the row direction [dx, dy, dz] (default: the points' principal axis)");
 }

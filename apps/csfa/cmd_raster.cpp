@@ -16,6 +16,7 @@
 #include "csfa/planner/raster_path.h"
 #include "mesh_source.h"
 #include "option_binding.h"
+#include "raster_metrics.h"
 
 namespace csfa::cli {
 namespace {
@@ -43,29 +44,9 @@ std::optional<double> scanStep(const std::filesystem::path& dir) {
 
 nlohmann::json rasterJson(const RasterCommand& c, const RasterPath& r, std::size_t points,
                           const std::optional<CoverageReport>& coverage) {
-  const double d = c.options.spacing;
-  nlohmann::json j;
+  nlohmann::json j = rasterMetricsJson(r, points, c.options.spacing, coverage);
   j["scan"] = c.scan;
-  j["spacing_mm"] = d;
-  j["direction"] = toJson(r.direction);
-  j["direction_source"] = r.directionSource;
-  j["points"] = points;
-  j["waypoints"] = r.points.size();
-  j["length_mm"] = r.length;
-  j["rows"] = r.rows;
-  j["segments"] = r.segments.size();
-  j["parts"] = r.parts;
-  j["charts"] = r.charts;
-  j["jumps"] = r.jumps;
-  j["jumps_length_mm"] = r.jumpLength;
-  j["jump_share"] = r.length > 0 ? r.jumpLength / r.length : 0.0;
-  j["max_spacing_mm"] = r.maxRowSpacing;
-  j["points_reached"] = r.pointsReached;
-  j["length_over_points_spacing"] = r.length / (double(points) * d);
-  j["length_over_waypoints_spacing"] = r.points.empty() ? 0.0 : r.length / (double(r.points.size()) * d);
   j["mesh"] = coverage ? nlohmann::json(c.mesh.describe()) : nlohmann::json();
-  j["coverage"] = coverage ? nlohmann::json(coverage->coverage) : nlohmann::json();
-  j["coverage_raster"] = coverage ? nlohmann::json(coverage->rasterCoverage) : nlohmann::json();
   nlohmann::json options;
   RasterOptions written = c.options;
   describeFields(written, OptionsJson(options));

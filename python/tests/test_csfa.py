@@ -95,6 +95,29 @@ def test_scan_equals_cli_files(tmp_path, plate_scan):
 
 
 @needs_cli
+def test_raster_equals_cli_raster(tmp_path, plate):
+    scan = cli_scan(tmp_path, "--piece", "flat_plate", "--step", "3", "--kappa", "0")
+    out = tmp_path / "raster"
+    subprocess.run([CLI, "raster", "--quiet", "--scan", str(scan), "--piece", "flat_plate", "--out", str(out)],
+                   check=True, stdout=subprocess.DEVNULL)
+    rows = ply_rows(scan / "points.ply")
+    cloud = np.array([[float(x) for x in row.split()] for row in rows])
+    r = csfa.raster(cloud[:, :3], cloud[:, 3:], 3.0, mesh=plate)
+    lines = (out / "raster.csv").read_text().splitlines()[1:]
+    assert ["%.6f,%.6f,%.6f,%.6f,%.6f,%.6f" % tuple(p) for p in np.hstack([r["points"], r["normals"]])] == lines
+    written = json.loads((out / "raster.json").read_text())
+    for key, value in r["metrics"].items():
+        assert written[key] == value, key
+    assert r["segments"].shape == (written["segments"], 3)
+    assert r["segments"][:, 1].sum() == written["waypoints"]
+    with pytest.raises(csfa.ParameterError) as e:
+        csfa.raster(cloud[:, :3], cloud[:, 3:], 3.0, prefer=[0, 0, 0])
+    assert e.value.option == "prefer"
+    with pytest.raises(csfa.Error, match="normals"):
+        csfa.raster(cloud[:, :3], cloud[:5, 3:], 3.0)
+
+
+@needs_cli
 def test_versions_are_the_clis(tmp_path):
     out = cli_scan(tmp_path, "--piece", "flat_plate", "--step", "20", "--kappa", "0")
     assert csfa.versions == json.loads((out / "run.json").read_text())["versions"]
