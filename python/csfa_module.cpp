@@ -149,10 +149,18 @@ py::dict raster(const py::handle& points, const py::handle& normals, double spac
   RasterOptions o;
   o.spacing = spacing;
   if (!prefer.is_none()) {
-    const std::vector<double> v = prefer.cast<std::vector<double>>();
+    std::vector<double> v;
+    try {
+      if (py::isinstance<py::str>(prefer)) throw py::cast_error();
+      v = prefer.cast<std::vector<double>>();
+    } catch (const py::cast_error&) {
+      throw py::type_error("raster(): prefer must be a sequence of 3 numbers [dx, dy, dz]");
+    }
     if (v.size() != 3) throw ParameterError("prefer", "expected 3 numbers DX, DY, DZ");
     o.prefer = Eigen::Vector3d(v[0], v[1], v[2]);
   }
+  if (!mesh.is_none() && !py::isinstance<TriangleMesh>(mesh))
+    throw py::type_error("raster(): mesh must be a csfa.Mesh (csfa.make_piece, csfa.load_mesh) or None");
   const TriangleMesh* part = mesh.is_none() ? nullptr : &mesh.cast<const TriangleMesh&>();
   RasterPath r;
   std::optional<CoverageReport> coverage;

@@ -115,6 +115,9 @@ def test_raster_equals_cli_raster(tmp_path, plate):
     assert e.value.option == "prefer"
     with pytest.raises(csfa.Error, match="normals"):
         csfa.raster(cloud[:, :3], cloud[:5, 3:], 3.0)
+    for bad in (dict(prefer="1,0,0"), dict(prefer=1.0), dict(mesh="flat_plate")):
+        with pytest.raises(TypeError, match=next(iter(bad))):
+            csfa.raster(cloud[:, :3], cloud[:, 3:], 3.0, **bad)
 
 
 @needs_cli
