@@ -1,7 +1,7 @@
 // Google Benchmark view of the workloads in workloads.h: visited-memory backends on a recorded bowl
-// trace, EmbreeScene::intersect3 vs three intersect() calls, and full CSFA steps (on the bowl, and on
-// the large plate: *_Plate_*). The JSON report (report.cpp) holds the target numbers; this is for
-// profiling one piece at a time:
+// trace, EmbreeScene::intersect3 vs three intersect() calls, full CSFA steps (on the bowl, and on the
+// large plate: *_Plate_*), and the raster's fit (Raster_Grid). The JSON report (report.cpp) holds the
+// target numbers; this is for profiling one piece at a time:
 //   build/bin/csfa_microbench --benchmark_filter=Memory
 #include <benchmark/benchmark.h>
 
@@ -12,6 +12,7 @@
 #include <random>
 
 #include "csfa/metrics/accuracy.h"
+#include "csfa/planner/raster_path.h"
 #include "workloads.h"
 
 namespace csfa::bench {
@@ -186,6 +187,23 @@ void errorStatsBench(benchmark::State& state, bool radix) {
 }
 BENCHMARK_CAPTURE(errorStatsBench, ErrorStats_Radix, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(errorStatsBench, ErrorStats_StdSort, false)->Unit(benchmark::kMillisecond);
+
+// `csfa raster`'s fit on a flat square grid of side x side points at pitch d = 1 mm (one chart): how
+// the raster grows with the cloud (README, "Raster path"); items are points.
+void rasterBench(benchmark::State& state) {
+  const auto side = static_cast<int>(state.range(0));
+  std::vector<Eigen::Vector3d> points, normals;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      points.emplace_back(i, j, 0.0);
+      normals.emplace_back(Eigen::Vector3d::UnitZ());
+    }
+  RasterOptions o;
+  o.spacing = 1.0;
+  for (auto _ : state) benchmark::DoNotOptimize(rasterPath(points, normals, o).points.size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * points.size()));
+}
+BENCHMARK(rasterBench)->Name("Raster_Grid")->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace csfa::bench
