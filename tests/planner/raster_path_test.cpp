@@ -185,6 +185,41 @@ TEST(RasterPath, RowsReachTheRegionsEdge) {
   EXPECT_EQ(r.pointsReached, 1.0);
 }
 
+// A part of more than fitPoints points is fitted in tiles and stitched. On flat ground (developable)
+// the tiles' coordinates are the whole part's: a 230 x 230 grid in tiles of at most 1000 points (64
+// tiles) gives the untiled raster's waypoints, to 1e-3 mm. On the curved aerofoil the raster keeps its
+// figures.
+TEST(RasterPath, TiledFitsGiveTheWholePartsRaster) {
+  std::vector<Eigen::Vector3d> p, n;
+  for (int i = 0; i < 230; ++i)
+    for (int j = 0; j < 230; ++j) {
+      p.emplace_back(0.5 * i + 0.01 * std::sin(0.7 * j), 0.5 * j, 0.0);
+      n.emplace_back(Eigen::Vector3d::UnitZ());
+    }
+  RasterOptions o;
+  o.spacing = 1.5;
+  const RasterPath whole = rasterPath(p, n, o);
+  o.fitPoints = 1000;
+  const RasterPath tiled = rasterPath(p, n, o);
+  ASSERT_EQ(tiled.points.size(), whole.points.size());
+  EXPECT_EQ(tiled.segments.size(), whole.segments.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < whole.points.size(); ++i)
+    worst = std::max(worst, (tiled.points[i] - whole.points[i]).norm());
+  EXPECT_LT(worst, 1e-3);  // the fits' ridge term shrinks the whole part's coordinates by ~1e-4 mm
+
+  const ScanResult& s = scanOf("aerofoil");
+  RasterOptions a;
+  a.spacing = 3.0;
+  const RasterPath one = rasterPath(s.points, s.normals, a);
+  a.fitPoints = 1000;
+  const RasterPath tiles = rasterPath(s.points, s.normals, a);
+  EXPECT_EQ(tiles.pointsReached, one.pointsReached);
+  EXPECT_NEAR(double(tiles.points.size()), double(one.points.size()), 0.01 * double(one.points.size()));
+  EXPECT_LE(tiles.maxRowSpacing, 1.5 * 3.0);
+  EXPECT_LE(tiles.jumps, one.jumps + 5);
+}
+
 TEST(RasterPath, DefaultDirectionIsThePrincipalAxisOrTheLongestWorldAxis) {
   std::vector<Eigen::Vector3d> line;
   for (int i = 0; i < 50; ++i) line.emplace_back(0.3 * i, i, 0.01 * (i % 3));

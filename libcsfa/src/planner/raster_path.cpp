@@ -1,5 +1,7 @@
 #include "csfa/planner/raster_path.h"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Sparse>
 #include <algorithm>
@@ -26,6 +28,8 @@ void validate(const RasterOptions& o) {
     throw ParameterError("link_radius", "must be in [1, 5] steps, got " + formatNumber(o.linkRadius));
   if (o.neighbours < 4 || o.neighbours > 32)
     throw ParameterError("neighbours", "must be in [4, 32], got " + std::to_string(o.neighbours));
+  if (o.fitPoints < 1000 || o.fitPoints > 100'000'000)
+    throw ParameterError("fit_points", "must be in [1000, 1e8], got " + std::to_string(o.fitPoints));
 }
 
 namespace {
@@ -117,6 +121,105 @@ void fitCoordinates(const std::vector<Eigen::Vector3d>& p, const std::vector<Eig
   for (Eigen::Index i = 0; i < n; ++i) {
     u[members[static_cast<std::size_t>(i)]] = su[i];
     v[members[static_cast<std::size_t>(i)]] = sv[i];
+  }
+}
+
+// The edge's row and cross offsets (as fitCoordinates fits them).
+Eigen::Vector2d edgeOffsets(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& t,
+                            const std::vector<Eigen::Vector3d>& c, std::size_t i, std::size_t j) {
+  const Eigen::Vector3d delta = p[j] - p[i];
+  return {(t[i] + t[j]).normalized().dot(delta), (c[i] + c[j]).normalized().dot(delta)};
+}
+
+// Local indices `ids` (into `members`) cut into tiles of at most `most`: halved at the median along the
+// longest axis of their box (ties by index), in turn. Appends each tile's ids to `tiles`.
+void cutTiles(const std::vector<Eigen::Vector3d>& p, const std::vector<std::size_t>& members,
+              std::vector<std::size_t> ids, std::size_t most, std::vector<std::vector<std::size_t>>& tiles) {
+  if (ids.size() <= most) {
+    tiles.push_back(std::move(ids));
+    return;
+  }
+  Eigen::Vector3d lo = p[members[ids[0]]], hi = lo;
+  for (const std::size_t a : ids) {
+    lo = lo.cwiseMin(p[members[a]]);
+    hi = hi.cwiseMax(p[members[a]]);
+  }
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const auto mid = ids.begin() + static_cast<std::ptrdiff_t>(ids.size() / 2);
+  std::nth_element(ids.begin(), mid, ids.end(), [&](std::size_t a, std::size_t b) {
+    const double pa = p[members[a]][axis], pb = p[members[b]][axis];
+    return pa != pb ? pa < pb : a < b;
+  });
+  cutTiles(p, members, std::vector<std::size_t>(ids.begin(), mid), most, tiles);
+  cutTiles(p, members, std::vector<std::size_t>(mid, ids.end()), most, tiles);
+}
+
+// fitCoordinates for a part of more than `most` points (RasterOptions::fitPoints): each tile fitted
+// alone, then one constant per block (a tile's connected piece) for u and one for v, fitted by least
+// squares to the edges between blocks (sum over them of (c_b - c_a + u_b - u_a - du)^2, a tiny ridge for
+// the free constant), added to the block's coordinates.
+void fitInTiles(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& t,
+                const std::vector<Eigen::Vector3d>& c, const std::vector<std::size_t>& members,
+                const std::vector<Edge>& edges, std::size_t most, std::vector<double>& u,
+                std::vector<double>& v) {
+  std::vector<std::size_t> all(members.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  std::vector<std::vector<std::size_t>> tiles;
+  cutTiles(p, members, std::move(all), most, tiles);
+  std::vector<std::size_t> tileOf(members.size()), at(members.size());
+  for (std::size_t k = 0; k < tiles.size(); ++k)
+    for (std::size_t i = 0; i < tiles[k].size(); ++i) {
+      tileOf[tiles[k][i]] = k;
+      at[tiles[k][i]] = i;
+    }
+  std::vector<std::vector<Edge>> tileEdges(tiles.size());
+  for (const auto& [a, b] : edges)
+    if (tileOf[a] == tileOf[b]) tileEdges[tileOf[a]].emplace_back(at[a], at[b]);
+  // The tiles' fits, in parallel (each writes its own points' u and v only); then the blocks: the
+  // connected pieces of the tiles, numbered tile by tile.
+  std::vector<std::vector<std::size_t>> pieceOf(tiles.size());
+  std::vector<std::size_t> pieceCount(tiles.size(), 0);
+  tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t k) {
+    std::vector<std::size_t> tileMembers(tiles[k].size());
+    for (std::size_t i = 0; i < tiles[k].size(); ++i) tileMembers[i] = members[tiles[k][i]];
+    fitCoordinates(p, t, c, tileMembers, tileEdges[k], u, v);
+    pieceOf[k] = components(tiles[k].size(), tileEdges[k], pieceCount[k]);
+  });
+  std::vector<std::size_t> blockOf(members.size());
+  std::size_t blocks = 0;
+  for (std::size_t k = 0; k < tiles.size(); ++k) {
+    for (std::size_t i = 0; i < tiles[k].size(); ++i) blockOf[tiles[k][i]] = blocks + pieceOf[k][i];
+    blocks += pieceCount[k];
+  }
+  const auto nb = static_cast<Eigen::Index>(blocks);
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd bu = Eigen::VectorXd::Zero(nb), bv = Eigen::VectorXd::Zero(nb);
+  for (const auto& [a, b] : edges) {
+    const auto ka = static_cast<Eigen::Index>(blockOf[a]), kb = static_cast<Eigen::Index>(blockOf[b]);
+    if (ka == kb) continue;
+    const std::size_t i = members[a], j = members[b];
+    const Eigen::Vector2d o = edgeOffsets(p, t, c, i, j);
+    const double ru = o.x() - (u[j] - u[i]), rv = o.y() - (v[j] - v[i]);  // wanted c_b - c_a
+    triplets.emplace_back(ka, ka, 1.0);
+    triplets.emplace_back(kb, kb, 1.0);
+    triplets.emplace_back(ka, kb, -1.0);
+    triplets.emplace_back(kb, ka, -1.0);
+    bu[kb] += ru;
+    bu[ka] -= ru;
+    bv[kb] += rv;
+    bv[ka] -= rv;
+  }
+  for (Eigen::Index k = 0; k < nb; ++k) triplets.emplace_back(k, k, 1e-9);
+  Eigen::SparseMatrix<double> L(nb, nb);
+  L.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
+  if (solver.info() != Eigen::Success)
+    throw InputError("raster: the tiles' coordinates could not be stitched");
+  const Eigen::VectorXd su = solver.solve(bu), sv = solver.solve(bv);
+  for (std::size_t a = 0; a < members.size(); ++a) {
+    u[members[a]] += su[static_cast<Eigen::Index>(blockOf[a])];
+    v[members[a]] += sv[static_cast<Eigen::Index>(blockOf[a])];
   }
 }
 
@@ -402,7 +505,10 @@ std::vector<Piece> piecesOf(const std::vector<Eigen::Vector3d>& points, const st
   std::vector<double> u(points.size()), v(points.size());
   std::vector<Piece> pieces;
   for (std::size_t q = 0; q < partCount; ++q) {
-    fitCoordinates(points, t, c, members[q], partEdges[q], u, v);
+    if (members[q].size() > options.fitPoints)
+      fitInTiles(points, t, c, members[q], partEdges[q], options.fitPoints, u, v);
+    else
+      fitCoordinates(points, t, c, members[q], partEdges[q], u, v);
     std::size_t rows = 0;
     std::vector<Piece> more =
         partSegments(points, n, t, c, members[q], u, v, options.spacing, options.gapRadius, out.rows, rows);

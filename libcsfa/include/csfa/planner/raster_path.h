@@ -25,6 +25,12 @@
 // nearest (with the sign), each chart's parts are parametrised on their own, with rows along the
 // reference projected off the chart's axis, and their segments are driven as one raster. The charts
 // are kept when they reach more of the points; the seams between them cost jumps.
+// Large parts. The fit of a part is a sparse Cholesky factorisation, whose cost grows faster than the
+// part. A part of more than `fitPoints` points is cut into tiles of at most that many (halved at the
+// median along the longest axis of their box, in turn), and each tile is fitted alone (in parallel).
+// The tiles' coordinates are then stitched by one constant per tile and connected piece of it, fitted
+// by least squares to the graph's edges between them. On a developable part the result is the whole
+// part's fit; elsewhere it spreads the stretch tile by tile.
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
@@ -38,10 +44,12 @@ struct RasterOptions {
   std::optional<Eigen::Vector3d> prefer;  // row direction, projected into each tangent plane; finite,
                                           // non-zero, not along the normal everywhere; default none:
                                           // the cloud's principal axis (see rasterDirection)
-  double gapRadius = 1.05;     // a waypoint needs a discovered point within this many d: one step (the
-                               // coverage radius) and 5 % for noise and chords; [0.5, 1.5]
-  double linkRadius = 2.0;     // graph neighbours lie within this many d; [1, 5]
-  std::size_t neighbours = 8;  // k of the neighbour graph; [4, 32]
+  double gapRadius = 1.05;        // a waypoint needs a discovered point within this many d: one step (the
+                                  // coverage radius) and 5 % for noise and chords; [0.5, 1.5]
+  double linkRadius = 2.0;        // graph neighbours lie within this many d; [1, 5]
+  std::size_t neighbours = 8;     // k of the neighbour graph; [4, 32]
+  std::size_t fitPoints = 50000;  // a part of more points is fitted in tiles of at most this many,
+                                  // stitched by one constant per tile (above); [1000, 1e8]
 };
 void validate(const RasterOptions& options);  // throws ParameterError naming the option
 
