@@ -88,47 +88,63 @@ std::vector<std::size_t> components(std::size_t n, const std::vector<Edge>& edge
   return label;
 }
 
-// Least-squares fields u, v over one part's points (global indices `members`, local edges): u_j - u_i =
-// t_ij . (p_j - p_i), v_j - v_i = c_ij . (p_j - p_i), with t_ij, c_ij the two ends' directions averaged.
-// A tiny ridge term fixes the free constant (the right-hand side has zero sum, so the mean is ~0).
-void fitCoordinates(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& t,
-                    const std::vector<Eigen::Vector3d>& c, const std::vector<std::size_t>& members,
-                    const std::vector<Edge>& edges, std::vector<double>& u, std::vector<double>& v) {
-  const auto n = static_cast<Eigen::Index>(members.size());
+// The edge's row and cross offsets: t_ij . (p_j - p_i) and c_ij . (p_j - p_i), with t_ij, c_ij the two
+// ends' directions averaged.
+Eigen::Vector2d edgeOffsets(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& t,
+                            const std::vector<Eigen::Vector3d>& c, std::size_t i, std::size_t j) {
+  const Eigen::Vector3d delta = p[j] - p[i];
+  return {(t[i] + t[j]).normalized().dot(delta), (c[i] + c[j]).normalized().dot(delta)};
+}
+
+// x_b - x_a wanted to be `offset` (for u and for v).
+struct Difference {
+  Eigen::Index a = 0, b = 0;
+  Eigen::Vector2d offset;
+};
+
+// Least squares over n unknowns for u and v at once: the sum over the differences of
+// (x_b - x_a - offset)^2, with a tiny ridge term fixing the free constant (the right-hand side has zero
+// sum, so the mean is ~0). `what` names the fit in the error.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> fitDifferences(Eigen::Index n,
+                                                           const std::vector<Difference>& diffs,
+                                                           const char* what) {
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::VectorXd bu = Eigen::VectorXd::Zero(n), bv = Eigen::VectorXd::Zero(n);
-  for (const auto& [a, b] : edges) {
-    const std::size_t i = members[a], j = members[b];
-    const Eigen::Vector3d delta = p[j] - p[i];
-    const double du = (t[i] + t[j]).normalized().dot(delta), dv = (c[i] + c[j]).normalized().dot(delta);
-    const auto ia = static_cast<Eigen::Index>(a), ib = static_cast<Eigen::Index>(b);
-    triplets.emplace_back(ia, ia, 1.0);
-    triplets.emplace_back(ib, ib, 1.0);
-    triplets.emplace_back(ia, ib, -1.0);
-    triplets.emplace_back(ib, ia, -1.0);
-    bu[ib] += du;
-    bu[ia] -= du;
-    bv[ib] += dv;
-    bv[ia] -= dv;
+  for (const Difference& e : diffs) {
+    triplets.emplace_back(e.a, e.a, 1.0);
+    triplets.emplace_back(e.b, e.b, 1.0);
+    triplets.emplace_back(e.a, e.b, -1.0);
+    triplets.emplace_back(e.b, e.a, -1.0);
+    bu[e.b] += e.offset.x();
+    bu[e.a] -= e.offset.x();
+    bv[e.b] += e.offset.y();
+    bv[e.a] -= e.offset.y();
   }
   for (Eigen::Index i = 0; i < n; ++i) triplets.emplace_back(i, i, 1e-9);
   Eigen::SparseMatrix<double> L(n, n);
   L.setFromTriplets(triplets.begin(), triplets.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
   if (solver.info() != Eigen::Success)
-    throw InputError("raster: the surface coordinates could not be fitted");
-  const Eigen::VectorXd su = solver.solve(bu), sv = solver.solve(bv);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    u[members[static_cast<std::size_t>(i)]] = su[i];
-    v[members[static_cast<std::size_t>(i)]] = sv[i];
-  }
+    throw InputError(std::string("raster: ") + what + " could not be fitted");
+  return {solver.solve(bu), solver.solve(bv)};
 }
 
-// The edge's row and cross offsets (as fitCoordinates fits them).
-Eigen::Vector2d edgeOffsets(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& t,
-                            const std::vector<Eigen::Vector3d>& c, std::size_t i, std::size_t j) {
-  const Eigen::Vector3d delta = p[j] - p[i];
-  return {(t[i] + t[j]).normalized().dot(delta), (c[i] + c[j]).normalized().dot(delta)};
+// Least-squares fields u, v over one part's points (global indices `members`, local edges): u_j - u_i =
+// t_ij . (p_j - p_i), v_j - v_i = c_ij . (p_j - p_i) (edgeOffsets).
+void fitCoordinates(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& t,
+                    const std::vector<Eigen::Vector3d>& c, const std::vector<std::size_t>& members,
+                    const std::vector<Edge>& edges, std::vector<double>& u, std::vector<double>& v) {
+  std::vector<Difference> diffs;
+  diffs.reserve(edges.size());
+  for (const auto& [a, b] : edges)
+    diffs.push_back({static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b),
+                     edgeOffsets(p, t, c, members[a], members[b])});
+  const auto [su, sv] =
+      fitDifferences(static_cast<Eigen::Index>(members.size()), diffs, "the surface coordinates");
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    u[members[i]] = su[static_cast<Eigen::Index>(i)];
+    v[members[i]] = sv[static_cast<Eigen::Index>(i)];
+  }
 }
 
 // Local indices `ids` (into `members`) cut into tiles of at most `most`: halved at the median along the
@@ -192,31 +208,14 @@ void fitInTiles(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::
     for (std::size_t i = 0; i < tiles[k].size(); ++i) blockOf[tiles[k][i]] = blocks + pieceOf[k][i];
     blocks += pieceCount[k];
   }
-  const auto nb = static_cast<Eigen::Index>(blocks);
-  std::vector<Eigen::Triplet<double>> triplets;
-  Eigen::VectorXd bu = Eigen::VectorXd::Zero(nb), bv = Eigen::VectorXd::Zero(nb);
+  std::vector<Difference> between;
   for (const auto& [a, b] : edges) {
-    const auto ka = static_cast<Eigen::Index>(blockOf[a]), kb = static_cast<Eigen::Index>(blockOf[b]);
-    if (ka == kb) continue;
+    if (blockOf[a] == blockOf[b]) continue;
     const std::size_t i = members[a], j = members[b];
-    const Eigen::Vector2d o = edgeOffsets(p, t, c, i, j);
-    const double ru = o.x() - (u[j] - u[i]), rv = o.y() - (v[j] - v[i]);  // wanted c_b - c_a
-    triplets.emplace_back(ka, ka, 1.0);
-    triplets.emplace_back(kb, kb, 1.0);
-    triplets.emplace_back(ka, kb, -1.0);
-    triplets.emplace_back(kb, ka, -1.0);
-    bu[kb] += ru;
-    bu[ka] -= ru;
-    bv[kb] += rv;
-    bv[ka] -= rv;
+    const Eigen::Vector2d wanted = edgeOffsets(p, t, c, i, j) - Eigen::Vector2d(u[j] - u[i], v[j] - v[i]);
+    between.push_back({static_cast<Eigen::Index>(blockOf[a]), static_cast<Eigen::Index>(blockOf[b]), wanted});
   }
-  for (Eigen::Index k = 0; k < nb; ++k) triplets.emplace_back(k, k, 1e-9);
-  Eigen::SparseMatrix<double> L(nb, nb);
-  L.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
-  if (solver.info() != Eigen::Success)
-    throw InputError("raster: the tiles' coordinates could not be stitched");
-  const Eigen::VectorXd su = solver.solve(bu), sv = solver.solve(bv);
+  const auto [su, sv] = fitDifferences(static_cast<Eigen::Index>(blocks), between, "the tiles' coordinates");
   for (std::size_t a = 0; a < members.size(); ++a) {
     u[members[a]] += su[static_cast<Eigen::Index>(blockOf[a])];
     v[members[a]] += sv[static_cast<Eigen::Index>(blockOf[a])];
