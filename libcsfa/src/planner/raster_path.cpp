@@ -472,16 +472,17 @@ Eigen::Vector3d rasterDirection(const std::vector<Eigen::Vector3d>& points, std:
 namespace {
 
 // Row and cross directions of point i for reference `dir`; where `dir` is (nearly) along the normal, the
-// Gram-Schmidt frame's x stands in (counted in `along`).
-void rowFrame(const Eigen::Vector3d& dir, const Eigen::Vector3d& n, Eigen::Vector3d& t, Eigen::Vector3d& c,
-              std::size_t& along) {
+// Gram-Schmidt frame's x stands in, and the answer is true.
+bool rowFrame(const Eigen::Vector3d& dir, const Eigen::Vector3d& n, Eigen::Vector3d& t, Eigen::Vector3d& c) {
+  bool along = false;
   Eigen::Vector3d a = dir - dir.dot(n) * n;
   if (a.norm() < 0.1) {
-    ++along;
+    along = true;
     a = tangentFrame(n).x;
   }
   t = a.normalized();
   c = n.cross(t);
+  return along;
 }
 
 // The raster pieces of a cloud whose points carry row and cross directions t, c, over the graph
@@ -567,7 +568,7 @@ RasterPath rasterPath(const std::vector<Eigen::Vector3d>& points, const std::vec
   // One chart per connected part: every point's rows along the reference.
   std::vector<Eigen::Vector3d> t(points.size()), c(points.size());
   std::size_t along = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) rowFrame(out.direction, n[i], t[i], c[i], along);
+  for (std::size_t i = 0; i < points.size(); ++i) along += rowFrame(out.direction, n[i], t[i], c[i]) ? 1 : 0;
   if (options.prefer && along == points.size())
     throw ParameterError("prefer", "lies along the surface normal at every point: no row direction");
   const std::vector<Edge> edges = neighbourGraph(points, options.neighbours, options.linkRadius * d);
@@ -582,10 +583,9 @@ RasterPath rasterPath(const std::vector<Eigen::Vector3d>& points, const std::vec
   charts.direction = out.direction;
   charts.directionSource = out.directionSource;
   std::vector<int> chart(points.size());
-  std::size_t unused = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     chart[i] = chartOf(n[i]);
-    rowFrame(chartDirection(chart[i], out.direction), n[i], t[i], c[i], unused);
+    rowFrame(chartDirection(chart[i], out.direction), n[i], t[i], c[i]);
   }
   std::vector<Edge> within;
   for (const Edge& e : edges)
