@@ -36,9 +36,11 @@ const CommandRegistration kEval{
       return [a] {
         const CoverageOptions options{a->step, a->rimBand, a->samples, a->seed};
         validate(options);  // before the mesh and the points are read
-        const TriangleMesh mesh = a->mesh.load();
+        const TriangleMesh mesh = a->mesh.load(a->step);
         const auto cloud = readPointCloud(a->points);
         const CoverageReport r = evaluateCoverage(mesh, cloud, options);
+        if (const auto w = coverageWarning(r, options.rimBand))
+          std::cerr << "csfa: " << *w << " (--rim-band sets the band)\n";
         nlohmann::json j = toJson(r);
         j["step_mm"] = a->step;
         std::cout << j.dump(2) << "\n";

@@ -17,6 +17,7 @@
 #include "mesh_source.h"
 #include "option_binding.h"
 #include "raster_metrics.h"
+#include "scan_metrics.h"
 
 namespace csfa::cli {
 namespace {
@@ -84,7 +85,7 @@ void run(RasterCommand& c) {
   if (cloud.points.empty()) throw InputError(ply.string() + ": no points");
   const bool withMesh = !c.mesh.file.empty() || !c.mesh.piece.empty();
   std::optional<TriangleMesh> mesh;
-  if (withMesh) mesh = c.mesh.load();
+  if (withMesh) mesh = c.mesh.load(c.options.spacing);
 
   StagedFolder folder(c.out);
   const RasterPath r = rasterPath(cloud.points, cloud.normals, c.options);
@@ -106,6 +107,9 @@ void run(RasterCommand& c) {
     progress("raster: warning: the rows reach only " + formatNumber(100.0 * r.pointsReached) +
              " % of the scan's points (within d of a waypoint): the row direction " + describe(r) +
              " cannot be kept across this surface; try another --prefer");
+  if (coverage)
+    if (const auto w = coverageWarning(*coverage, CoverageOptions().rimBand))
+      std::cerr << "csfa: " << *w << "\n";
   nlohmann::json brief;
   for (const char* key : {"waypoints", "length_mm", "rows", "segments", "jumps", "jumps_length_mm",
                           "max_spacing_mm", "length_over_points_spacing", "points_reached", "coverage"})

@@ -33,7 +33,7 @@ void run(ReplayCommand& c) {
   std::vector<ReadingRecord> log = readReadingsCsv(c.readings);
   const bool withMesh = !c.mesh.file.empty() || !c.mesh.piece.empty();
   std::optional<TriangleMesh> mesh;
-  if (withMesh) mesh = c.mesh.load();
+  if (withMesh) mesh = c.mesh.load(o.step);
   o.evaluate = withMesh;
   const ResolvedPlanner resolved = resolvePlanner(o, mesh ? &*mesh : nullptr);
 

@@ -179,6 +179,9 @@ void scanAndPublish(ScanCommand& c, StagedFolder& folder, const TriangleMesh& me
     std::cerr
         << "csfa: warning: the start pose is out of the robot's reach (--base, --joint-min/--joint-max): "
            "nothing was scanned\n";
+  if (o.evaluate)  // the rim band of the scan's coverage is the beam radius (scan/simulated_scan.h)
+    if (const auto w = coverageWarning(s.coverage, o.sensor.beams.beamRadius))
+      std::cerr << "csfa: " << *w << "\n";
   std::cout << metrics.dump() << "\n";
 }
 
@@ -189,7 +192,7 @@ void runFresh(ScanCommand& c, CLI::App& sub) {
     throw ParameterError("checkpoint_every", "must be a whole number of probes >= 1, got 0");
   validate(c.options);         // what needs no mesh, before loading it
   StagedFolder folder(c.out);  // checks --out before the work starts
-  const TriangleMesh mesh = c.mesh.load();
+  const TriangleMesh mesh = c.mesh.load(c.options.step);
   progress("scan: " + c.mesh.describe() + ": " + std::to_string(mesh.faces.size()) + " faces");
   if (c.checkpoint.every == 0) return scanAndPublish(c, folder, mesh, nullptr, {});
   const fs::path where = folder.createCheckpointFolder();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <iostream>
 #include <map>
+#include <optional>
 
 #include "command.h"
 #include "csfa/io/scan_files.h"
@@ -48,18 +49,33 @@ void writeCase(const SpecCase& c, const SimulatedScan& s, const TriangleMesh& me
   folder.commit();
 }
 
+// The cases of a local run not yet finished under `out`, and their meshes (loaded once each).
+struct LocalRun {
+  std::vector<const SpecCase*> todo;
+  std::map<std::string, TriangleMesh> meshes;  // by MeshSource::describe()
+};
+
+// Loads the meshes and checks each case's part against its step, before anything is written: a mesh
+// that cannot be read, or a part in another unit, ends the sweep with nothing written.
+LocalRun prepareLocal(const SweepPlan& plan, const fs::path& out) {
+  LocalRun run;
+  for (const SpecCase& c : plan.cases)
+    if (!holdsCase(out / c.folder, c)) run.todo.push_back(&c);
+  for (const SpecCase* c : run.todo)
+    if (!run.meshes.count(c->mesh.describe())) run.meshes.emplace(c->mesh.describe(), c->mesh.load());
+  for (const SpecCase* c : run.todo)
+    c->mesh.checkPartSize(run.meshes.at(c->mesh.describe()), c->options.step);
+  return run;
+}
+
 // Runs the cases not yet finished in batches of a few per core, writing each batch's folders before
 // the next starts, so an interrupted sweep keeps what it finished.
-void runLocal(const SweepPlan& plan, const fs::path& out) {
-  std::vector<const SpecCase*> todo;
-  for (const SpecCase& c : plan.cases)
-    if (!holdsCase(out / c.folder, c)) todo.push_back(&c);
+void runLocal(const SweepPlan& plan, const LocalRun& run, const fs::path& out) {
+  const std::vector<const SpecCase*>& todo = run.todo;
+  const std::map<std::string, TriangleMesh>& meshes = run.meshes;
   progress("sweep: " + std::to_string(plan.cases.size()) + " cases, " +
            std::to_string(plan.cases.size() - todo.size()) + " finished, " + std::to_string(todo.size()) +
            " to run");
-  std::map<std::string, TriangleMesh> meshes;
-  for (const SpecCase* c : todo)
-    if (!meshes.count(c->mesh.describe())) meshes.emplace(c->mesh.describe(), c->mesh.load());
   const std::size_t batch = 2 * static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
   for (std::size_t first = 0; first < todo.size(); first += batch) {
     const std::size_t last = std::min(todo.size(), first + batch);
@@ -113,6 +129,8 @@ void run(const SweepCommand& c) {
   std::string jobs, slurm;
   for (const SpecCase& sc : plan.cases) jobs += commandText(sc, out) + "\n";
   if (!c.slurm.empty()) slurm = slurmScript(plan, out, c.slurmTasks);
+  const bool local = c.jobs.empty() && c.slurm.empty();
+  const std::optional<LocalRun> prepared = local ? std::optional(prepareLocal(plan, out)) : std::nullopt;
   fs::create_directories(out);
   writeText(out / "sweep_spec.json", plan.spec.dump(2) + "\n");
   if (!c.jobs.empty()) writeText(c.jobs, jobs);
@@ -124,7 +142,7 @@ void run(const SweepCommand& c) {
     progress("sweep: " + std::to_string(plan.cases.size()) + " cases emitted");
     return;
   }
-  runLocal(plan, out);
+  runLocal(plan, *prepared, out);
   collect(out);
 }
 

@@ -1,5 +1,7 @@
 #include "mesh_source.h"
 
+#include <sstream>
+
 #include "command.h"
 #include "csfa/error.h"
 #include "csfa/io/versions.h"
@@ -27,6 +29,23 @@ TriangleMesh MeshSource::load() const {
     progress("warning: " + file + ": dropped " + std::to_string(r.droppedDegenerateFaces) +
              " degenerate faces");
   return std::move(r.mesh);
+}
+
+TriangleMesh MeshSource::load(double step) const {
+  TriangleMesh mesh = load();
+  checkPartSize(mesh, step);
+  return mesh;
+}
+
+void MeshSource::checkPartSize(const TriangleMesh& mesh, double step) const {
+  const Aabb box = boundingBox(mesh);
+  const double across = (box.max - box.min).norm();
+  if (!(across < step)) return;
+  std::ostringstream s;
+  s << describe() << ": the part is " << across << " mm across (its box's diagonal), less than one step ("
+    << step << " mm)";
+  if (piece.empty()) s << ": is the file in another unit? --scale converts to mm (1000 from m, 25.4 from in)";
+  throw InputError(s.str());
 }
 
 std::string MeshSource::describe() const { return piece.empty() ? file : "piece:" + piece; }

@@ -20,6 +20,11 @@ struct MeshSource {
   void addOptions(CLI::App& sub);
   // Loads and validates; warns on stderr about dropped degenerate faces. Throws InputError.
   TriangleMesh load() const;
+  // The same, and refuses a part less than one step `step` (mm) across: a file in metres, say, whose
+  // part would take one probe or none. Throws InputError naming the size and --scale.
+  TriangleMesh load(double step) const;
+  // Throws as load(step) does, for a mesh loaded before the step was known (a sweep's shared meshes).
+  void checkPartSize(const TriangleMesh& mesh, double step) const;
   std::string describe() const;  // "file.stl" or "piece:bowl"
 };
 

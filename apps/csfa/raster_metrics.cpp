@@ -23,8 +23,10 @@ nlohmann::json rasterMetricsJson(const RasterPath& r, std::size_t points, double
   j["points_reached"] = r.pointsReached;
   j["length_over_points_spacing"] = r.length / (double(points) * d);
   j["length_over_waypoints_spacing"] = r.points.empty() ? 0.0 : r.length / (double(r.points.size()) * d);
-  j["coverage"] = coverage ? nlohmann::json(coverage->coverage) : nlohmann::json();
-  j["coverage_raster"] = coverage ? nlohmann::json(coverage->rasterCoverage) : nlohmann::json();
+  // Null without a mesh, and when every sample lies in the rim band (as metrics.json's, scan_metrics.h).
+  const bool counted = coverage && coverage->effectiveSamples() > 0;
+  j["coverage"] = counted ? nlohmann::json(coverage->coverage) : nlohmann::json();
+  j["coverage_raster"] = counted ? nlohmann::json(coverage->rasterCoverage) : nlohmann::json();
   return j;
 }
 

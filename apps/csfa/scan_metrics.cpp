@@ -1,17 +1,20 @@
 #include "scan_metrics.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "csfa/planner/online_curvature.h"
 
 namespace csfa::cli {
 
 nlohmann::json toJson(const CoverageReport& r) {
+  const bool none = r.samples > 0 && r.effectiveSamples() == 0;  // every sample in the rim band
+  const auto inner = [none](double v) { return none ? nlohmann::json() : nlohmann::json(v); };
   return {
-      {"coverage", r.coverage},
+      {"coverage", inner(r.coverage)},
       {"coverage_raw", r.rawCoverage},
-      {"coverage_raster", r.rasterCoverage},
-      {"largest_gap_mm", r.largestGap},
+      {"coverage_raster", inner(r.rasterCoverage)},
+      {"largest_gap_mm", inner(r.largestGap)},
       {"largest_gap_raw_mm", r.largestGapRaw},
       {"ground_truth_samples", r.samples},
       {"rim_samples_excluded", r.rimSamples},
@@ -19,6 +22,15 @@ nlohmann::json toJson(const CoverageReport& r) {
       {"points", r.points},
       {"over_sampling", r.overSampling},
   };
+}
+
+std::optional<std::string> coverageWarning(const CoverageReport& r, double rimBand) {
+  if (!(r.samples > 0 && r.effectiveSamples() == 0)) return std::nullopt;
+  std::ostringstream s;
+  s << "warning: every one of the " << r.samples << " ground-truth samples lies within the rim band ("
+    << rimBand << " mm of a boundary edge): the figures that leave the band out (coverage, "
+    << "coverage_raster, largest_gap_mm) are null";
+  return s.str();
 }
 
 namespace {

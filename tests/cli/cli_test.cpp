@@ -148,8 +148,12 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
   std::ofstream(dir_ / "part.xyz") << "0 0 0\n";
   const fs::path plate = dir_ / "plate.stl";
   writeStl(testing::gridPlane(50, 10), plate);
+  const fs::path metres = dir_ / "plate_in_metres.stl";  // 0.1 m across: 0.14 mm in the file's numbers
+  writeStl(testing::gridPlane(0.05, 10), metres);
   const std::vector<BadCase> cases = {
       {"missing file", "scan --mesh /nonexistent/part.stl --kappa 0", "no such file"},
+      {"part in metres", "scan --mesh " + metres.string() + " --kappa 0",
+       "less than one step (3 mm): is the file in another unit? --scale"},
       {"unknown format", "scan --mesh " + (dir_ / "part.xyz").string() + " --kappa 0", "unknown mesh format"},
       {"parse failure", "scan --mesh " + garbage.string() + " --kappa 0", garbage.string()},
       {"non-manifold", "scan --mesh " + nonManifold.string() + " --kappa 0", "non-manifold"},
@@ -282,8 +286,12 @@ TEST_F(Cli, EvalAndCurvatureRefuseWhatScanRefuses) {
   writeStl(
       testing::heightField(20, 20, 2.0, {-20, -20}, [](double x, double y) { return (x * x + y * y) / 100; }),
       cap);
+  const fs::path metres = dir_ / "plate_in_metres.stl";
+  writeStl(testing::gridPlane(0.05, 10), metres);
   const std::vector<BadCase> cases = {
       {"negative gt seed", eval + " --gt-seed -1", "--gt-seed"},
+      {"part in metres", "eval --mesh " + metres.string() + " --points " + cloud.string() + " --step 3",
+       "less than one step"},
       {"huge step", "eval --mesh " + plate.string() + " --points " + cloud.string() + " --step 1e9",
        "--step"},
       {"huge rim band", eval + " --rim-band 1e9", "--rim-band"},
@@ -301,6 +309,35 @@ TEST_F(Cli, EvalAndCurvatureRefuseWhatScanRefuses) {
     EXPECT_FALSE(fs::exists(dir_ / "out")) << c.name;
   }
   EXPECT_EQ(csfa(eval + " --samples 1000", dir_).code, 0);  // the least sample count allowed
+}
+
+TEST_F(Cli, APartWhollyInTheRimBandReportsNullCoverageNotZero) {
+  // Regression: a strip narrower than twice the rim band had every sample excluded, and eval and scan
+  // reported coverage 0 with a largest gap of 0 mm.
+  const fs::path strip = dir_ / "strip.stl";  // 100 x 8 mm: every point within 4 mm of a long edge
+  writeStl(testing::heightField(50, 4, 2.0, {0, 0}, [](double, double) { return 0.0; }), strip);
+  const fs::path cloud = dir_ / "cloud.ply";
+  std::ofstream(cloud) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                          "property float z\nend_header\n50 4 0\n";
+  const std::string eval = "eval --mesh " + strip.string() + " --points " + cloud.string() + " --step 3";
+  const CliRun r = csfa(eval, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("lies within the rim band (5 mm"), std::string::npos) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(r.out);
+  EXPECT_EQ(m["rim_samples_excluded"], m["ground_truth_samples"]);
+  EXPECT_TRUE(m["coverage"].is_null());
+  EXPECT_TRUE(m["coverage_raster"].is_null());
+  EXPECT_TRUE(m["largest_gap_mm"].is_null());
+  // The raw figures count every sample: the one point lies within 3 mm of a few of them only.
+  EXPECT_GT(m["coverage_raw"].get<double>(), 0.0);
+  EXPECT_LT(m["coverage_raw"].get<double>(), 0.2);
+  // A narrower band leaves samples to count, and the figures are numbers again.
+  const CliRun narrow = csfa(eval + " --rim-band 2", dir_);
+  ASSERT_EQ(narrow.code, 0) << narrow.err;
+  EXPECT_TRUE(narrow.err.empty()) << narrow.err;
+  const nlohmann::json n = nlohmann::json::parse(narrow.out);
+  EXPECT_TRUE(n["coverage"].is_number());
+  EXPECT_GT(n["largest_gap_mm"].get<double>(), 40.0);  // the strip's far ends
 }
 
 }  // namespace

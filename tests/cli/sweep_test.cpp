@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "csfa/io/scan_files.h"
+#include "csfa/mesh/load.h"
 #include "support/fixtures.h"
 
 namespace csfa {
@@ -128,6 +129,27 @@ TEST(CliSweep, BadSpecsAreOneLineExitTwoAndWriteNothing) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << spec << " -> " << r.err;
     EXPECT_FALSE(fs::exists(dir / "out") || fs::exists(dir / "jobs.txt")) << spec;
+  }
+}
+
+// Run here, a sweep reads its meshes before it writes anything: one it cannot read, or one whose part is
+// smaller than a step (a file in metres), ends it with one line and nothing written. Regression: the
+// folder and sweep_spec.json were left behind.
+TEST(CliSweep, MeshesAreReadBeforeAnythingIsWritten) {
+  const fs::path dir = testing::freshTempDir("sweep_bad_mesh");
+  put(dir / "garbage.stl", "this is not an stl file at all");
+  writeStl(testing::gridPlane(0.05, 10), dir / "metres.stl");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"meshes": ["garbage.stl"], "online": [true]})", "garbage.stl: cannot parse"},
+      {R"({"meshes": ["metres.stl"], "online": [true], "step": [3]})", "less than one step (3 mm)"},
+  };
+  for (const auto& [spec, message] : cases) {
+    put(dir / "spec.json", spec);
+    const Outcome r = csfa("sweep spec.json --out out --quiet", dir);
+    EXPECT_EQ(r.code, 2) << spec;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << spec << " -> " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << spec;
   }
 }
 
