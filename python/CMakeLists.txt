@@ -5,7 +5,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/csfaWarnings.cmake)
 # same metrics.
 pybind11_add_module(csfa_python NO_EXTRAS csfa_module.cpp scan_options.cpp
   ${PROJECT_SOURCE_DIR}/apps/csfa/option_binding.cpp ${PROJECT_SOURCE_DIR}/apps/csfa/scan_metrics.cpp
-  ${PROJECT_SOURCE_DIR}/apps/csfa/raster_metrics.cpp)
+  ${PROJECT_SOURCE_DIR}/apps/csfa/raster_metrics.cpp
+  ${PROJECT_SOURCE_DIR}/apps/csfa/part_size.cpp)
 set_target_properties(csfa_python PROPERTIES OUTPUT_NAME csfa LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_include_directories(csfa_python PRIVATE ${PROJECT_SOURCE_DIR}/apps/csfa)
 target_link_libraries(csfa_python PRIVATE csfa::csfa csfa::meshes CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -19,6 +19,7 @@
 #include "csfa/metrics/coverage.h"
 #include "csfa/planner/raster_path.h"
 #include "csfa/scan/simulated_scan.h"
+#include "part_size.h"
 #include "raster_metrics.h"
 #include "scan_metrics.h"
 #include "scan_options.h"
@@ -27,6 +28,14 @@ namespace py = pybind11;
 
 namespace csfa::python {
 namespace {
+
+// How a Python user converts a mesh to mm (cli::checkPartSize).
+const char* const kScaleHint = "load_mesh(path, scale=...) converts to mm (1000 from m, 25.4 from in)";
+
+// A RuntimeWarning (csfa's one-line warnings); an error when the warnings filter makes it one.
+void warn(const std::string& message) {
+  if (PyErr_WarnEx(PyExc_RuntimeWarning, message.c_str(), 1) < 0) throw py::error_already_set();
+}
 
 // A scan and what its metrics need; the NumPy arrays of a result are views into `scan`.
 struct ScanHandle {
@@ -112,23 +121,32 @@ std::unique_ptr<ScanHandle> scan(const TriangleMesh& mesh, const py::object& ste
   auto handle = std::make_unique<ScanHandle>();
   SimulatedScanOptions o = scanOptions(options, "scan");
   o.evaluate = evaluate;
+  cli::checkPartSize(mesh, o.step, "mesh", kScaleHint);
   {
     py::gil_scoped_release release;
     handle->scan = simulateScan(mesh, o);
   }
   handle->step = o.step;
   handle->evaluate = evaluate;
+  // The scan's rim band is the beam radius (scan/simulated_scan.h).
+  if (evaluate)
+    if (const auto w = cli::coverageWarning(handle->scan.coverage, o.sensor.beams.beamRadius)) warn(*w);
   return handle;
 }
 
 py::dict evaluate(const TriangleMesh& mesh, const py::handle& points, double step, double rimBand,
                   std::size_t samples, std::uint64_t seed) {
   const std::vector<Eigen::Vector3d> cloud = pointsFrom(points);
-  nlohmann::json j;
+  const CoverageOptions options{step, rimBand, samples, seed};
+  validate(options);
+  cli::checkPartSize(mesh, step, "mesh", kScaleHint);
+  CoverageReport report;
   {
     py::gil_scoped_release release;
-    j = cli::toJson(evaluateCoverage(mesh, cloud, {step, rimBand, samples, seed}));
+    report = evaluateCoverage(mesh, cloud, options);
   }
+  if (const auto w = cli::coverageWarning(report, rimBand)) warn(*w);
+  nlohmann::json j = cli::toJson(report);
   j["step_mm"] = step;
   return jsonToPython(j);
 }

@@ -40,7 +40,7 @@ const CommandRegistration kEval{
         const auto cloud = readPointCloud(a->points);
         const CoverageReport r = evaluateCoverage(mesh, cloud, options);
         if (const auto w = coverageWarning(r, options.rimBand))
-          std::cerr << "csfa: " << *w << " (--rim-band sets the band)\n";
+          std::cerr << "csfa: warning: " << *w << " (--rim-band sets the band)\n";
         nlohmann::json j = toJson(r);
         j["step_mm"] = a->step;
         std::cout << j.dump(2) << "\n";

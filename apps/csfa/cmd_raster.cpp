@@ -109,7 +109,7 @@ void run(RasterCommand& c) {
              " cannot be kept across this surface; try another --prefer");
   if (coverage)
     if (const auto w = coverageWarning(*coverage, CoverageOptions().rimBand))
-      std::cerr << "csfa: " << *w << "\n";
+      std::cerr << "csfa: warning: " << *w << "\n";
   nlohmann::json brief;
   for (const char* key : {"waypoints", "length_mm", "rows", "segments", "jumps", "jumps_length_mm",
                           "max_spacing_mm", "length_over_points_spacing", "points_reached", "coverage"})

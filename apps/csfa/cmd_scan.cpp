@@ -181,7 +181,7 @@ void scanAndPublish(ScanCommand& c, StagedFolder& folder, const TriangleMesh& me
            "nothing was scanned\n";
   if (o.evaluate)  // the rim band of the scan's coverage is the beam radius (scan/simulated_scan.h)
     if (const auto w = coverageWarning(s.coverage, o.sensor.beams.beamRadius))
-      std::cerr << "csfa: " << *w << "\n";
+      std::cerr << "csfa: warning: " << *w << "\n";
   std::cout << metrics.dump() << "\n";
 }
 

@@ -1,12 +1,11 @@
 #include "mesh_source.h"
 
-#include <sstream>
-
 #include "command.h"
 #include "csfa/error.h"
 #include "csfa/io/versions.h"
 #include "csfa/mesh/load.h"
 #include "csfa/meshes/test_pieces.h"
+#include "part_size.h"
 
 namespace csfa::cli {
 
@@ -38,14 +37,8 @@ TriangleMesh MeshSource::load(double step) const {
 }
 
 void MeshSource::checkPartSize(const TriangleMesh& mesh, double step) const {
-  const Aabb box = boundingBox(mesh);
-  const double across = (box.max - box.min).norm();
-  if (!(across < step)) return;
-  std::ostringstream s;
-  s << describe() << ": the part is " << across << " mm across (its box's diagonal), less than one step ("
-    << step << " mm)";
-  if (piece.empty()) s << ": is the file in another unit? --scale converts to mm (1000 from m, 25.4 from in)";
-  throw InputError(s.str());
+  cli::checkPartSize(mesh, step, describe(),
+                     piece.empty() ? "--scale converts to mm (1000 from m, 25.4 from in)" : "");
 }
 
 std::string MeshSource::describe() const { return piece.empty() ? file : "piece:" + piece; }

@@ -27,8 +27,8 @@ nlohmann::json toJson(const CoverageReport& r) {
 std::optional<std::string> coverageWarning(const CoverageReport& r, double rimBand) {
   if (!(r.samples > 0 && r.effectiveSamples() == 0)) return std::nullopt;
   std::ostringstream s;
-  s << "warning: every one of the " << r.samples << " ground-truth samples lies within the rim band ("
-    << rimBand << " mm of a boundary edge): the figures that leave the band out (coverage, "
+  s << "every one of the " << r.samples << " ground-truth samples lies within the rim band (" << rimBand
+    << " mm of a boundary edge): the figures that leave the band out (coverage, "
     << "coverage_raster, largest_gap_mm) are null";
   return s.str();
 }

@@ -15,7 +15,7 @@ namespace csfa::cli {
 // When every sample lies within the rim band (a part narrower than twice the band), `coverage`,
 // `coverage_raster` and `largest_gap_mm` count no sample and are null; the raw figures stand.
 nlohmann::json toJson(const CoverageReport& report);
-// The one-line warning for such a report (stderr), or nothing.
+// The warning for such a report (one line, without a "warning:" prefix), or nothing.
 std::optional<std::string> coverageWarning(const CoverageReport& report, double rimBand);
 
 // metrics.json of a scan; the ground-truth figures only when `groundTruth`.

@@ -81,6 +81,21 @@ def test_load_mesh(tmp_path):
         csfa.load_mesh(str(tmp_path / "missing.stl"))
 
 
+def test_a_part_in_metres_and_a_part_in_the_rim_band(plate):
+    # A 0.1 m plate read as mm is 0.14 mm across: less than one step, and said so.
+    metres = csfa.Mesh(plate.vertices / 2000.0, plate.faces)
+    for call in (lambda: csfa.scan(metres, 3, online=True), lambda: csfa.evaluate(metres, [[0, 0, 0]], step=3)):
+        with pytest.raises(csfa.Error, match=r"less than one step \(3 mm\).*scale="):
+            call()
+    # A strip 100 x 8 mm: every sample within 5 mm of an edge, so coverage counts none and is None.
+    v = np.array([[0, 0, 0], [100, 0, 0], [100, 8, 0], [0, 8, 0]], dtype=float)
+    strip = csfa.Mesh(v, np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32))
+    with pytest.warns(RuntimeWarning, match="within the rim band"):
+        m = csfa.evaluate(strip, [[50, 4, 0]], step=3)
+    assert m["coverage"] is None and m["largest_gap_mm"] is None
+    assert m["rim_samples_excluded"] == m["ground_truth_samples"] and 0 < m["coverage_raw"] < 0.2
+
+
 @needs_cli
 def test_scan_equals_cli_files(tmp_path, plate_scan):
     out = cli_scan(tmp_path, "--piece", "flat_plate", "--step", "3", "--kappa", "0")

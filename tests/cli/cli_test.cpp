@@ -153,7 +153,7 @@ TEST_F(Cli, BadInputIsOneLineAndExitTwo) {
   const std::vector<BadCase> cases = {
       {"missing file", "scan --mesh /nonexistent/part.stl --kappa 0", "no such file"},
       {"part in metres", "scan --mesh " + metres.string() + " --kappa 0",
-       "less than one step (3 mm): is the file in another unit? --scale"},
+       "less than one step (3 mm): is it in another unit? --scale"},
       {"unknown format", "scan --mesh " + (dir_ / "part.xyz").string() + " --kappa 0", "unknown mesh format"},
       {"parse failure", "scan --mesh " + garbage.string() + " --kappa 0", garbage.string()},
       {"non-manifold", "scan --mesh " + nonManifold.string() + " --kappa 0", "non-manifold"},
