@@ -6,7 +6,8 @@
 
 namespace csfa::cli {
 
-void checkPartSize(const TriangleMesh& mesh, double step, const std::string& what, const std::string& scaleHint) {
+void checkPartSize(const TriangleMesh& mesh, double step, const std::string& what,
+                   const std::string& scaleHint) {
   const Aabb box = boundingBox(mesh);
   const double across = (box.max - box.min).norm();
   if (!(across < step)) return;

@@ -11,6 +11,7 @@ namespace csfa::cli {
 // Throws InputError "<what>: the part is X mm across (its box's diagonal), less than one step (D mm)"
 // followed by ": is it in another unit? " and `scaleHint` (how this front end converts to mm) when the
 // hint is not empty.
-void checkPartSize(const TriangleMesh& mesh, double step, const std::string& what, const std::string& scaleHint);
+void checkPartSize(const TriangleMesh& mesh, double step, const std::string& what,
+                   const std::string& scaleHint);
 
 }  // namespace csfa::cli
