@@ -203,6 +203,9 @@ nlohmann::json scanSection(const std::vector<Part>& parts, std::vector<ScanRun>&
         {"raycast_ns_per_pose", 1e9 * threeSeconds / double(steps)},
         {"planner_replay_ns_per_step", 1e9 * replaySeconds / double(steps)},
         {"planner_replay_over_raycast", replaySeconds / threeSeconds},
+        // What steps_over_raycast can reach while the casts and the planner run in turn, each reading
+        // deciding the next pose: the casts over the casts plus the planner alone.
+        {"steps_over_raycast_bound", threeSeconds / (threeSeconds + replaySeconds)},
         {"planner_replay_probes_equal", replaySteps == steps},
         {"speculative_scan_s", speculativeSeconds},
         {"speculation_speedup", scanSeconds / speculativeSeconds},
