@@ -311,6 +311,23 @@ TEST_F(Cli, EvalAndCurvatureRefuseWhatScanRefuses) {
   EXPECT_EQ(csfa(eval + " --samples 1000", dir_).code, 0);  // the least sample count allowed
 }
 
+// Regression: a flat plate exported as two triangles (a CAD export's flat face is its corners alone)
+// could not be scanned without --start and --kappa: every vertex lies on its rim ("no vertex lies 10 mm
+// away from the mesh's rims"), and the curvature fit found too few vertices ("a tiny component").
+TEST_F(Cli, APlateOfTwoTrianglesScansWithTheDefaultStartAndAutoLeaf) {
+  TriangleMesh quad;
+  quad.vertices = {{0, 0, 0}, {100, 0, 0}, {100, 100, 0}, {0, 100, 0}};
+  quad.faces = {{0, 1, 2}, {0, 2, 3}};
+  const fs::path stl = dir_ / "cad_plate.stl";
+  writeStl(quad, stl);
+  const CliRun r =
+      csfa("scan --mesh " + stl.string() + " --auto-leaf --quiet --out " + (dir_ / "out").string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(m["leaf_width_mm"].get<double>(), 3.0 / std::sqrt(3.0), 1e-12);  // Eq. (3) with kappa 0
+  EXPECT_GT(m["coverage"].get<double>(), 0.999);
+}
+
 TEST_F(Cli, APartWhollyInTheRimBandReportsNullCoverageNotZero) {
   // Regression: a strip narrower than twice the rim band had every sample excluded, and eval and scan
   // reported coverage 0 with a largest gap of 0 mm.

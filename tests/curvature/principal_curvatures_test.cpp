@@ -136,6 +136,38 @@ struct Density {
 };
 const Density kDensities[] = {{"coarse", 2.0}, {"dense", 1.0}};
 
+// Regression: a flat plate exported as two triangles (four vertices, as CAD exports triangulate a flat
+// face) was refused as "a tiny component", and --auto-leaf with it. Too few vertices for the jet, but all
+// in one plane: curvature 0 at every vertex, directions tangent. A lone triangle is flat too.
+TEST(PrincipalCurvatures, ACoarselyTriangulatedFlatFaceIsFlatWithoutAFit) {
+  TriangleMesh quad;
+  quad.vertices = {{0, 0, 5}, {100, 0, 5}, {100, 100, 5}, {0, 100, 5}};
+  quad.faces = {{0, 1, 2}, {0, 2, 3}};
+  TriangleMesh tilted = quad;  // the same plate turned about x by 30 degrees
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(0.5235987755982988, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (Eigen::Vector3d& v : tilted.vertices) v = r * v;
+  TriangleMesh triangle;
+  triangle.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  triangle.faces = {{0, 1, 2}};
+  for (const TriangleMesh* m : {&quad, &tilted, &triangle}) {
+    const PrincipalCurvatures c = principalCurvatures(*m);
+    ASSERT_EQ(c.k1.size(), m->vertices.size());
+    for (std::size_t v = 0; v < m->vertices.size(); ++v) {
+      EXPECT_EQ(c.k1[v], 0.0);
+      EXPECT_EQ(c.k2[v], 0.0);
+      EXPECT_NEAR(c.d1[v].dot(c.normals[v]), 0.0, 1e-12);
+      EXPECT_NEAR(c.d2[v].dot(c.normals[v]), 0.0, 1e-12);
+      EXPECT_NEAR(c.d1[v].dot(c.d2[v]), 0.0, 1e-12);
+    }
+    EXPECT_EQ(summarizeCurvature(c).robustMax, 0.0);
+  }
+  // Lifted off the plane by a millimetre at one corner, the quad is no longer flat: refused.
+  TriangleMesh bent = quad;
+  bent.vertices[2].z() += 1.0;
+  EXPECT_THROW(principalCurvatures(bent), InputError);
+}
+
 TEST(PrincipalCurvatures, PlaneIsFlat) {
   for (const Density& d : kDensities) {
     SCOPED_TRACE(d.name);
@@ -293,10 +325,16 @@ TEST(PrincipalCurvatures, SmallRadiusGrowsUntilTheJetIsDetermined) {
 }
 
 TEST(PrincipalCurvatures, RejectsTinyComponentsAndBadOptions) {
-  TriangleMesh triangle;
-  triangle.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  triangle.faces = {{0, 1, 2}};
-  EXPECT_THROW(principalCurvatures(triangle), InputError);
+  // A tetrahedron: four vertices, too few for the jet, and not in one plane.
+  TriangleMesh tetrahedron;
+  tetrahedron.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tetrahedron.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  try {
+    principalCurvatures(tetrahedron);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not all in one plane"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(principalCurvatures(TriangleMesh{}), InputError);
   const TriangleMesh plane = heightField(5, 1.0, [](double, double) { return 0.0; });
   PrincipalCurvatureOptions o;

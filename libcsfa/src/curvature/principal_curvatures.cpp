@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "csfa/error.h"
+#include "csfa/geometry/tangent_frame.h"
 #include "csfa/planner/leaf_width.h"
 
 namespace csfa {
@@ -147,6 +148,21 @@ void vertexNormalsAndAreas(const TriangleMesh& mesh, PrincipalCurvatures& out) {
   }
 }
 
+// Whether every vertex of `ring` lies on the plane through vertex v normal to its normal, to rounding:
+// a flat part whose coarse triangulation leaves the jet too few vertices (CAD exports triangulate a flat
+// face with its corners alone). Its curvature is 0, with no fit.
+bool flatRing(const TriangleMesh& mesh, const std::vector<std::uint32_t>& ring, std::size_t v,
+              const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d& p = mesh.vertices[v];
+  double extent = 0.0, height = 0.0;
+  for (const std::uint32_t w : ring) {
+    const Eigen::Vector3d d = mesh.vertices[w] - p;
+    extent = std::max(extent, d.norm());
+    height = std::max(height, std::abs(normal.dot(d)));
+  }
+  return height <= 1e-9 * extent;
+}
+
 // The degree-`jetDegree` Monge fit over `ring` at vertex v: k1 >= k2 and their directions.
 template <class Points>
 void fitVertex(const Points& points, std::size_t v, int jetDegree, PrincipalCurvatures& out) {
@@ -177,7 +193,7 @@ PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const Principa
   out.radius = o.radius ? *o.radius : o.radiusFactor * adj.meanEdge;
 
   std::vector<std::size_t> used(nv, 0);
-  std::vector<std::uint8_t> grew(nv, 0);
+  std::vector<std::uint8_t> grew(nv, 0), flat(nv, 0);
   struct Scratch {
     BoundedDijkstra dijkstra;
     std::vector<std::uint32_t> ring;
@@ -197,7 +213,15 @@ PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const Principa
                           grew[v] = 1;
                         }
                         used[v] = s.ring.size();
-                        if (s.ring.size() < minPoints) continue;  // reported after the loop
+                        if (s.ring.size() < minPoints) {
+                          if (!flatRing(mesh, s.ring, v, out.normals[v])) continue;  // reported below
+                          const TangentFrame f = tangentFrame(out.normals[v]);
+                          out.k1[v] = out.k2[v] = 0.0;
+                          out.d1[v] = f.x;
+                          out.d2[v] = f.y;
+                          flat[v] = 1;
+                          continue;
+                        }
                         s.points.clear();
                         for (const std::uint32_t w : s.ring) {
                           const Eigen::Vector3d& p = mesh.vertices[w];
@@ -207,11 +231,13 @@ PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh, const Principa
                       }
                     });
   for (std::size_t v = 0; v < nv; ++v)
-    if (used[v] < minPoints)
+    if (used[v] < minPoints && !flat[v])
       throw InputError("curvature: vertex " + std::to_string(v) + " reaches only " + std::to_string(used[v]) +
                        " vertices within " + std::to_string(out.radius * std::pow(1.5, o.maxGrowth)) +
                        " mm (the degree-" + std::to_string(o.jetDegree) + " jet needs " +
-                       std::to_string(minPoints) + "): the mesh has a tiny component; remove it");
+                       std::to_string(minPoints) +
+                       "), not all in one plane: a tiny stray component (remove it) or a curved part "
+                       "meshed too coarsely for the fit (refine it, or give the curvature: --kappa)");
   out.grown = static_cast<std::size_t>(std::count(grew.begin(), grew.end(), 1));
   out.minNeighbourhood = *std::min_element(used.begin(), used.end());
   out.maxNeighbourhood = *std::max_element(used.begin(), used.end());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "csfa/error.h"
 #include "csfa/mesh/sample.h"
@@ -20,23 +21,39 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+// The candidate nearest `centre` whose distance to the mesh's rims is at least `clearance`, if any.
+std::optional<Eigen::Vector3d> nearestClear(const TriangleMesh& mesh,
+                                            const std::vector<Eigen::Vector3d>& candidates,
+                                            const Eigen::Vector3d& centre, double clearance) {
+  const std::vector<double> rim = distancesToBoundary(mesh, candidates, clearance);
+  double best = std::numeric_limits<double>::infinity();
+  std::optional<Eigen::Vector3d> pick;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const double d = (candidates[i] - centre).squaredNorm();
+    if (rim[i] >= clearance && d < best) {
+      best = d;
+      pick = candidates[i];
+    }
+  }
+  return pick;
+}
+
+// The vertex nearest the box centre that is `clearance` from every rim. When no vertex is (a coarse
+// mesh, whose vertices all lie on its rims: a CAD export's flat face is its corners alone), the face
+// centroid nearest the centre that is, then a seeded sample of the surface.
 Eigen::Vector3d defaultStartPoint(const TriangleMesh& mesh, double clearance) {
   const Aabb box = boundingBox(mesh);
   const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
-  const std::vector<double> rim = distancesToBoundary(mesh, mesh.vertices, clearance);
-  double best = std::numeric_limits<double>::infinity();
-  std::size_t pick = mesh.vertices.size();
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const double d = (mesh.vertices[i] - centre).squaredNorm();
-    if (rim[i] >= clearance && d < best) {
-      best = d;
-      pick = i;
-    }
-  }
-  if (pick == mesh.vertices.size())
-    throw ParameterError("start", "no vertex lies " + formatNumber(clearance) +
-                                      " mm (two beam radii) away from the mesh's rims: give a start point");
-  return mesh.vertices[pick];
+  if (const auto v = nearestClear(mesh, mesh.vertices, centre, clearance)) return *v;
+  std::vector<Eigen::Vector3d> centroids;
+  centroids.reserve(mesh.faces.size());
+  for (const auto& f : mesh.faces)
+    centroids.push_back((mesh.vertices[f[0]] + mesh.vertices[f[1]] + mesh.vertices[f[2]]) / 3.0);
+  if (const auto c = nearestClear(mesh, centroids, centre, clearance)) return *c;
+  const SurfaceSamples samples = sampleSurface(mesh, {.count = 4096, .seed = 1, .normals = false});
+  if (const auto p = nearestClear(mesh, samples.points, centre, clearance)) return *p;
+  throw ParameterError("start", "no point of the part lies " + formatNumber(clearance) +
+                                    " mm (two beam radii) away from the mesh's rims: give a start point");
 }
 
 // Size guard: the consuming rule takes at least one leaf (or ball) per probe, and the surface crosses

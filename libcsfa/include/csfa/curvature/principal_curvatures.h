@@ -50,7 +50,10 @@ struct PrincipalCurvatures {
 };
 
 // Throws ParameterError on bad options (message names the option), InputError on an empty mesh, on a
-// vertex without faces, or when a neighbourhood cannot reach minPoints vertices (a tiny component).
+// vertex without faces, or when a neighbourhood cannot reach minPoints vertices (a tiny component, or a
+// curved part meshed too coarsely) that are not all in one plane. A neighbourhood that short and flat (a
+// flat face that a CAD export triangulates with its corners alone) gets curvature 0 and the tangent frame's
+// directions, without a fit.
 PrincipalCurvatures principalCurvatures(const TriangleMesh& mesh,
                                         const PrincipalCurvatureOptions& options = {});
 
