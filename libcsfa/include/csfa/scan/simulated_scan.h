@@ -25,7 +25,8 @@ class ScanCheckpoint;  // scan/checkpoint.h
 struct SimulatedScanOptions : PlannerSetup {
   std::optional<Eigen::Vector3d> start;             // operator's start point (nearest surface point is used);
                                                     // default: the vertex nearest the box centre that is at
-                                                    // least 2 beam radii from any rim
+                                                    // least 2 beam radii from any rim (when none is: the
+                                                    // nearest such face centroid, then surface sample)
   std::optional<Eigen::Vector3d> startNormal;       // sensor side at the start; default the face normal
   SensorModelOptions sensor;                        // which sensor (default the tri-laser), aperture, range
                                                     // window, noise, seed, faults, robust measurement
