@@ -24,7 +24,7 @@ nlohmann::json rasterMetricsJson(const RasterPath& r, std::size_t points, double
   j["length_over_points_spacing"] = r.length / (double(points) * d);
   j["length_over_waypoints_spacing"] = r.points.empty() ? 0.0 : r.length / (double(r.points.size()) * d);
   // Null without a mesh, and when every sample lies in the rim band (as metrics.json's, scan_metrics.h).
-  const bool counted = coverage && coverage->effectiveSamples() > 0;
+  const bool counted = coverage && !coverage->countsNoSample();
   j["coverage"] = counted ? nlohmann::json(coverage->coverage) : nlohmann::json();
   j["coverage_raster"] = counted ? nlohmann::json(coverage->rasterCoverage) : nlohmann::json();
   return j;

@@ -8,8 +8,7 @@
 namespace csfa::cli {
 
 nlohmann::json toJson(const CoverageReport& r) {
-  const bool none = r.samples > 0 && r.effectiveSamples() == 0;  // every sample in the rim band
-  const auto inner = [none](double v) { return none ? nlohmann::json() : nlohmann::json(v); };
+  const auto inner = [&r](double v) { return r.countsNoSample() ? nlohmann::json() : nlohmann::json(v); };
   return {
       {"coverage", inner(r.coverage)},
       {"coverage_raw", r.rawCoverage},
@@ -25,7 +24,7 @@ nlohmann::json toJson(const CoverageReport& r) {
 }
 
 std::optional<std::string> coverageWarning(const CoverageReport& r, double rimBand) {
-  if (!(r.samples > 0 && r.effectiveSamples() == 0)) return std::nullopt;
+  if (!r.countsNoSample()) return std::nullopt;
   std::ostringstream s;
   s << "every one of the " << r.samples << " ground-truth samples lies within the rim band (" << rimBand
     << " mm of a boundary edge): the figures that leave the band out (coverage, "

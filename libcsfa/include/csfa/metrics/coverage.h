@@ -35,6 +35,9 @@ struct CoverageReport {
   std::size_t points = 0;       // discovered points
   double overSampling = 0.0;    // points d^2 / area (1 = an ideal raster of pitch d)
   std::size_t effectiveSamples() const { return samples - rimSamples; }
+  // Every sample lies in the rim band: coverage, rasterCoverage and largestGap count none (0 here; null
+  // in metrics.json).
+  bool countsNoSample() const { return samples > 0 && effectiveSamples() == 0; }
 };
 
 // The ground truth of a mesh for given options: the seeded samples and which of them lie in the rim
