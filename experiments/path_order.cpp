@@ -1,7 +1,9 @@
 // Beyond the paper: the path each probe order drives.
 // For every piece and order (lifo, scanline, shortest) and memory (the Eq. (3) leaf from the piece's
-// analytic kappa, and --online), one scan at d = 3 mm: probes, path length over probes x d, the
-// re-arrangements (moves longer than 2 d) and their share of the path, coverage, and with --robot the
+// analytic kappa, and --online), one scan at d = 3 mm: probes, path length over probes x d (the sensor's,
+// and the targets' on the part: the sensor's is the targets' scaled by the stand-off's (R + s) / R over a
+// convex radius R, so on the sphere a raster of d steps drives 1.2 x probes·d), the sensor's path in m,
+// the re-arrangements (moves longer than 2 d) and their share of the path, coverage, and with --robot the
 // UR10e's scan time, push-backs and transits (base at --base, default (-650, 0, -300), the tests'
 // placement) on the --online rows (the Eq. (3) rows over-sample 2.5-3.4 times on the curved pieces, and
 // the robot's time follows the probes). With --seeds N the robot rows are scanned again with sensor
@@ -40,7 +42,9 @@ struct Row {
   std::string piece, memory, order;
   std::size_t probes = 0, rearrangements = 0;
   double pathPerProbe = 0, rearrangementShare = 0, coverage = 0;
-  double scanSeconds = -1;  // robot, -1 without
+  double targetPathPerProbe = 0;  // the targets' path on the part over probes·d
+  double pathMetres = 0;          // the sensor's path, m
+  double scanSeconds = -1;        // robot, -1 without
   std::size_t pushBacks = 0, transits = 0;
   // Robot scan time over sensor seeds 1..--seeds (the noise moves every normal a little, and the path
   // follows): mean, least and most, s; -1 without.
@@ -92,6 +96,8 @@ Row run(const std::string& piece, bool online, const std::string& order, bool ro
   r.order = order;
   r.probes = s.path.probes;
   r.pathPerProbe = s.path.pathLength / (double(s.path.probes) * o.step);
+  r.targetPathPerProbe = s.path.targetPathLength / (double(s.path.probes) * o.step);
+  r.pathMetres = s.path.pathLength / 1000.0;
   r.rearrangements = s.path.rearrangements;
   r.rearrangementShare = s.path.pathLength > 0 ? s.path.rearrangementLength / s.path.pathLength : 0.0;
   r.coverage = s.coverage.coverage;
@@ -118,23 +124,26 @@ Row run(const std::string& piece, bool online, const std::string& order, bool ro
 void write(const std::vector<Row>& rows, const std::filesystem::path& out, std::uint64_t seeds) {
   std::ofstream csv(out / "path_order.csv");
   std::ofstream md(out / "path_order.md");
-  csv << "piece,memory,order,probes,path_per_probe_d,rearrangements,rearrangement_share,coverage,"
+  csv << "piece,memory,order,probes,path_per_probe_d,target_path_per_probe_d,path_length_m,rearrangements,"
+         "rearrangement_share,coverage,"
          "robot_scan_time_s,push_backs,transits,robot_seeds,robot_scan_time_mean_s,robot_scan_time_min_s,"
          "robot_scan_time_max_s,robot_faster_than_lifo_seeds,robot_minus_lifo_mean_s,robot_minus_lifo_se_s\n";
-  md << "| piece | memory | order | probes | path / probes·d | moves > 2d | their share | coverage | robot s "
+  md << "| piece | memory | order | probes | path / probes·d | targets' path / probes·d | path m | moves > "
+        "2d | their share | coverage | robot s "
         "| push-backs | transits | robot s, seeds 1-"
      << seeds << ": mean (least-most) | faster than lifo at | less lifo's, paired: mean ± s.e. |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   const auto whole = [](double v) { return std::to_string(static_cast<long>(v + 0.5)); };
   for (const Row& r : rows) {
     const bool robot = r.scanSeconds >= 0;
-    std::snprintf(line, sizeof line,
-                  "%s,%s,%s,%zu,%.4f,%zu,%.4f,%.6f,%.1f,%zu,%zu,%llu,%.1f,%.1f,%.1f,%ld,%.1f,%.1f\n",
-                  r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe,
-                  r.rearrangements, r.rearrangementShare, r.coverage, r.scanSeconds, r.pushBacks, r.transits,
-                  robot ? static_cast<unsigned long long>(seeds) : 0ull, r.meanSeconds, r.minSeconds,
-                  r.maxSeconds, r.fasterThanLifo, r.pairedDifference, r.pairedError);
+    std::snprintf(
+        line, sizeof line,
+        "%s,%s,%s,%zu,%.4f,%.4f,%.2f,%zu,%.4f,%.6f,%.1f,%zu,%zu,%llu,%.1f,%.1f,%.1f,%ld,%.1f,%.1f\n",
+        r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe, r.targetPathPerProbe,
+        r.pathMetres, r.rearrangements, r.rearrangementShare, r.coverage, r.scanSeconds, r.pushBacks,
+        r.transits, robot ? static_cast<unsigned long long>(seeds) : 0ull, r.meanSeconds, r.minSeconds,
+        r.maxSeconds, r.fasterThanLifo, r.pairedDifference, r.pairedError);
     csv << line;
     char paired[64] = "-";
     if (std::isfinite(r.pairedDifference) && std::isfinite(r.pairedError))
@@ -144,10 +153,11 @@ void write(const std::vector<Row>& rows, const std::filesystem::path& out, std::
     const std::string faster =
         r.fasterThanLifo >= 0 ? std::to_string(r.fasterThanLifo) + " of " + std::to_string(seeds) : "-";
     std::snprintf(line, sizeof line,
-                  "| %s | %s | %s | %zu | %.3f | %zu | %.1f %% | %.3f %% | %s | %s | %s | %s | %s | %s |\n",
+                  "| %s | %s | %s | %zu | %.3f | %.3f | %.1f | %zu | %.1f %% | %.3f %% | %s | %s | %s | %s | "
+                  "%s | %s |\n",
                   r.piece.c_str(), r.memory.c_str(), r.order.c_str(), r.probes, r.pathPerProbe,
-                  r.rearrangements, 100 * r.rearrangementShare, 100 * r.coverage,
-                  robot ? whole(r.scanSeconds).c_str() : "-",
+                  r.targetPathPerProbe, r.pathMetres, r.rearrangements, 100 * r.rearrangementShare,
+                  100 * r.coverage, robot ? whole(r.scanSeconds).c_str() : "-",
                   robot ? std::to_string(r.pushBacks).c_str() : "-",
                   robot ? std::to_string(r.transits).c_str() : "-", spread.c_str(), faster.c_str(), paired);
     md << line;

@@ -137,6 +137,7 @@ nlohmann::json metricsJson(const SimulatedScan& s, double step, bool groundTruth
   metrics["measured_curvature_per_mm"] = {
       {"max_abs", measured.maxAbs}, {"q99_abs", measured.q99Abs}, {"median_abs", measured.medianAbs}};
   metrics["path_length_mm"] = s.path.pathLength;
+  metrics["target_path_length_mm"] = s.path.targetPathLength;
   metrics["rearrangements"] = s.path.rearrangements;
   metrics["rearrangement_length_mm"] = s.path.rearrangementLength;
   // The shortest order's saddle rows and turned rows (planner/csfa.h): only when there were any, so

@@ -17,7 +17,7 @@ PathMetrics pathMetrics(const ScanResult& scan, double step) {
   // probe order, so the sums are those of one pass in order.
   constexpr std::size_t kBlock = std::size_t{1} << 16;
   std::vector<Eigen::Vector3d> origins(std::min(kBlock, m.probes));
-  std::optional<Eigen::Vector3d> last;
+  std::optional<Eigen::Vector3d> last, lastTarget;
   scan.probeList.forEachBlock(kBlock, [&](std::size_t, std::span<const CompactProbe> records) {
     const std::size_t n = records.size();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
@@ -35,6 +35,9 @@ PathMetrics pathMetrics(const ScanResult& scan, double step) {
         }
       }
       last = origins[i];
+      const Eigen::Vector3d target(records[i].target[0], records[i].target[1], records[i].target[2]);
+      if (lastTarget) m.targetPathLength += (target - *lastTarget).norm();
+      lastTarget = target;
     }
   });
   return m;
