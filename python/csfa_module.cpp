@@ -93,13 +93,21 @@ std::vector<Eigen::Vector3d> pointsFrom(const py::handle& points, const std::str
   if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InputError(name + ": expected an N x 3 array of numbers");
   std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(a.shape(0)));
   const double* p = a.data();
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    // As the CLI's readers refuse a non-finite coordinate in a file (a NaN would pass every distance
+    // test unseen: coverage 0 and no gap, not an error).
+    if (!out[i].allFinite())
+      throw InputError(name + ": non-finite coordinate (NaN or infinity) at row " + std::to_string(i) +
+                       ": (" + formatNumber(out[i].x()) + ", " + formatNumber(out[i].y()) + ", " +
+                       formatNumber(out[i].z()) + ")");
+  }
   return out;
 }
 
 TriangleMesh meshFrom(const py::handle& vertices, const py::handle& faces) {
   TriangleMesh mesh;
-  mesh.vertices = pointsFrom(vertices);
+  mesh.vertices = pointsFrom(vertices, "vertices");
   const auto f = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
   if (!f || f.ndim() != 2 || f.shape(1) != 3)
     throw InputError("faces: expected an F x 3 array of vertex indices");

@@ -225,6 +225,19 @@ def test_wrong_python_types_are_refused(plate):
         csfa.make_piece("no_such_piece")
 
 
+def test_non_finite_arrays_are_refused_as_the_cli_refuses_them(plate, plate_scan):
+    # A NaN passes every distance test unseen: evaluate() gave coverage 0 and no gap for it.
+    bad = np.array([[0.0, 0.0, 0.0], [np.nan, 1.0, 0.0]])
+    with pytest.raises(csfa.Error, match=r"^points: non-finite coordinate \(NaN or infinity\) at row 1: \(nan, 1, 0\)$"):
+        csfa.evaluate(plate, bad, step=3)
+    normals = np.array(plate_scan.normals)
+    normals[5] = [0.0, np.inf, 1.0]
+    with pytest.raises(csfa.Error, match="^normals: non-finite coordinate"):
+        csfa.raster(plate_scan.points, normals, 3.0)
+    with pytest.raises(csfa.Error, match="^vertices: non-finite coordinate"):
+        csfa.Mesh(bad, np.array([[0, 1, 0]]))
+
+
 def test_same_inputs_same_outputs(plate):
     a = csfa.scan(plate, 5, kappa=0, noise=0.05, seed=7)
     b = csfa.scan(plate, 5, kappa=0, noise=0.05, seed=7)
