@@ -88,6 +88,7 @@ void run(RasterCommand& c) {
   if (withMesh) mesh = c.mesh.load(c.options.spacing);
 
   StagedFolder folder(c.out);
+  folder.reads(ply, "--scan");
   const RasterPath r = rasterPath(cloud.points, cloud.normals, c.options);
   std::optional<CoverageReport> coverage;
   if (mesh) {

@@ -30,6 +30,7 @@ void run(ReplayCommand& c) {
   SimulatedScanOptions& o = c.options;
   o.record = true;  // the replay's own log, readings.csv, must equal the input's
   StagedFolder folder(c.out);
+  folder.reads(c.readings, "--readings");
   std::vector<ReadingRecord> log = readReadingsCsv(c.readings);
   const bool withMesh = !c.mesh.file.empty() || !c.mesh.piece.empty();
   std::optional<TriangleMesh> mesh;

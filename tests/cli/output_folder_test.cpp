@@ -124,6 +124,46 @@ TEST(OutputFolder, SecondRunIntoTheSameOutRefusesAndTheFirstPublishesOneConsiste
   EXPECT_EQ(entriesBeside(out), std::vector<std::string>{"torus"});  // no staging, no lock left
 }
 
+// A run's --out may be an earlier csfa output folder, whose files it replaces; but not the folder its
+// own input comes from: the raster of a scan written over the scan would leave the raster alone.
+TEST(OutputFolder, ARunDoesNotWriteOverTheFolderItReads) {
+  const fs::path dir = testing::freshTempDir("reads_out");
+  const fs::path scan = dir / "plate";
+  const auto run = [&](const std::vector<std::string>& args, const std::string& tag) {
+    return finish(start(args, dir, tag));
+  };
+  ASSERT_EQ(run({"scan", "--piece", "flat_plate", "--kappa", "0", "--step", "6", "--record", "--quiet",
+                 "--out", scan.string()},
+                "scan"),
+            0)
+      << slurp(dir / "scan.err");
+  const auto before = contents(scan);
+  ASSERT_TRUE(before.count("points.ply") && before.count("readings.csv"));
+  struct Case {
+    std::vector<std::string> args;
+    std::string option;
+  };
+  const std::string same = (dir / "." / "plate" / "").string();  // the same folder, spelt otherwise
+  const Case cases[] = {
+      {{"raster", "--scan", scan.string(), "--out", scan.string()}, "--scan reads points.ply"},
+      {{"raster", "--scan", scan.string(), "--out", same}, "--scan reads points.ply"},
+      {{"replay", "--readings", (scan / "readings.csv").string(), "--kappa", "0", "--step", "6", "--out",
+        scan.string()},
+       "--readings reads readings.csv"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(run(c.args, "refused"), 2) << c.args[0];
+    const std::string err = slurp(dir / "refused.err");
+    EXPECT_NE(err.find(c.option), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_EQ(contents(scan), before) << c.args[0];
+  }
+  // Beside it, or in a folder inside it, is fine.
+  EXPECT_EQ(run({"raster", "--scan", scan.string(), "--out", (dir / "raster").string()}, "beside"), 0)
+      << slurp(dir / "beside.err");
+  EXPECT_EQ(contents(scan), before);
+}
+
 TEST(OutputFolder, SigintStopsWithinASecondAndLeavesThePreviousFolderAndNoStaging) {
   const fs::path dir = testing::freshTempDir("sigint");
   const fs::path out = dir / "scans" / "torus";

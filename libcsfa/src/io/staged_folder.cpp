@@ -226,6 +226,19 @@ void StagedFolder::commit() {
   if (const auto checkpoint = existingCheckpoint()) fs::remove_all(*checkpoint, ec);
 }
 
+void StagedFolder::reads(const fs::path& input, const std::string& option) const {
+  std::error_code ec;
+  const fs::path in = fs::weakly_canonical(fs::absolute(input).lexically_normal(), ec);
+  if (ec || in.parent_path() != final_ || !fs::is_directory(final_, ec)) return;
+  const std::string name = in.filename().string();
+  bool earlier = !fs::exists(final_ / kManifest, ec) && fs::exists(final_ / "run.json", ec);
+  std::ifstream manifest(final_ / kManifest);
+  for (std::string line; !earlier && std::getline(manifest, line);) earlier = line == name;
+  if (earlier)
+    throw InputError("--out: " + final_.string() + " is the folder " + option + " reads " + name +
+                     " from; writing there would replace what it holds: choose another folder");
+}
+
 fs::path StagedFolder::checkpointFolder() const {
   return final_.parent_path() / hiddenName(final_, ".checkpoint");
 }

@@ -33,6 +33,11 @@ class StagedFolder {
   StagedFolder& operator=(const StagedFolder&) = delete;
   std::filesystem::path file(const std::string& name) const { return staging_ / name; }
   void commit();
+  // A run that reads `input` (given by `option`) refuses to write over it: throws InputError when
+  // `input` is one of the earlier run's files in the output folder (listed in .csfa-files, or any file
+  // of a csfa folder without that list), which commit() would remove. `csfa raster --scan S --out S`
+  // would otherwise replace the scan with its raster.
+  void reads(const std::filesystem::path& input, const std::string& option) const;
 
   // ".NAME.checkpoint" beside the output folder, whether or not it exists.
   std::filesystem::path checkpointFolder() const;
