@@ -23,7 +23,14 @@ TriangleMesh MeshSource::load() const {
     return meshes::makePiece(piece);
   }
   if (file.empty()) throw ParameterError("give --mesh FILE or --piece NAME");
-  LoadResult r = loadMesh(file, {scale});
+  LoadResult r = [&] {
+    try {
+      return loadMesh(file, {scale});
+    } catch (const ParameterError& e) {
+      if (e.option() != "scale") throw;
+      throw ParameterError("--scale: " + e.detail());  // the library's key is this flag here
+    }
+  }();
   if (r.droppedDegenerateFaces > 0)
     progress("warning: " + file + ": dropped " + std::to_string(r.droppedDegenerateFaces) +
              " degenerate faces");

@@ -79,6 +79,11 @@ def test_load_mesh(tmp_path):
     assert sorted(map(tuple, mesh.vertices.tolist())) == [(0, 0, 0), (0, 10, 0), (10, 0, 0)]
     with pytest.raises(csfa.Error, match="missing.stl"):
         csfa.load_mesh(str(tmp_path / "missing.stl"))
+    with pytest.raises(csfa.ParameterError, match="^scale: must be a finite number > 0, got 0$") as e:
+        csfa.load_mesh(str(stl), scale=0)
+    assert e.value.option == "scale"
+    with pytest.raises(csfa.Error, match="coordinates up to 1e\\+300 mm.*another unit"):
+        csfa.load_mesh(str(stl), scale=1e300)
 
 
 def test_a_part_in_metres_and_a_part_in_the_rim_band(plate):

@@ -212,7 +212,7 @@ TEST_F(MeshLoad, InvalidScaleIsAParameterErrorNamingTheOption) {
       loadMesh(path, {.scale = scale});
       ADD_FAILURE() << "scale " << scale << " accepted";
     } catch (const ParameterError& e) {
-      EXPECT_NE(std::string(e.what()).find("--scale"), std::string::npos) << e.what();
+      EXPECT_EQ(e.option(), "scale") << e.what();  // the CLI shows it as --scale, Python as scale
     }
   }
 }
@@ -222,6 +222,8 @@ TEST_F(MeshLoad, ScaleThatOverflowsIsReported) {
   writeRawBinaryStl(path, {{0, 0, 0, 1e38f, 0, 0, 0, 1e38f, 0}});
   EXPECT_NO_THROW(loadMesh(path));  // fine without the scale
   expectLoadError(path, {"non-finite coordinates after --scale 1e+300"}, {.scale = 1e300});
+  // Finite, but too large for an area: named as such, not as faces of zero area.
+  expectLoadError(path, {"coordinates up to 1e+238 mm", "another unit"}, {.scale = 1e200});
 }
 
 // ----- the file itself -----

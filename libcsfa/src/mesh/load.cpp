@@ -177,6 +177,14 @@ LoadResult validateMesh(TriangleMesh mesh, const std::string& what) {
   if (mesh.faces.empty()) fail(what, "no faces");
   checkIndices(mesh, what);
   checkFinite(mesh, what, "", VertexNumbers::kShown);
+  // Beyond this a face's area (a product of two coordinates) and the distances squared overflow: every
+  // face would look degenerate.
+  constexpr double kLargest = 1e150;
+  double largest = 0.0;
+  for (const Eigen::Vector3d& v : mesh.vertices) largest = std::max(largest, v.cwiseAbs().maxCoeff());
+  if (largest > kLargest)
+    fail(what, "coordinates up to " + formatNumber(largest) + " mm, beyond the " + formatNumber(kLargest) +
+                   " mm that areas and distances can be computed with: is it in another unit?");
   weld(mesh);
   result.droppedDegenerateFaces = dropDegenerateFaces(mesh);
   if (mesh.faces.empty())
@@ -190,9 +198,7 @@ LoadResult validateMesh(TriangleMesh mesh, const std::string& what) {
 
 LoadResult loadMesh(const std::filesystem::path& path, const LoadOptions& options) {
   if (!std::isfinite(options.scale) || options.scale <= 0.0) {
-    std::ostringstream message;
-    message << "--scale must be a finite number > 0 (got " << options.scale << ")";
-    throw ParameterError(message.str());
+    throw ParameterError("scale", "must be a finite number > 0, got " + formatNumber(options.scale));
   }
   checkFile(path);
   mesh_internal::checkFileStructure(path);
