@@ -5,6 +5,7 @@
 #include "csfa/io/scan_files.h"
 #include "csfa/metrics/coverage.h"
 #include "mesh_source.h"
+#include "option_binding.h"
 
 namespace csfa::cli {
 namespace {
@@ -30,6 +31,7 @@ const CommandRegistration kEval{
       sub.add_option("--samples", a->samples, "Ground-truth samples: 0 (4 per d^2) or in [1000, 2e7]")
           ->default_val(0)
           ->check(CLI::NonNegativeNumber);
+      for (const char* key : {"step", "rim_band", "samples"}) bindKeyOnly(key);  // CoverageOptions' keys
       sub.add_option("--gt-seed", a->seed, "Ground-truth sampling seed, >= 0")
           ->default_val(1)
           ->check(CLI::NonNegativeNumber);

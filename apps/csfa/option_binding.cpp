@@ -38,6 +38,7 @@ std::string flagFor(const std::string& key) {
 }
 
 bool isBoundKey(const std::string& key) { return boundKeys().count(key) > 0; }
+void bindKeyOnly(const std::string& key) { boundKeys().insert(key); }
 
 void OptionBinder::bind(const std::string& key, const std::string& help, const std::string& shownDefault,
                         std::function<void(const std::string&)> convert) {

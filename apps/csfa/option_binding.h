@@ -30,6 +30,9 @@ static_assert(std::is_same_v<std::size_t, std::uint64_t>);
 std::string flagFor(const std::string& key);  // "auto_leaf" -> "--auto-leaf"
 // Keys bound on the command line being run, so that an error naming one can be shown as its flag.
 bool isBoundKey(const std::string& key);
+// A plain option (added with CLI11 directly) whose library errors name it by `key`: shown as its flag
+// too (eval's --rim-band is the coverage's "rim_band").
+void bindKeyOnly(const std::string& key);
 
 // The conversions behind "--key TEXT", callable on any text (a sweep SPEC's values use them too);
 // each throws ParameterError naming the key.

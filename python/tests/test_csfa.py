@@ -243,6 +243,14 @@ def test_non_finite_arrays_are_refused_as_the_cli_refuses_them(plate, plate_scan
         csfa.Mesh(bad, np.array([[0, 1, 0]]))
 
 
+def test_evaluate_errors_name_the_key(plate):
+    for kwargs, key in [({"step": 0}, "step"), ({"step": 3, "rim_band": 200}, "rim_band"),
+                        ({"step": 3, "samples": 10}, "samples")]:
+        with pytest.raises(csfa.ParameterError, match=f"^{key}: must be") as e:
+            csfa.evaluate(plate, [[0.0, 0.0, 0.0]], **kwargs)
+        assert e.value.option == key
+
+
 def test_same_inputs_same_outputs(plate):
     a = csfa.scan(plate, 5, kappa=0, noise=0.05, seed=7)
     b = csfa.scan(plate, 5, kappa=0, noise=0.05, seed=7)

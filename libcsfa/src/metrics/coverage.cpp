@@ -20,13 +20,14 @@ namespace csfa {
 void validate(const CoverageOptions& o) {
   // The same ranges as `csfa scan` (the planner's step, the sensor's beam radius as the rim band).
   if (!(o.step > 0.0 && o.step <= 1000.0))
-    throw ParameterError("--step must be in (0, 1000] mm, got " + std::to_string(o.step));
+    throw ParameterError("step", "must be in (0, 1000] mm, got " + formatNumber(o.step));
   if (!(o.rimBand >= 0.0 && o.rimBand <= 100.0))
-    throw ParameterError("--rim-band must be in [0, 100] mm, got " + std::to_string(o.rimBand));
+    throw ParameterError("rim_band", "must be in [0, 100] mm, got " + formatNumber(o.rimBand));
   if (o.samples != 0 && o.samples < 1000)
-    throw ParameterError("--samples must be 0 (4 per d^2) or at least 1000, got " +
-                         std::to_string(o.samples) + ": fewer cannot measure coverage to 0.1 %");
-  if (o.samples > 20'000'000) throw ParameterError("--samples must be at most 2e7");
+    throw ParameterError("samples", "must be 0 (4 per d^2) or at least 1000, got " +
+                                        std::to_string(o.samples) +
+                                        ": fewer cannot measure coverage to 0.1 %");
+  if (o.samples > 20'000'000) throw ParameterError("samples", "must be at most 2e7");
 }
 
 namespace {
