@@ -65,16 +65,16 @@ TEST(SensorModel, RejectsAbsurdValuesNamingTheField) {
   };
   std::vector<Case> cases;
   for (double v : {-1.0, 90.0, 120.0, nan})
-    cases.push_back({"--misalign", [v](auto& o) { o.beams.faults.misalignDeg = v; }});
+    cases.push_back({"misalign", [v](auto& o) { o.beams.faults.misalignDeg = v; }});
   for (double v : {-0.1, 1.5, nan})
-    cases.push_back({"--dropout", [v](auto& o) { o.beams.faults.dropout = v; }});
+    cases.push_back({"dropout", [v](auto& o) { o.beams.faults.dropout = v; }});
   for (double v : {-0.1, 1.01, nan})
-    cases.push_back({"--outliers", [v](auto& o) { o.beams.faults.outliers = v; }});
+    cases.push_back({"outliers", [v](auto& o) { o.beams.faults.outliers = v; }});
   for (double v : {0.0, -5.0, 90.5, nan})
-    cases.push_back({"--max-incidence", [v](auto& o) { o.beams.faults.maxIncidenceDeg = v; }});
-  for (double v : {-0.01, 2.5, nan}) cases.push_back({"--noise", [v](auto& o) { o.beams.noiseSigma = v; }});
+    cases.push_back({"max_incidence", [v](auto& o) { o.beams.faults.maxIncidenceDeg = v; }});
+  for (double v : {-0.01, 2.5, nan}) cases.push_back({"noise", [v](auto& o) { o.beams.noiseSigma = v; }});
   for (double v : {0.0, -1.0, 101.0, nan})
-    cases.push_back({"--beam-radius", [v](auto& o) { o.beams.beamRadius = v; }});
+    cases.push_back({"beam_radius", [v](auto& o) { o.beams.beamRadius = v; }});
   cases.push_back({"--sensor", [](auto& o) { o.spec = SensorSpec{SensorKind::Array, 1}; }});
   cases.push_back({"--sensor", [](auto& o) { o.spec = SensorSpec{SensorKind::TriLaser, 3}; }});
   for (double v : {-1.0, 95.0, nan})

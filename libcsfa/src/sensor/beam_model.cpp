@@ -14,24 +14,24 @@
 namespace csfa {
 
 namespace {
-std::string num(double v) { return std::to_string(v); }
+std::string num(double v) { return formatNumber(v); }
 }  // namespace
 
 void validate(const SensorFaults& f) {
   if (!(f.misalignDeg >= 0.0 && f.misalignDeg < 90.0))
-    throw ParameterError("--misalign must be in [0, 90) degrees, got " + num(f.misalignDeg));
+    throw ParameterError("misalign", "must be in [0, 90) degrees, got " + num(f.misalignDeg));
   if (!(f.dropout >= 0.0 && f.dropout <= 1.0))
-    throw ParameterError("--dropout must be a probability in [0, 1], got " + num(f.dropout));
+    throw ParameterError("dropout", "must be a probability in [0, 1], got " + num(f.dropout));
   if (!(f.outliers >= 0.0 && f.outliers <= 1.0))
-    throw ParameterError("--outliers must be a probability in [0, 1], got " + num(f.outliers));
+    throw ParameterError("outliers", "must be a probability in [0, 1], got " + num(f.outliers));
   if (!(f.maxIncidenceDeg > 0.0 && f.maxIncidenceDeg <= 90.0))
-    throw ParameterError("--max-incidence must be in (0, 90] degrees (90 = off), got " +
-                         num(f.maxIncidenceDeg));
+    throw ParameterError("max_incidence",
+                         "must be in (0, 90] degrees (90 = off), got " + num(f.maxIncidenceDeg));
 }
 
 void validate(const BeamModelOptions& o) {
   if (!(o.beamRadius > 0.0 && o.beamRadius <= 100.0))
-    throw ParameterError("--beam-radius must be in (0, 100] mm, got " + num(o.beamRadius));
+    throw ParameterError("beam_radius", "must be in (0, 100] mm, got " + num(o.beamRadius));
   if (!(o.standoff > 0.0 && std::isfinite(o.standoff)))
     throw ParameterError("sensor stand-off must be a positive number of mm, got " + num(o.standoff));
   if (!(o.minRange >= 0.0 && o.minRange <= o.standoff))
@@ -39,7 +39,7 @@ void validate(const BeamModelOptions& o) {
   if (!(o.maxRange >= o.standoff && std::isfinite(o.maxRange)))
     throw ParameterError("sensor maximum range must be >= stand-off mm, got " + num(o.maxRange));
   if (!(o.noiseSigma >= 0.0 && o.noiseSigma <= 2.0))
-    throw ParameterError("--noise must be in [0, 2] mm, got " + num(o.noiseSigma));
+    throw ParameterError("noise", "must be in [0, 2] mm, got " + num(o.noiseSigma));
   validate(o.faults);
 }
 
