@@ -95,7 +95,7 @@ void run(const CurvatureArgs& a) {
   so.step = a.step;
   so.bins = a.bins;
 
-  StagedFolder folder(a.out);
+  StagedFolder folder(a.out, {"curvature.json", "curvature.ply"});
   const TriangleMesh mesh = a.mesh.load();
   progress("curvature: " + a.mesh.describe() + ": " + std::to_string(mesh.vertices.size()) + " vertices");
   const PrincipalCurvatures c = principalCurvatures(mesh, o);

@@ -52,7 +52,7 @@ void run(const PiecesArgs& a) {
   if (a.quiet) setQuiet(true);
   checkEveryPiece(a);
   std::optional<StagedFolder> folder;
-  if (!a.out.empty()) folder.emplace(a.out);
+  if (!a.out.empty()) folder.emplace(a.out, std::vector<std::string>{"pieces.csv"});
   std::string csv = "piece,points,coverage,largest_gap_mm,over_sampling,aliased,probes,scan_s,mode\n";
   std::printf("%-24s %9s %9s %8s %9s %9s %9s %8s  %s\n", "piece", "points", "coverage", "gap_mm", "oversamp",
               "aliased", "probes", "time_s", "mode");

@@ -87,8 +87,7 @@ void run(RasterCommand& c) {
   std::optional<TriangleMesh> mesh;
   if (withMesh) mesh = c.mesh.load(c.options.spacing);
 
-  StagedFolder folder(c.out);
-  folder.reads(ply, "--scan");
+  StagedFolder folder(c.out, {"raster.csv", "raster.ply", "raster.json"});
   const RasterPath r = rasterPath(cloud.points, cloud.normals, c.options);
   std::optional<CoverageReport> coverage;
   if (mesh) {

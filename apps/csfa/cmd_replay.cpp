@@ -29,7 +29,7 @@ void run(ReplayCommand& c) {
   if (c.quiet) setQuiet(true);
   SimulatedScanOptions& o = c.options;
   o.record = true;  // the replay's own log, readings.csv, must equal the input's
-  StagedFolder folder(c.out);
+  StagedFolder folder(c.out, kScanFolderFiles);
   folder.reads(c.readings, "--readings");
   std::vector<ReadingRecord> log = readReadingsCsv(c.readings);
   const bool withMesh = !c.mesh.file.empty() || !c.mesh.piece.empty();

@@ -190,8 +190,8 @@ void runFresh(ScanCommand& c, CLI::App& sub) {
   if (c.out.empty()) throw InputError("--out is required (or --resume DIR)");
   if (sub.get_option("--checkpoint-every")->count() > 0 && c.checkpoint.every == 0)
     throw ParameterError("checkpoint_every", "must be a whole number of probes >= 1, got 0");
-  validate(c.options);         // what needs no mesh, before loading it
-  StagedFolder folder(c.out);  // checks --out before the work starts
+  validate(c.options);                           // what needs no mesh, before loading it
+  StagedFolder folder(c.out, kScanFolderFiles);  // checks --out before the work starts
   const TriangleMesh mesh = c.mesh.load(c.options.step);
   progress("scan: " + c.mesh.describe() + ": " + std::to_string(mesh.faces.size()) + " faces");
   if (c.checkpoint.every == 0) return scanAndPublish(c, folder, mesh, nullptr, {});
@@ -258,7 +258,8 @@ void checkGivenOptions(CLI::App& sub, ScanCommand& given, ScanCommand& stored) {
 }
 
 void runResumed(ScanCommand& given, CLI::App& sub) {
-  StagedFolder folder(given.resume);  // the lock: no other run writes DIR or its checkpoint meanwhile
+  StagedFolder folder(given.resume,
+                      kScanFolderFiles);  // the lock: no other run writes DIR or its checkpoint meanwhile
   const std::optional<fs::path> where = folder.existingCheckpoint();
   if (!where || !hasCheckpoint(*where))
     throw InputError("--resume: " + given.resume +

@@ -57,8 +57,8 @@ void run(ServeCommand& c) {
   if (!o.startNormal || !(o.startNormal->norm() > 0.0))
     throw ParameterError("start_normal", "is required: NX,NY,NZ, non-zero, the sensor side at the start");
   validate(o.robot);
-  resolvePlanner(o, nullptr);  // bad options fail before anyone connects
-  StagedFolder folder(c.out);  // and so does an unusable --out
+  resolvePlanner(o, nullptr);                    // bad options fail before anyone connects
+  StagedFolder folder(c.out, kScanFolderFiles);  // and so does an unusable --out
   if (c.listen.empty()) {
     auto channel = makeFdChannel(STDIN_FILENO, STDOUT_FILENO);
     serve(c, *channel, folder);

@@ -37,7 +37,7 @@ std::string commandText(const SpecCase& c, const fs::path& out) {
 }
 
 void writeCase(const SpecCase& c, const SimulatedScan& s, const TriangleMesh& mesh, const fs::path& out) {
-  StagedFolder folder(out / c.folder);
+  StagedFolder folder(out / c.folder, kScanFolderFiles);
   writeScanFiles(folder, s, c.options.step, c.options.evaluate, false, c.files.format);
   nlohmann::json run = runJson(c.options, s, c.mesh.describe());
   run["options"] = optionsJson(c);

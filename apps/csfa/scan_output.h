@@ -4,6 +4,7 @@
 // path_robodk.csv with a robot. metrics.json holds the ground-truth figures only when a mesh was given.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "csfa/io/ply_format.h"
 #include "csfa/io/scan_files.h"
@@ -12,6 +13,10 @@
 #include "scan_metrics.h"
 
 namespace csfa::cli {
+
+// Files every scan folder holds (csfa scan, replay, serve, a sweep's case): what StagedFolder is told
+// the run writes, so that such a run refuses another kind of output folder.
+inline const std::vector<std::string> kScanFolderFiles{"points.ply", "path.ply", "run.json"};
 
 // run.json's common part: command line, the options as given (all fields, by key), what they resolved
 // to, the library versions and the wall times.

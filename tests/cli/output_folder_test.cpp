@@ -125,8 +125,9 @@ TEST(OutputFolder, SecondRunIntoTheSameOutRefusesAndTheFirstPublishesOneConsiste
 }
 
 // A run's --out may be an earlier csfa output folder, whose files it replaces; but not the folder its
-// own input comes from: the raster of a scan written over the scan would leave the raster alone.
-TEST(OutputFolder, ARunDoesNotWriteOverTheFolderItReads) {
+// own input comes from (the raster of a scan written over the scan would leave the raster alone), nor
+// another kind of output (a curvature run over a scan).
+TEST(OutputFolder, ARunDoesNotWriteOverItsInputNorAnotherKindOfOutput) {
   const fs::path dir = testing::freshTempDir("reads_out");
   const fs::path scan = dir / "plate";
   const auto run = [&](const std::vector<std::string>& args, const std::string& tag) {
@@ -145,11 +146,13 @@ TEST(OutputFolder, ARunDoesNotWriteOverTheFolderItReads) {
   };
   const std::string same = (dir / "." / "plate" / "").string();  // the same folder, spelt otherwise
   const Case cases[] = {
-      {{"raster", "--scan", scan.string(), "--out", scan.string()}, "--scan reads points.ply"},
-      {{"raster", "--scan", scan.string(), "--out", same}, "--scan reads points.ply"},
+      {{"raster", "--scan", scan.string(), "--out", scan.string()}, "another kind of csfa output"},
+      {{"raster", "--scan", scan.string(), "--out", same}, "another kind of csfa output"},
       {{"replay", "--readings", (scan / "readings.csv").string(), "--kappa", "0", "--step", "6", "--out",
         scan.string()},
        "--readings reads readings.csv"},
+      {{"curvature", "--piece", "flat_plate", "--quiet", "--out", scan.string()},
+       "another kind of csfa output"},
   };
   for (const Case& c : cases) {
     EXPECT_EQ(run(c.args, "refused"), 2) << c.args[0];
@@ -159,9 +162,24 @@ TEST(OutputFolder, ARunDoesNotWriteOverTheFolderItReads) {
     EXPECT_EQ(contents(scan), before) << c.args[0];
   }
   // Beside it, or in a folder inside it, is fine.
-  EXPECT_EQ(run({"raster", "--scan", scan.string(), "--out", (dir / "raster").string()}, "beside"), 0)
+  const fs::path raster = dir / "raster";
+  EXPECT_EQ(run({"raster", "--scan", scan.string(), "--out", raster.string()}, "beside"), 0)
       << slurp(dir / "beside.err");
   EXPECT_EQ(contents(scan), before);
+  // A scan into the raster's folder is refused too; a scan again into the scan's folder replaces it.
+  const auto rasterFiles = contents(raster);
+  const std::vector<std::string> plate = {"scan", "--piece", "flat_plate", "--kappa",
+                                          "0",    "--step",  "6",          "--quiet"};
+  std::vector<std::string> intoRaster = plate, intoScan = plate;
+  intoRaster.insert(intoRaster.end(), {"--out", raster.string()});
+  intoScan.insert(intoScan.end(), {"--seed", "2", "--out", scan.string()});
+  EXPECT_EQ(run(intoRaster, "refused"), 2);
+  EXPECT_NE(slurp(dir / "refused.err").find("another kind of csfa output (raster.csv"), std::string::npos)
+      << slurp(dir / "refused.err");
+  EXPECT_EQ(contents(raster), rasterFiles);
+  EXPECT_EQ(run(intoScan, "again"), 0) << slurp(dir / "again.err");
+  EXPECT_NE(contents(scan), before);
+  EXPECT_FALSE(fs::exists(scan / "readings.csv"));  // the earlier run's file, not written this time
 }
 
 TEST(OutputFolder, SigintStopsWithinASecondAndLeavesThePreviousFolderAndNoStaging) {

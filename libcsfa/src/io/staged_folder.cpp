@@ -87,7 +87,7 @@ void removeStaleStaging(const fs::path& parent, const std::string& name) {
 
 }  // namespace
 
-StagedFolder::StagedFolder(fs::path final) {
+StagedFolder::StagedFolder(fs::path final, std::vector<std::string> writes) {
   if (final.empty()) throw ParameterError("--out: no output folder given");
   std::error_code ec;
   // "out/", "." and "a/../b" all name a folder: normalise so that the staging folder is a sibling.
@@ -106,6 +106,25 @@ StagedFolder::StagedFolder(fs::path final) {
   if (fs::is_directory(final_) && !fs::is_empty(final_) && !fs::exists(final_ / kManifest) &&
       !fs::exists(final_ / "run.json"))
     throw InputError("--out: " + final.string() + " is a non-empty folder that is not a csfa output folder");
+  if (!writes.empty() && fs::is_directory(final_)) {
+    // The earlier run's files: its manifest, or a run.json alone (a folder from before manifests).
+    std::vector<std::string> earlier;
+    std::ifstream manifest(final_ / kManifest);
+    for (std::string name; std::getline(manifest, name);)
+      if (!name.empty()) earlier.push_back(name);
+    if (earlier.empty() && !fs::exists(final_ / kManifest) && fs::exists(final_ / "run.json"))
+      earlier.push_back("run.json");
+    const auto ours = [&](const std::string& name) {
+      return std::find(writes.begin(), writes.end(), name) != writes.end();
+    };
+    if (!earlier.empty() && std::none_of(earlier.begin(), earlier.end(), ours)) {
+      std::string listed;
+      for (std::size_t i = 0; i < earlier.size() && i < 4; ++i) listed += (i ? ", " : "") + earlier[i];
+      if (earlier.size() > 4) listed += ", ...";
+      throw InputError("--out: " + final.string() + " holds another kind of csfa output (" + listed +
+                       "), which this run would replace: choose another folder");
+    }
+  }
   lock();
   try {
     removeStaleStaging(parent, final_.filename().string());

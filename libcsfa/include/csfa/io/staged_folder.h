@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace csfa {
 
@@ -27,7 +28,10 @@ namespace csfa {
 // folder supersedes it); a checkpointed run starting afresh replaces it.
 class StagedFolder {
  public:
-  explicit StagedFolder(std::filesystem::path final);
+  // `writes`: some of the files the run will write (e.g. points.ply, run.json). When given, an earlier
+  // csfa output folder that holds none of them is another kind of output (a scan, where a curvature or
+  // raster run is asked to write), and is refused at once (InputError) rather than replaced.
+  explicit StagedFolder(std::filesystem::path final, std::vector<std::string> writes = {});
   ~StagedFolder();
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;
@@ -35,8 +39,8 @@ class StagedFolder {
   void commit();
   // A run that reads `input` (given by `option`) refuses to write over it: throws InputError when
   // `input` is one of the earlier run's files in the output folder (listed in .csfa-files, or any file
-  // of a csfa folder without that list), which commit() would remove. `csfa raster --scan S --out S`
-  // would otherwise replace the scan with its raster.
+  // of a csfa folder without that list), which commit() would remove. `csfa replay --readings
+  // S/readings.csv --out S` would otherwise replace the scan it replays.
   void reads(const std::filesystem::path& input, const std::string& option) const;
 
   // ".NAME.checkpoint" beside the output folder, whether or not it exists.
