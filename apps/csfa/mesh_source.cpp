@@ -5,6 +5,7 @@
 #include "csfa/io/versions.h"
 #include "csfa/mesh/load.h"
 #include "csfa/meshes/test_pieces.h"
+#include "option_binding.h"
 #include "part_size.h"
 
 namespace csfa::cli {
@@ -15,6 +16,7 @@ void MeshSource::addOptions(CLI::App& sub) {
       sub.add_option("--piece", piece, "A built-in test piece instead of a file (see `csfa mesh --list`)");
   m->excludes(p);
   sub.add_option("--scale", scale, "Factor from file units to mm (STL has no units)")->default_val(1.0);
+  bindKeyOnly("scale");  // loadMesh's errors name it by its key
 }
 
 TriangleMesh MeshSource::load() const {
@@ -23,14 +25,7 @@ TriangleMesh MeshSource::load() const {
     return meshes::makePiece(piece);
   }
   if (file.empty()) throw ParameterError("give --mesh FILE or --piece NAME");
-  LoadResult r = [&] {
-    try {
-      return loadMesh(file, {scale});
-    } catch (const ParameterError& e) {
-      if (e.option() != "scale") throw;
-      throw ParameterError("--scale: " + e.detail());  // the library's key is this flag here
-    }
-  }();
+  LoadResult r = loadMesh(file, {scale});
   if (r.droppedDegenerateFaces > 0)
     progress("warning: " + file + ": dropped " + std::to_string(r.droppedDegenerateFaces) +
              " degenerate faces");

@@ -40,6 +40,20 @@ Outcome csfa(const std::string& args, const fs::path& dir) {
 
 void put(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
+// Each (spec, message) as spec.json in `dir`, run with `args`: exit 2, one line holding the message, and
+// none of `unwritten` (paths in `dir`) left behind.
+void expectEachRefused(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& cases,
+                       const std::string& args, const std::vector<std::string>& unwritten) {
+  for (const auto& [spec, message] : cases) {
+    put(dir / "spec.json", spec);
+    const Outcome r = csfa(args, dir);
+    EXPECT_EQ(r.code, 2) << spec;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << spec << " -> " << r.err;
+    for (const std::string& path : unwritten) EXPECT_FALSE(fs::exists(dir / path)) << spec << ": " << path;
+  }
+}
+
 // Four cases of a few hundred probes each: seconds in all.
 const char* kSpec = R"({"pieces": ["flat_plate", "saddle"], "step": [7, 8], "online": [true]})";
 
@@ -122,14 +136,7 @@ TEST(CliSweep, BadSpecsAreOneLineExitTwoAndWriteNothing) {
       // A step too large for the curvature given (Eq. (3)): refused before the first case, not at it.
       {R"({"pieces": ["bowl"], "kappa": [0.0167], "step": [3, 150]})", "kappa: step 150 mm is too large"},
   };
-  for (const auto& [spec, message] : cases) {
-    put(dir / "spec.json", spec);
-    const Outcome r = csfa("sweep spec.json --out out --emit-jobs jobs.txt", dir);
-    EXPECT_EQ(r.code, 2) << spec;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(message), std::string::npos) << spec << " -> " << r.err;
-    EXPECT_FALSE(fs::exists(dir / "out") || fs::exists(dir / "jobs.txt")) << spec;
-  }
+  expectEachRefused(dir, cases, "sweep spec.json --out out --emit-jobs jobs.txt", {"out", "jobs.txt"});
 }
 
 // Run here, a sweep reads its meshes before it writes anything: one it cannot read, or one whose part is
@@ -143,14 +150,7 @@ TEST(CliSweep, MeshesAreReadBeforeAnythingIsWritten) {
       {R"({"meshes": ["garbage.stl"], "online": [true]})", "garbage.stl: cannot parse"},
       {R"({"meshes": ["metres.stl"], "online": [true], "step": [3]})", "less than one step (3 mm)"},
   };
-  for (const auto& [spec, message] : cases) {
-    put(dir / "spec.json", spec);
-    const Outcome r = csfa("sweep spec.json --out out --quiet", dir);
-    EXPECT_EQ(r.code, 2) << spec;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(message), std::string::npos) << spec << " -> " << r.err;
-    EXPECT_FALSE(fs::exists(dir / "out")) << spec;
-  }
+  expectEachRefused(dir, cases, "sweep spec.json --out out --quiet", {"out"});
 }
 
 TEST(CliScan, BinaryPlyHoldsTheAsciiPointsAndTheSameMetrics) {
